@@ -1,0 +1,32 @@
+# Standalone build of omnipara against the system's OpenCV (Debian 12: 4.6).
+# Inside OpenCV's own build the module is picked up through OPENCV_EXTRA_MODULES_PATH
+# instead, and only modules/omnipara/CMakeLists.txt is read.
+cmake_minimum_required(VERSION 3.16)
+project(omnipara VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(OMNIPARA_BUILD_SAMPLES "Build the sample programs into bin/" ON)
+option(OMNIPARA_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(modules/omnipara)
+
+if(OMNIPARA_BUILD_SAMPLES)
+  add_subdirectory(samples)
+endif()
+
+if(OMNIPARA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,89 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_CALIBRATION_HPP
+#define OPENCV_OMNIPARA_CALIBRATION_HPP
+
+#include <opencv2/core.hpp>
+
+namespace cv {
+namespace omnipara {
+
+//! @addtogroup omnipara
+//! @{
+
+/** @brief Flags of calibrateParacatadioptric. Combine with `|`. */
+enum CalibrationFlags {
+    /** @brief Start from the camera matrix passed in K: the values it holds are kept for the
+    parameters that CALIB_FIX_ASPECT_RATIO and CALIB_FIX_SKEW fix. Without this flag the fixed
+    aspect ratio is 1 and the fixed skew is 0. */
+    CALIB_USE_INTRINSIC_GUESS = 1 << 0,
+    /** @brief Do not estimate the aspect ratio. */
+    CALIB_FIX_ASPECT_RATIO = 1 << 1,
+    /** @brief Do not estimate the skew. */
+    CALIB_FIX_SKEW = 1 << 2,
+    /** @brief Run the paper's algorithm with its algebraic distances unchanged: Kasa circle fits
+    (eqs. 6 to 8), an unweighted sum of circle residuals for the aspect ratio and skew, and
+    spheres weighted in units of \f$r^2 - d^2\f$. It cannot use straight line images and
+    throws when one is given. Without this flag the closed form uses the hyper-accurate circle
+    fit and weights every residual so that it approximates a distance in pixels; see
+    calibrateParacatadioptric. */
+    CALIB_PAPER_ALGEBRAIC = 1 << 3
+};
+
+/** @brief Calibrates a paracatadioptric camera from the images of three or more 3D lines,
+with no metric information (section 3.1 of @cite Geyer2002).
+
+The algorithm is the paper's closed form:
+1. Aspect ratio and skew. The affine map \f$T\f$ with \f$\det T = 1\f$ that turns the line
+   images (ellipses with parallel axes and equal eccentricity) into circles minimises the sum
+   \f$\chi\f$ of algebraic circle residuals. \f$\chi\f$ is a quadratic form in the entries of
+   \f$Q = T^T T\f$, minimised under \f$\det Q = 1\f$ by a 3x3 generalised eigenproblem: a global,
+   closed-form solution, with skew or without. With the skew fixed at 0,
+   \f$\chi(\alpha) = A/\alpha^4 + B + C\alpha^4\f$ and \f$\alpha^8 = A/C\f$ (the paper's "linear
+   in \f$\alpha^{1/8}\f$" is a misprint). With one of the two fixed at another value, the
+   minimum is a root of a polynomial of degree at most 8.
+2. A circle fit to each line image in the corrected frame.
+3. Mirror center and focal length: the sphere whose equator is a line image passes through
+   \f$(\xi_x, \xi_y, \pm 2f)\f$ (Corollary 1). With the circles written homogeneously,
+   \f$A(x^2 + y^2) + Dx + Ey + F = 0\f$, every sphere gives one linear equation
+   \f$A w + D\xi_x + E\xi_y + F = 0\f$ in \f$(\xi_x, \xi_y, w = \|\xi\|^2 + 4f^2)\f$, and a
+   straight line image (\f$A = 0\f$) the constraint that it passes through \f$\xi\f$. Their
+   least-squares solution gives \f$\xi\f$ and \f$f = \sqrt{w - \|\xi\|^2}/2\f$.
+
+By default the circles are fitted with CIRCLE_FIT_HYPER, each circle's residual in step 1 is
+divided by its radius and each sphere's equation in step 3 is normalised by
+\f$\sqrt{D^2 + E^2 - 4AF}\f$, so that every term approximates a distance in pixels: near-straight
+arcs do not dominate and straight line images are ordinary inputs. CALIB_PAPER_ALGEBRAIC keeps
+the paper's weights.
+
+@param lineImagePoints The points of each line image: a vector of Nx2 single-channel or Nx1 /
+1xN 2-channel arrays, CV_32F or CV_64F, in pixels. At least 3 line images; each needs at least
+3 points, 5 when the aspect ratio or the skew is estimated; all coordinates finite; no point
+repeated within a line image.
+@param K Input/output camera matrix (see composeCameraMatrix). Read only with
+CALIB_USE_INTRINSIC_GUESS, for the parameters that are fixed; always written, 3x3 CV_64F.
+@param flags A combination of CalibrationFlags. The default estimates the mirror center and the
+focal length only, with aspect ratio 1 and skew 0.
+@param perLineErrors Optional output, n x 1 CV_64F: the RMS distance in pixels of each line
+image's points to its line image fitted with the estimated intrinsics (fitLineImage).
+@return The RMS over all points of the distances in pixels to their fitted line images
+(lineImageDistances): the paper's measure of fit (Table 1).
+
+Bad input throws cv::Exception with a message that names the line image at fault: too few line
+images or points, NaN or Inf, repeated points. So do the configurations that do not determine
+the intrinsics, detected from the conditioning of the linear systems: coaxal line images (the
+images of parallel 3D lines, or of lines that all meet one line through the viewpoint), line
+images that are all straight when the aspect ratio or skew is estimated, and data whose
+spheres meet below the image plane (no real focal length).
+ */
+CV_EXPORTS_W double calibrateParacatadioptric(
+        InputArrayOfArrays lineImagePoints, InputOutputArray K,
+        int flags = CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW,
+        OutputArray perLineErrors = noArray());
+
+//! @}
+
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_CALIBRATION_HPP

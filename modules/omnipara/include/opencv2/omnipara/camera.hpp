@@ -1,0 +1,114 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_CAMERA_HPP
+#define OPENCV_OMNIPARA_CAMERA_HPP
+
+#include <opencv2/core.hpp>
+
+namespace cv {
+namespace omnipara {
+
+//! @addtogroup omnipara
+//! @{
+
+/** @brief Builds the camera matrix of a paracatadioptric camera (eqs. 1 and 2).
+
+\f[
+K = \begin{bmatrix} 2f\alpha & 2f\beta & c_x \\ 0 & 2f/\alpha & c_y \\ 0 & 0 & 1 \end{bmatrix},
+\qquad \alpha = \sqrt{a}.
+\f]
+
+@param f Combined focal length of mirror and lens, in pixels (> 0). The horizon, the image
+of the plane \f$z = 0\f$, is the circle of radius \f$2f\f$ around the mirror center.
+@param center Mirror center \f$\xi = (c_x, c_y)\f$ in pixels.
+@param aspect Aspect ratio \f$a = \alpha^2\f$ (> 0): the ratio of the horizontal to the
+vertical pixel scale.
+@param skew Skew \f$\beta\f$ (dimensionless, as in eq. 2).
+@return The camera matrix as CV_64F.
+ */
+CV_EXPORTS_W Matx33d composeCameraMatrix(double f, Point2d center, double aspect = 1.0,
+                                         double skew = 0.0);
+
+/** @brief Splits a camera matrix into \f$(f, \xi, a, \beta)\f$, the inverse of
+composeCameraMatrix.
+
+@param K 3x3 camera matrix, CV_32F or CV_64F, of the form given in composeCameraMatrix: its
+last row is (0, 0, 1), K(1,0) is 0 and K(0,0), K(1,1) are positive. Anything else throws.
+@param f Focal length \f$f = \sqrt{K_{00} K_{11}}/2\f$.
+@param center Mirror center \f$(K_{02}, K_{12})\f$.
+@param aspect Aspect ratio \f$a = K_{00} / K_{11}\f$.
+@param skew Skew \f$\beta = K_{01} / (2f)\f$.
+ */
+CV_EXPORTS_W void decomposeCameraMatrix(InputArray K, CV_OUT double& f, CV_OUT Point2d& center,
+                                        CV_OUT double& aspect, CV_OUT double& skew);
+
+/** @brief Projects 3D points or directions given in the camera frame to pixels.
+
+A point \f$X = (x, y, z)\f$ with \f$\rho = \|X\|\f$ projects through the parabolic mirror to
+\f[
+m = \frac{1}{z + \rho} \begin{pmatrix} x \\ y \end{pmatrix}, \qquad
+\begin{pmatrix} u \\ v \\ 1 \end{pmatrix} = K \begin{pmatrix} m \\ 1 \end{pmatrix},
+\f]
+which is eq. 1 of the paper with its \f$z\f$ axis reversed, and `cv::omnidir::projectPoints`
+with `xi = 1`, no rotation, no translation and no distortion. Only the direction of
+\f$X\f$ matters. The projection is defined everywhere except on the half axis
+\f$x = y = 0,\ z \le 0\f$ (the point behind the mirror's vertex, which images at infinity).
+
+@param objectPoints N points: Nx3 single-channel, or Nx1 / 1xN 3-channel, CV_32F or CV_64F.
+@param imagePoints Output Nx1 2-channel array of pixels, of the depth of objectPoints. Points
+that do not project get NaN coordinates and a zero in validMask.
+@param K Camera matrix (see composeCameraMatrix).
+@param jacobian Optional output, 2N x 8 CV_64F: rows \f$2i, 2i+1\f$ are the derivatives of
+\f$(u_i, v_i)\f$ with respect to \f$(x_i, y_i, z_i, f, c_x, c_y, a, \beta)\f$. Rows of points
+that do not project are zero.
+@param validMask Optional output, Nx1 CV_8U: 255 where the point projects, 0 where not.
+ */
+CV_EXPORTS_W void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray K,
+                                OutputArray jacobian = noArray(),
+                                OutputArray validMask = noArray());
+
+/** @brief Back-projects pixels to unit rays through the single viewpoint.
+
+The inverse of projectPoints: with \f$m\f$ from \f$K^{-1}(u, v, 1)^T\f$,
+\f[
+X = \frac{1}{1 + \|m\|^2} \begin{pmatrix} 2 m \\ 1 - \|m\|^2 \end{pmatrix},
+\f]
+a unit vector. Every finite pixel back-projects.
+
+@param imagePoints N pixels: Nx2 single-channel or Nx1 / 1xN 2-channel, CV_32F or CV_64F.
+@param rays Output Nx1 3-channel array of unit vectors, of the depth of imagePoints.
+@param K Camera matrix (see composeCameraMatrix).
+ */
+CV_EXPORTS_W void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K);
+
+/** @brief Writes a camera file with cv::FileStorage (YAML, JSON or XML by the extension).
+
+The file holds `camera_model: paracatadioptric`, `image_width` and `image_height` (when
+imageSize is not empty), `camera_matrix`, `f`, `cx`, `cy`, `aspect_ratio`, `skew`, `rms` (when
+not negative), and `xi: 1` with `distortion_coefficients: [0, 0, 0, 0]`, so that the
+`cv::omnidir` functions read the same intrinsics.
+
+@param filename Path of the file to write. Failing to open it throws.
+@param K Camera matrix (see composeCameraMatrix).
+@param imageSize Size of the images, or Size() when unknown.
+@param rms RMS error of the calibration in pixels, or a negative value to leave it out.
+ */
+CV_EXPORTS_W void writeCameraFile(const String& filename, InputArray K, Size imageSize = Size(),
+                                  double rms = -1.0);
+
+/** @brief Reads the camera matrix and image size from a camera file written by
+writeCameraFile.
+
+@param filename Path of the file. A missing file, a `camera_model` other than
+`paracatadioptric`, or a missing or malformed `camera_matrix` throws.
+@param K Output camera matrix, 3x3 CV_64F.
+@param imageSize Output image size, Size() when the file does not give it.
+ */
+CV_EXPORTS_W void readCameraFile(const String& filename, OutputArray K, CV_OUT Size& imageSize);
+
+//! @}
+
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_CAMERA_HPP

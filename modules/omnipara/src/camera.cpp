@@ -1,0 +1,100 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#include "precomp.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "input_arrays.hpp"
+#include "paracatadioptric_model.hpp"
+
+namespace cv {
+namespace omnipara {
+
+using Model = detail::ParacatadioptricModel<double>;
+
+Matx33d composeCameraMatrix(double f, Point2d center, double aspect, double skew)
+{
+    if (!(f > 0) || !std::isfinite(f))
+        CV_Error(Error::StsOutOfRange, cv::format("focal length must be positive and finite, got %g", f));
+    if (!(aspect > 0) || !std::isfinite(aspect))
+        CV_Error(Error::StsOutOfRange, cv::format("aspect ratio must be positive and finite, got %g", aspect));
+    if (!std::isfinite(center.x) || !std::isfinite(center.y) || !std::isfinite(skew))
+        CV_Error(Error::StsOutOfRange, "mirror center and skew must be finite");
+    detail::Intrinsics in;
+    in.f = f;
+    in.center = Eigen::Vector2d(center.x, center.y);
+    in.aspect = aspect;
+    in.skew = skew;
+    return in.cameraMatrix();
+}
+
+void decomposeCameraMatrix(InputArray K, double& f, Point2d& center, double& aspect, double& skew)
+{
+    const detail::Intrinsics in = detail::Intrinsics::fromCameraMatrix(K);
+    f = in.f;
+    center = Point2d(in.center.x(), in.center.y());
+    aspect = in.aspect;
+    skew = in.skew;
+}
+
+void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray K,
+                   OutputArray jacobian, OutputArray validMask)
+{
+    const Model::Params params = detail::Intrinsics::fromCameraMatrix(K).params();
+    const std::vector<Eigen::Vector3d> X = detail::readPoints3d(objectPoints, "projectPoints");
+    const int n = static_cast<int>(X.size());
+    const int depth = objectPoints.depth();
+
+    Mat pixels(n, 1, CV_64FC2);
+    Mat J;
+    if (jacobian.needed())
+        J = Mat::zeros(2 * n, 3 + Model::kNumParams, CV_64F);
+    Mat mask(n, 1, CV_8U);
+    for (int i = 0; i < n; ++i)
+    {
+        Eigen::Vector2d pixel;
+        Model::Mat23 dX;
+        Model::Mat2P dParams;
+        const bool wantJ = !J.empty();
+        const bool ok = Model::project(params, X[i], pixel, wantJ ? &dX : nullptr,
+                                       wantJ ? &dParams : nullptr);
+        mask.at<uchar>(i) = ok ? 255 : 0;
+        if (!ok)
+            pixel.setConstant(std::numeric_limits<double>::quiet_NaN());
+        pixels.at<Vec2d>(i) = Vec2d(pixel.x(), pixel.y());
+        if (ok && wantJ)
+        {
+            for (int r = 0; r < 2; ++r)
+            {
+                double* row = J.ptr<double>(2 * i + r);
+                for (int c = 0; c < 3; ++c)
+                    row[c] = dX(r, c);
+                for (int c = 0; c < Model::kNumParams; ++c)
+                    row[3 + c] = dParams(r, c);
+            }
+        }
+    }
+    pixels.convertTo(imagePoints, depth == CV_32F ? CV_32F : CV_64F);
+    if (jacobian.needed())
+        J.copyTo(jacobian);
+    if (validMask.needed())
+        mask.copyTo(validMask);
+}
+
+void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K)
+{
+    const Model::Params params = detail::Intrinsics::fromCameraMatrix(K).params();
+    const detail::Points2d pixels = detail::readPoints2d(imagePoints, "backprojectPoints");
+    const int n = static_cast<int>(pixels.size());
+    Mat out(n, 1, CV_64FC3);
+    for (int i = 0; i < n; ++i)
+    {
+        const Eigen::Vector3d ray = Model::unproject(params, pixels[i]);
+        out.at<Vec3d>(i) = Vec3d(ray.x(), ray.y(), ray.z());
+    }
+    out.convertTo(rays, imagePoints.depth() == CV_32F ? CV_32F : CV_64F);
+}
+
+}  // namespace omnipara
+}  // namespace cv

@@ -1,0 +1,163 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#include "circle_fit.hpp"
+
+#include <cmath>
+
+#include <Eigen/SVD>
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+namespace {
+
+/// Points moved to their centroid and scaled to unit RMS distance from it, so that the
+/// fits below work on O(1) numbers whatever the pixel coordinates are.
+struct Normalized
+{
+    Points2d points;
+    Eigen::Vector2d mean;
+    double scale;
+};
+
+Normalized normalize(const Points2d& points)
+{
+    Normalized n;
+    n.mean.setZero();
+    for (const Eigen::Vector2d& p : points)
+        n.mean += p;
+    n.mean /= static_cast<double>(points.size());
+    double sum2 = 0;
+    for (const Eigen::Vector2d& p : points)
+        sum2 += (p - n.mean).squaredNorm();
+    n.scale = std::sqrt(sum2 / points.size());
+    if (!(n.scale > 0))
+        CV_Error(Error::StsBadArg, "fitCircle: all points are equal");
+    n.points.reserve(points.size());
+    for (const Eigen::Vector2d& p : points)
+        n.points.push_back((p - n.mean) / n.scale);
+    return n;
+}
+
+/// The circle of normalised coordinates in the original ones, D^2 + E^2 - 4AF = 1, A >= 0.
+Circle denormalize(const Circle& a, const Normalized& n)
+{
+    // With p' = (p - mean) / scale, multiplying a(p') = 0 by scale^2 gives a polynomial in p.
+    const double s = n.scale;
+    const Eigen::Vector2d& mu = n.mean;
+    Circle c(a[0],
+             s * a[1] - 2 * a[0] * mu.x(),
+             s * a[2] - 2 * a[0] * mu.y(),
+             a[0] * mu.squaredNorm() - s * (a[1] * mu.x() + a[2] * mu.y()) + s * s * a[3]);
+    // D^2 + E^2 - 4AF is translation invariant and scales with s^2: take it from the
+    // normalised coefficients, where it suffers no cancellation.
+    const double pratt = a[1] * a[1] + a[2] * a[2] - 4 * a[0] * a[3];
+    if (!(pratt > 0))
+        CV_Error(Error::StsNoConv, "fitCircle: the points do not determine a real circle");
+    c /= s * std::sqrt(pratt);
+    if (c[0] < 0)
+        c = -c;
+    return c;
+}
+
+/// The paper's fit (eqs. 6 to 8) in centered coordinates, where its sums reduce to the 2x2
+/// system S (D, E) = -(sum x z, sum y z) with F = -mean(z), z = x^2 + y^2.
+Circle fitKasa(const Points2d& p)
+{
+    Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    double zMean = 0;
+    for (const Eigen::Vector2d& q : p)
+    {
+        const double z = q.squaredNorm();
+        S += q * q.transpose();
+        b += z * q;
+        zMean += z;
+    }
+    zMean /= static_cast<double>(p.size());
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(S);
+    if (eig.eigenvalues()[0] <= 1e-12 * eig.eigenvalues()[1])
+    {
+        // Collinear to working precision: no circle with A = 1 fits; return the line
+        // through the centroid (the origin here) with the normal of least spread.
+        const Eigen::Vector2d normal = eig.eigenvectors().col(0);
+        return Circle(0, normal.x(), normal.y(), 0);
+    }
+    const Eigen::Vector2d de = -S.ldlt().solve(b);
+    return Circle(1, de.x(), de.y(), -zMean);
+}
+
+/// The hyper-accurate fit of Al-Sharadqah and Chernov (2009), "Error analysis for circle
+/// fitting algorithms", as their HyperSVD: minimise |Z a|^2 under a^T N a = 1, where Z has
+/// rows (z, x, y, 1) and N (for centered data) cancels the fit's essential bias.
+Circle fitHyper(const Points2d& p)
+{
+    const int n = static_cast<int>(p.size());
+    Eigen::MatrixXd Z(n, 4);
+    double zMean = 0;
+    for (int i = 0; i < n; ++i)
+    {
+        const double z = p[i].squaredNorm();
+        Z.row(i) << z, p[i].x(), p[i].y(), 1;
+        zMean += z;
+    }
+    zMean /= n;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Z, Eigen::ComputeThinV);
+    const Eigen::Vector4d sigma = svd.singularValues();
+    const Eigen::Matrix4d V = svd.matrixV();
+    if (sigma[3] <= 1e-12 * sigma[0])
+        return V.col(3);  // the points lie exactly on a circle or line
+
+    // M a = eta N a with M = V S^2 V^T: with Y = V S V^T, (Y N^-1 Y) (Y a) = eta (Y a).
+    const Eigen::Matrix4d Y = V * sigma.asDiagonal() * V.transpose();
+    Eigen::Matrix4d Ninv;
+    Ninv << 0, 0, 0, 0.5,
+            0, 1, 0, 0,
+            0, 0, 1, 0,
+            0.5, 0, 0, -2 * zMean;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Y * Ninv * Y);
+    // N has one negative eigenvalue, so exactly one eta is negative; the smallest positive
+    // one is the fit.
+    int best = -1;
+    for (int k = 0; k < 4; ++k)
+        if (eig.eigenvalues()[k] > 0)
+        {
+            best = k;
+            break;
+        }
+    if (best < 0)
+        CV_Error(Error::StsNoConv, "fitCircle: the hyper fit has no positive eigenvalue");
+    const Eigen::Vector4d Yinv_diag = sigma.cwiseInverse();
+    return V * Yinv_diag.asDiagonal() * V.transpose() * eig.eigenvectors().col(best);
+}
+
+}  // namespace
+
+Circle fitCircle(const Points2d& points, int method)
+{
+    if (points.size() < 3)
+        CV_Error(Error::StsBadArg, cv::format("fitCircle: need at least 3 points, got %d",
+                                              static_cast<int>(points.size())));
+    const Normalized n = normalize(points);
+    switch (method)
+    {
+    case CIRCLE_FIT_ALGEBRAIC:
+        return denormalize(fitKasa(n.points), n);
+    case CIRCLE_FIT_HYPER:
+        return denormalize(fitHyper(n.points), n);
+    default:
+        CV_Error(Error::StsBadFlag, cv::format("fitCircle: unknown method %d", method));
+    }
+}
+
+}  // namespace detail
+
+Vec4d fitCircle(InputArray points, int method)
+{
+    const detail::Circle c = detail::fitCircle(detail::readPoints2d(points, "fitCircle"), method);
+    return Vec4d(c[0], c[1], c[2], c[3]);
+}
+
+}  // namespace omnipara
+}  // namespace cv

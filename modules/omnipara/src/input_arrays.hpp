@@ -1,0 +1,48 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_INPUT_ARRAYS_HPP
+#define OPENCV_OMNIPARA_INPUT_ARRAYS_HPP
+
+#include <string>
+#include <vector>
+
+#include "precomp.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+using Points2d = std::vector<Eigen::Vector2d, Eigen::aligned_allocator<Eigen::Vector2d>>;
+
+/// Reads 2D points from Nx2 single-channel or Nx1 / 1xN 2-channel CV_32F / CV_64F data.
+/// Throws, naming `what`, on another layout or a NaN / Inf coordinate.
+Points2d readPoints2d(InputArray points, const std::string& what);
+
+/// Reads 3D points from Nx3 single-channel or Nx1 / 1xN 3-channel CV_32F / CV_64F data.
+std::vector<Eigen::Vector3d> readPoints3d(InputArray points, const std::string& what);
+
+/// The intrinsics of eqs. 1 and 2: K = [[2 f alpha, 2 f beta, cx], [0, 2 f / alpha, cy], [0, 0, 1]].
+struct Intrinsics
+{
+    double f = 1;
+    Eigen::Vector2d center = Eigen::Vector2d::Zero();
+    double aspect = 1;  ///< a = alpha^2
+    double skew = 0;    ///< beta
+
+    /// Throws unless K has the form above with positive, finite f and aspect.
+    static Intrinsics fromCameraMatrix(InputArray K);
+    Matx33d cameraMatrix() const;
+
+    /// (f, cx, cy, a, beta), the order of ParacatadioptricModel.
+    Eigen::Matrix<double, 5, 1> params() const;
+
+    /// The affine part of eq. 2, [[alpha, beta], [0, 1 / alpha]]: pixel = affine * u + center,
+    /// where line images are circles in u.
+    Eigen::Matrix2d affine() const;
+};
+
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_INPUT_ARRAYS_HPP

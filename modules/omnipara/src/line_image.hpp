@@ -1,0 +1,24 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_LINE_IMAGE_DETAIL_HPP
+#define OPENCV_OMNIPARA_LINE_IMAGE_DETAIL_HPP
+
+#include "input_arrays.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+/// fitLineImage on parsed points: the unit normal with n_z >= 0.
+Eigen::Vector3d fitLineImage(const Points2d& pixels, const Intrinsics& intrinsics);
+
+/// The signed pixel distance of each pixel to the line image of `normal` (see
+/// cv::omnipara::lineImageDistances).
+std::vector<double> lineImageDistances(const Points2d& pixels, const Eigen::Vector3d& normal,
+                                       const Intrinsics& intrinsics);
+
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_LINE_IMAGE_DETAIL_HPP

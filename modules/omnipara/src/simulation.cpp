@@ -1,0 +1,191 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#include "precomp.hpp"
+
+#include <cmath>
+
+#include "input_arrays.hpp"
+#include "paracatadioptric_model.hpp"
+
+namespace cv {
+namespace omnipara {
+
+namespace {
+
+using Model = detail::ParacatadioptricModel<double>;
+
+/// Draws beyond this many times without success mean that the parameters leave (almost) no
+/// room for what is drawn.
+const int kMaxDraws = 100000;
+
+double degrees(double d)
+{
+    return d * CV_PI / 180;
+}
+
+void checkParams(const SimulationParams& p)
+{
+    CV_CheckGE(p.numLines, 1, "simulateLineImages: numLines");
+    CV_CheckGE(p.pointsPerLine, 1, "simulateLineImages: pointsPerLine");
+    if (!(p.focalLength > 0) || !(p.aspectRatio > 0) || !(p.centerRange >= 0) ||
+        !(p.noiseSigma >= 0) || !std::isfinite(p.skew))
+        CV_Error(Error::StsOutOfRange, "simulateLineImages: focalLength and aspectRatio must be "
+                                       "positive, centerRange and noiseSigma not negative");
+    if (!(p.fieldOfView > 0 && p.fieldOfView < 360))
+        CV_Error(Error::StsOutOfRange, cv::format("simulateLineImages: fieldOfView must be in "
+                                                  "(0, 360) degrees, got %g", p.fieldOfView));
+    if (!(p.subtendedMin > 0 && p.subtendedMin <= p.subtendedMax && p.subtendedMax <= 180) ||
+        !(p.subtendedStddev >= 0))
+        CV_Error(Error::StsOutOfRange, "simulateLineImages: need 0 < subtendedMin <= "
+                                       "subtendedMax <= 180 and subtendedStddev >= 0");
+    // A great circle shows at most fieldOfView degrees of itself (through the axis).
+    if (p.fieldOfView < p.subtendedMin)
+        CV_Error(Error::StsOutOfRange, "simulateLineImages: no line image subtends subtendedMin "
+                                       "within a field of view that small");
+}
+
+/// The great circle of a plane through the viewpoint, parameterised by the angle phi from the
+/// in-plane direction closest to the mirror axis, and the part of it within the field of view.
+struct GreatCircle
+{
+    Eigen::Vector3d e1, e2;
+    bool wholeVisible = false;
+    double halfVisible = 0;  ///< |phi| <= halfVisible is visible, unless wholeVisible
+
+    GreatCircle(const Eigen::Vector3d& n, double cosHalfFov)
+    {
+        Eigen::Vector3d toAxis = Eigen::Vector3d::UnitZ() - n.z() * n;
+        const double h = toAxis.norm();  // the largest z on the circle
+        e1 = h > 1e-12 ? Eigen::Vector3d(toAxis / h) : n.unitOrthogonal();
+        e2 = n.cross(e1);
+        // z(phi) = h cos(phi) must be at least cos(fov / 2).
+        if (h <= std::abs(cosHalfFov) * 1e-12 || cosHalfFov <= -h)
+        {
+            wholeVisible = cosHalfFov <= -h;
+            halfVisible = wholeVisible ? CV_PI : 0;
+        }
+        else if (cosHalfFov < h)
+            halfVisible = std::acos(cosHalfFov / h);
+    }
+
+    double visibleArc() const
+    {
+        return 2 * halfVisible;
+    }
+
+    bool visible(double phi) const
+    {
+        return wholeVisible || std::abs(phi) <= halfVisible;
+    }
+
+    Eigen::Vector3d ray(double phi) const
+    {
+        return std::cos(phi) * e1 + std::sin(phi) * e2;
+    }
+};
+
+double truncatedNormal(RNG& rng, double mean, double stddev, double lo, double hi)
+{
+    for (int draw = 0; draw < kMaxDraws; ++draw)
+    {
+        const double x = mean + rng.gaussian(stddev);
+        if (x >= lo && x <= hi)
+            return x;
+    }
+    CV_Error(Error::StsOutOfRange, "simulateLineImages: the subtended angle's distribution "
+                                   "leaves almost nothing within its truncation");
+}
+
+}  // namespace
+
+void simulateLineImages(const SimulationParams& params, OutputArrayOfArrays lineImagePoints,
+                        OutputArray K, OutputArray normals, OutputArrayOfArrays noiseFreePoints)
+{
+    checkParams(params);
+    RNG rng(static_cast<uint64>(params.seed) * 2654435761u + 1);
+
+    detail::Intrinsics truth;
+    truth.f = params.focalLength;
+    truth.center = Eigen::Vector2d(rng.uniform(-params.centerRange, params.centerRange),
+                                   rng.uniform(-params.centerRange, params.centerRange));
+    truth.aspect = params.aspectRatio;
+    truth.skew = params.skew;
+    const Model::Params modelParams = truth.params();
+    const double cosHalfFov = std::cos(degrees(params.fieldOfView) / 2);
+
+    const int n = params.numLines, m = params.pointsPerLine;
+    Mat normalsOut(n, 3, CV_64F);
+    std::vector<Mat> noisy(n), clean(n);
+    for (int i = 0; i < n; ++i)
+    {
+        // A plane with a uniform normal, redrawn while its line image shows too little.
+        Eigen::Vector3d normal;
+        int draws = 0;
+        for (;; ++draws)
+        {
+            if (draws == kMaxDraws)
+                CV_Error(Error::StsOutOfRange, "simulateLineImages: almost no line image fits "
+                                               "in the field of view");
+            normal = Eigen::Vector3d(rng.gaussian(1), rng.gaussian(1), rng.gaussian(1));
+            if (normal.norm() < 1e-9)
+                continue;
+            normal.normalize();
+            if (GreatCircle(normal, cosHalfFov).visibleArc() >= degrees(params.subtendedMin))
+                break;
+        }
+        if (normal.z() < 0)
+            normal = -normal;
+        const GreatCircle circle(normal, cosHalfFov);
+        for (int c = 0; c < 3; ++c)
+            normalsOut.at<double>(i, c) = normal[c];
+
+        const double subtended =
+                std::min(degrees(truncatedNormal(rng, params.subtendedMean, params.subtendedStddev,
+                                                 params.subtendedMin, params.subtendedMax)),
+                         circle.visibleArc());
+        const double central = rng.uniform(-circle.halfVisible, circle.halfVisible);
+
+        clean[i].create(m, 2, CV_64F);
+        noisy[i].create(m, 2, CV_64F);
+        for (int j = 0; j < m; ++j)
+        {
+            double phi = 0;
+            for (draws = 0;; ++draws)
+            {
+                // The subtended angle is at least as large as the visible arc's overlap with
+                // it, so a few draws land inside.
+                CV_Assert(draws < kMaxDraws);
+                phi = central + rng.uniform(-subtended / 2, subtended / 2);
+                if (circle.visible(phi))
+                    break;
+            }
+            Eigen::Vector2d pixel;
+            CV_Assert(Model::project(modelParams, circle.ray(phi), pixel));
+            clean[i].at<double>(j, 0) = pixel.x();
+            clean[i].at<double>(j, 1) = pixel.y();
+            noisy[i].at<double>(j, 0) = pixel.x() + rng.gaussian(params.noiseSigma);
+            noisy[i].at<double>(j, 1) = pixel.y() + rng.gaussian(params.noiseSigma);
+        }
+    }
+
+    lineImagePoints.create(n, 1, CV_64F, -1, true);
+    for (int i = 0; i < n; ++i)
+    {
+        lineImagePoints.create(m, 2, CV_64F, i, true);
+        noisy[i].copyTo(lineImagePoints.getMat(i));
+    }
+    if (noiseFreePoints.needed())
+    {
+        noiseFreePoints.create(n, 1, CV_64F, -1, true);
+        for (int i = 0; i < n; ++i)
+        {
+            noiseFreePoints.create(m, 2, CV_64F, i, true);
+            clean[i].copyTo(noiseFreePoints.getMat(i));
+        }
+    }
+    Mat(truth.cameraMatrix()).copyTo(K);
+    normalsOut.copyTo(normals);
+}
+
+}  // namespace omnipara
+}  // namespace cv

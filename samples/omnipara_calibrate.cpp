@@ -1,0 +1,130 @@
+// omnipara_calibrate: calibrates a paracatadioptric camera from points on line images.
+//
+//   omnipara_calibrate --points=FILE [--estimate-aspect] [--estimate-skew]
+//                      [--method=closed-form] --output=camera.yml
+//
+// FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
+// matrices, one per line image. When it also holds `true_camera_matrix` (as the files of
+// omnipara_simulate do), the estimate is printed beside the truth.
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/omnipara.hpp>
+
+namespace {
+
+const char* const kKeys =
+        "{help h usage ? |             | print this message }"
+        "{points         |             | line-image points file (key `lines`: Nx2 matrices) }"
+        "{output         |             | camera file to write (YAML, JSON or XML) }"
+        "{estimate-aspect|             | estimate the aspect ratio (default: fixed at 1) }"
+        "{estimate-skew  |             | estimate the skew (default: fixed at 0) }"
+        "{method         | closed-form | closed-form (the paper's algorithm, section 3.1) }"
+        "{paper-weights  |             | use the paper's algebraic weights unchanged }";
+
+/// Reads the `lines` sequence; throws a one-line message when the file does not have it.
+std::vector<cv::Mat> readLines(const cv::FileStorage& fs, const std::string& path)
+{
+    const cv::FileNode lines = fs["lines"];
+    if (!lines.isSeq())
+        throw std::runtime_error(path + ": no sequence `lines` of point matrices");
+    std::vector<cv::Mat> out;
+    for (const cv::FileNode& node : lines)
+    {
+        cv::Mat m;
+        node >> m;
+        if (m.empty())
+            throw std::runtime_error(path + ": `lines` entry " + std::to_string(out.size()) +
+                                     " is not a matrix");
+        out.push_back(m);
+    }
+    return out;
+}
+
+void printIntrinsics(const char* label, const cv::Matx33d& K)
+{
+    double f, aspect, skew;
+    cv::Point2d center;
+    cv::omnipara::decomposeCameraMatrix(K, f, center, aspect, skew);
+    std::printf("%-10s f = %10.4f  center = (%10.4f, %10.4f)  aspect = %.6f  skew = %+.6f\n",
+                label, f, center.x, center.y, aspect, skew);
+}
+
+int run(const cv::CommandLineParser& parser)
+{
+    const std::string pointsPath = parser.get<std::string>("points");
+    const std::string outputPath = parser.get<std::string>("output");
+    const std::string method = parser.get<std::string>("method");
+    if (pointsPath.empty() || outputPath.empty())
+        throw std::runtime_error("--points and --output are required (see --help)");
+    if (method != "closed-form")
+        throw std::runtime_error("unknown --method '" + method + "' (known: closed-form)");
+
+    cv::FileStorage fs;
+    try
+    {
+        fs.open(pointsPath, cv::FileStorage::READ);
+    }
+    catch (const cv::Exception& e)
+    {
+        throw std::runtime_error(pointsPath + ": cannot parse: " + e.err);
+    }
+    if (!fs.isOpened())
+        throw std::runtime_error(pointsPath + ": cannot open");
+    const std::vector<cv::Mat> lines = readLines(fs, pointsPath);
+
+    int flags = 0;
+    if (!parser.has("estimate-aspect"))
+        flags |= cv::omnipara::CALIB_FIX_ASPECT_RATIO;
+    if (!parser.has("estimate-skew"))
+        flags |= cv::omnipara::CALIB_FIX_SKEW;
+    if (parser.has("paper-weights"))
+        flags |= cv::omnipara::CALIB_PAPER_ALGEBRAIC;
+
+    cv::Matx33d K;
+    const double rms = cv::omnipara::calibrateParacatadioptric(lines, K, flags);
+
+    cv::Size imageSize;
+    const cv::FileNode w = fs["image_width"], h = fs["image_height"];
+    if (w.isInt() && h.isInt())
+        imageSize = cv::Size(static_cast<int>(w), static_cast<int>(h));
+    cv::omnipara::writeCameraFile(outputPath, K, imageSize, rms);
+
+    std::printf("%zu line images, %s\n", lines.size(), method.c_str());
+    printIntrinsics("estimate", K);
+    cv::Mat truth;
+    fs["true_camera_matrix"] >> truth;
+    if (!truth.empty())
+        printIntrinsics("truth", cv::Matx33d(truth));
+    std::printf("rms distance of the points to their line images: %.4f px\n", rms);
+    std::printf("camera written to %s\n", outputPath.c_str());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    const cv::CommandLineParser parser(argc, argv, kKeys);
+    if (parser.has("help"))
+    {
+        parser.printMessage();
+        return 0;
+    }
+    try
+    {
+        return run(parser);
+    }
+    catch (const cv::Exception& e)
+    {
+        std::fprintf(stderr, "omnipara_calibrate: %s\n", e.err.c_str());
+    }
+    catch (const std::exception& e)
+    {
+        std::fprintf(stderr, "omnipara_calibrate: %s\n", e.what());
+    }
+    return 1;
+}

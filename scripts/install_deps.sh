@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs what omnipara needs on Debian 12 beyond cmake, ninja, g++ and GoogleTest.
+set -euo pipefail
+packages=(
+  libopencv-dev          # OpenCV 4.6: core, imgproc, imgcodecs
+  libopencv-contrib-dev  # cv::omnidir (ccalib), the reference model of the tests
+  libeigen3-dev          # Eigen 3.4
+  libgtest-dev           # GoogleTest
+  cmake ninja-build g++
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: everything is installed"
+  exit 0
+fi
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+$sudo apt-get update
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"

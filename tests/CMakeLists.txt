@@ -1,0 +1,14 @@
+find_package(GTest REQUIRED)
+# cv::omnidir (opencv_ccalib, Debian's libopencv-contrib-dev) is the reference for the model.
+find_package(OpenCV 4 REQUIRED COMPONENTS core ccalib)
+
+file(GLOB omnipara_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(omnipara_tests ${omnipara_test_sources})
+target_link_libraries(omnipara_tests PRIVATE opencv_omnipara opencv_core opencv_ccalib
+                                             GTest::gtest GTest::gtest_main)
+target_compile_options(omnipara_tests PRIVATE -Wall -Wextra)
+target_compile_definitions(omnipara_tests PRIVATE
+  OMNIPARA_SAMPLES_DIR="$<TARGET_FILE_DIR:omnipara_calibrate>"
+  OMNIPARA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+include(GoogleTest)
+gtest_discover_tests(omnipara_tests)
