@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/omnipara.hpp>
 
 namespace {
@@ -66,6 +67,8 @@ int run(const cv::CommandLineParser& parser)
 
 int main(int argc, char** argv)
 {
+    // Errors reach the user as one line from this program, not as OpenCV's log.
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     const cv::CommandLineParser parser(argc, argv, kKeys);
     if (parser.has("help"))
     {

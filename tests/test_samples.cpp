@@ -1,0 +1,127 @@
+// The sample programs: their output files and their errors, as a user at a shell sees them.
+#include <cstdio>
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/omnipara.hpp>
+
+namespace {
+
+namespace op = cv::omnipara;
+
+struct SampleRun
+{
+    int status;
+    std::string out, err;
+};
+
+std::string slurp(const std::string& path)
+{
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// Runs a sample from the build's bin/ with the given arguments.
+SampleRun runSample(const std::string& name, const std::string& args)
+{
+    const std::string dir = ::testing::TempDir();
+    const std::string out = dir + "/omnipara_stdout.txt", err = dir + "/omnipara_stderr.txt";
+    const std::string command = std::string(OMNIPARA_SAMPLES_DIR) + "/" + name + " " + args +
+                                " >" + out + " 2>" + err + " </dev/null";
+    const int status = std::system(command.c_str());
+    return {status, slurp(out), slurp(err)};
+}
+
+std::string tempPath(const std::string& name)
+{
+    return ::testing::TempDir() + "/" + name;
+}
+
+void expectOneLineError(const SampleRun& run, const std::string& what)
+{
+    EXPECT_NE(run.status, 0);
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+    EXPECT_NE(run.err.find(what), std::string::npos) << run.err;
+}
+
+TEST(OmniparaCalibrate, CalibratesASimulatedSceneIntoACameraFile)
+{
+    const std::string points = tempPath("scene.yml"), camera = tempPath("camera.yml");
+    ASSERT_EQ(runSample("omnipara_simulate", "--output=" + points + " --noise=0 --seed=4").status, 0);
+    const SampleRun run = runSample("omnipara_calibrate", "--points=" + points + " --output=" + camera);
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find("truth"), std::string::npos);
+
+    cv::Mat K;
+    cv::Size size;
+    op::readCameraFile(camera, K, size);
+    cv::FileStorage scene(points, cv::FileStorage::READ);
+    cv::Mat truth;
+    scene["true_camera_matrix"] >> truth;
+    EXPECT_LT(cv::norm(K, truth, cv::NORM_INF), 1e-6);
+}
+
+TEST(OmniparaCalibrate, EstimatesTheAspectRatioOnRequest)
+{
+    const std::string points = tempPath("scene_aspect.json"), camera = tempPath("camera.json");
+    ASSERT_EQ(runSample("omnipara_simulate",
+                        "--output=" + points + " --noise=0 --aspect=1.1 --seed=5").status, 0);
+    ASSERT_EQ(runSample("omnipara_calibrate", "--points=" + points + " --output=" + camera +
+                        " --estimate-aspect --method=closed-form").status, 0);
+    cv::FileStorage fs(camera, cv::FileStorage::READ);
+    EXPECT_NEAR(static_cast<double>(fs["aspect_ratio"]), 1.1, 1e-6);
+    EXPECT_EQ(static_cast<double>(fs["xi"]), 1.0);
+}
+
+TEST(OmniparaCalibrate, CalibratesTheBundledData)
+{
+    const SampleRun run = runSample("omnipara_calibrate", "--points=" + std::string(OMNIPARA_DATA_DIR) +
+                              "/simulated_lines.yml --output=" + tempPath("bundled.yml"));
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find("estimate"), std::string::npos);
+}
+
+TEST(OmniparaCalibrate, FailsWithOneLineOnBadInput)
+{
+    const std::string camera = tempPath("never.yml");
+    expectOneLineError(runSample("omnipara_calibrate", "--output=" + camera), "--points");
+    expectOneLineError(runSample("omnipara_calibrate", "--points=/nonexistent.yml --output=" + camera),
+                       "/nonexistent.yml");
+
+    const std::string points = tempPath("scene_for_errors.yml");
+    ASSERT_EQ(runSample("omnipara_simulate", "--output=" + points).status, 0);
+    expectOneLineError(runSample("omnipara_calibrate",
+                                 "--points=" + points + " --output=" + camera + " --method=magic"),
+                       "unknown --method");
+
+    const std::string noLines = tempPath("no_lines.yml");
+    {
+        cv::FileStorage fs(noLines, cv::FileStorage::WRITE);
+        fs << "something" << 1;
+    }
+    expectOneLineError(runSample("omnipara_calibrate", "--points=" + noLines + " --output=" + camera),
+                       "lines");
+
+    const std::string twoLines = tempPath("two_lines.yml");
+    {
+        cv::FileStorage fs(twoLines, cv::FileStorage::WRITE);
+        fs << "lines" << "[" << cv::Mat::eye(3, 2, CV_64F) << cv::Mat::ones(3, 2, CV_64F) << "]";
+    }
+    expectOneLineError(runSample("omnipara_calibrate", "--points=" + twoLines + " --output=" + camera),
+                       "at least 3 line images");
+}
+
+TEST(OmniparaSimulate, FailsWithOneLineOnBadParameters)
+{
+    expectOneLineError(runSample("omnipara_simulate", "--output=" + tempPath("x.yml") + " --fov=400"),
+                       "fieldOfView");
+    expectOneLineError(runSample("omnipara_simulate", ""), "--output");
+}
+
+}  // namespace
