@@ -4,9 +4,10 @@
 //   omnipara_experiments [--trials=1000] [--out=DIR]
 //
 // Every configuration (number of lines, noise, field of view, aspect ratio) is calibrated
-// twice on the same simulated scenes: with the default closed form ("ours": hyper circle fit,
-// residuals weighted as distances in pixels) and with CALIB_PAPER_ALGEBRAIC ("paper": the
-// paper's algebraic weights). The tables go to stdout, the plots (RMS errors) to DIR as PNG.
+// twice on the same simulated scenes, with the closed form alone (CALIB_CLOSED_FORM, no
+// refinement): with its default weights ("ours": hyper circle fit, residuals weighted as
+// distances in pixels, spheres by their variance) and with CALIB_PAPER_ALGEBRAIC ("paper":
+// the paper's algebraic weights). The tables go to stdout, the plots (RMS errors) to DIR as PNG.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -40,7 +41,8 @@ const int kMaxTrials = kSeedStride;
 // The two variants of the closed form compared in every cell.
 const int kNumMethods = 2;
 const char* const kMethodNames[kNumMethods] = {"ours", "paper"};
-const int kMethodFlags[kNumMethods] = {0, op::CALIB_PAPER_ALGEBRAIC};
+const int kMethodFlags[kNumMethods] = {op::CALIB_CLOSED_FORM,
+                                       op::CALIB_CLOSED_FORM | op::CALIB_PAPER_ALGEBRAIC};
 
 // The two panels of each figure: error of the mirror center and of the focal length.
 enum Quantity { CENTER = 0, FOCAL = 1, kNumQuantities = 2 };
@@ -290,9 +292,9 @@ void printProtocol(int trials)
     std::printf("Trials: %d per cell; trial t of configuration k uses seed k*%d + t; \"ours\" and\n"
                 "  \"paper\" calibrate the same scenes.\n",
                 trials, kSeedStride);
-    std::printf("Methods: ours = default closed form (hyper circle fit, residuals weighted as\n"
-                "  pixel distances); paper = CALIB_PAPER_ALGEBRAIC (the paper's algebraic "
-                "weights).\n");
+    std::printf("Methods: the closed form alone (CALIB_CLOSED_FORM). ours = default weights\n"
+                "  (hyper circle fit, residuals weighted as pixel distances, spheres by their\n"
+                "  variance); paper = CALIB_PAPER_ALGEBRAIC (the paper's algebraic weights).\n");
     std::printf("Errors: center = |xi_est - xi_true|, focal = |f_est - f_true|, in px. rms and\n"
                 "  med (median) are over the trials that did not fail; fail = trials where\n"
                 "  calibrateParacatadioptric threw (left out of rms and med).\n\n");

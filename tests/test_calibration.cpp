@@ -78,49 +78,56 @@ void expectRejected(const std::vector<cv::Mat>& lines, int flags, const std::str
 // and the closed form's linear algebra is far more accurate than that.
 const double kExact = 1e-6;
 
+/// The closed form alone, and followed by the maximum-likelihood refinement.
+const int kMethods[] = {op::CALIB_CLOSED_FORM, 0};
+
 TEST(CalibrateParacatadioptric, RecoversNoiseFreeCameraWithKnownAspect)
 {
-    for (int seed = 0; seed < 20; ++seed)
-    {
-        cv::Matx33d truth, K;
-        const std::vector<cv::Mat> lines = noiseFreeScene(seed, 1, 0, 20, &truth);
-        const double rms = calibrateParacatadioptric(lines, K);
-        expectSameCamera(truth, K, kExact);
-        EXPECT_LT(rms, 1e-6);
-    }
+    for (int method : kMethods)
+        for (int seed = 0; seed < 20; ++seed)
+        {
+            cv::Matx33d truth, K;
+            const std::vector<cv::Mat> lines = noiseFreeScene(seed, 1, 0, 20, &truth);
+            const double rms = calibrateParacatadioptric(lines, K, kKnownAspect | method);
+            expectSameCamera(truth, K, kExact);
+            EXPECT_LT(rms, 1e-6);
+        }
 }
 
 TEST(CalibrateParacatadioptric, RecoversNoiseFreeCameraFromThreeLines)
 {
-    for (int seed = 0; seed < 20; ++seed)
-    {
-        cv::Matx33d truth, K;
-        const std::vector<cv::Mat> lines = noiseFreeScene(seed, 1, 0, 3, &truth);
-        calibrateParacatadioptric(lines, K);
-        expectSameCamera(truth, K, kExact);
-    }
+    for (int method : kMethods)
+        for (int seed = 0; seed < 20; ++seed)
+        {
+            cv::Matx33d truth, K;
+            const std::vector<cv::Mat> lines = noiseFreeScene(seed, 1, 0, 3, &truth);
+            calibrateParacatadioptric(lines, K, kKnownAspect | method);
+            expectSameCamera(truth, K, kExact);
+        }
 }
 
 TEST(CalibrateParacatadioptric, RecoversNoiseFreeAspectRatio)
 {
-    for (int seed = 0; seed < 20; ++seed)
-    {
-        cv::Matx33d truth, K;
-        const std::vector<cv::Mat> lines = noiseFreeScene(seed, 1.1, 0, 20, &truth);
-        calibrateParacatadioptric(lines, K, op::CALIB_FIX_SKEW);
-        expectSameCamera(truth, K, kExact);
-    }
+    for (int method : kMethods)
+        for (int seed = 0; seed < 20; ++seed)
+        {
+            cv::Matx33d truth, K;
+            const std::vector<cv::Mat> lines = noiseFreeScene(seed, 1.1, 0, 20, &truth);
+            calibrateParacatadioptric(lines, K, op::CALIB_FIX_SKEW | method);
+            expectSameCamera(truth, K, kExact);
+        }
 }
 
 TEST(CalibrateParacatadioptric, RecoversNoiseFreeAspectRatioAndSkew)
 {
-    for (int seed = 0; seed < 20; ++seed)
-    {
-        cv::Matx33d truth, K;
-        const std::vector<cv::Mat> lines = noiseFreeScene(seed, 0.9, 0.03, 20, &truth);
-        calibrateParacatadioptric(lines, K, 0);
-        expectSameCamera(truth, K, kExact);
-    }
+    for (int method : kMethods)
+        for (int seed = 0; seed < 20; ++seed)
+        {
+            cv::Matx33d truth, K;
+            const std::vector<cv::Mat> lines = noiseFreeScene(seed, 0.9, 0.03, 20, &truth);
+            calibrateParacatadioptric(lines, K, method);
+            expectSameCamera(truth, K, kExact);
+        }
 }
 
 TEST(CalibrateParacatadioptric, RecoversSkewWithAspectFixedAtGuess)
@@ -129,18 +136,25 @@ TEST(CalibrateParacatadioptric, RecoversSkewWithAspectFixedAtGuess)
     const std::vector<cv::Mat> lines = noiseFreeScene(7, 1.1, -0.04, 20, &truth);
     // The guess holds the true aspect ratio and wrong f, center and skew: only the aspect
     // ratio is read from it.
-    cv::Matx33d K = composeCameraMatrix(300, cv::Point2d(1, 2), 1.1, 0.2);
-    calibrateParacatadioptric(lines, K, op::CALIB_USE_INTRINSIC_GUESS | op::CALIB_FIX_ASPECT_RATIO);
-    expectSameCamera(truth, K, kExact);
+    for (int method : kMethods)
+    {
+        cv::Matx33d K = composeCameraMatrix(300, cv::Point2d(1, 2), 1.1, 0.2);
+        calibrateParacatadioptric(lines, K, op::CALIB_USE_INTRINSIC_GUESS |
+                                            op::CALIB_FIX_ASPECT_RATIO | method);
+        expectSameCamera(truth, K, kExact);
+    }
 }
 
 TEST(CalibrateParacatadioptric, RecoversAspectWithSkewFixedAtGuess)
 {
     cv::Matx33d truth;
     const std::vector<cv::Mat> lines = noiseFreeScene(8, 0.95, 0.02, 20, &truth);
-    cv::Matx33d K = composeCameraMatrix(50, cv::Point2d(-7, 9), 1.3, 0.02);
-    calibrateParacatadioptric(lines, K, op::CALIB_USE_INTRINSIC_GUESS | op::CALIB_FIX_SKEW);
-    expectSameCamera(truth, K, kExact);
+    for (int method : kMethods)
+    {
+        cv::Matx33d K = composeCameraMatrix(50, cv::Point2d(-7, 9), 1.3, 0.02);
+        calibrateParacatadioptric(lines, K, op::CALIB_USE_INTRINSIC_GUESS | op::CALIB_FIX_SKEW | method);
+        expectSameCamera(truth, K, kExact);
+    }
 }
 
 TEST(CalibrateParacatadioptric, FixedParametersKeepTheirGuess)
@@ -173,13 +187,14 @@ TEST(CalibrateParacatadioptric, AcceptsStraightLineImages)
 {
     const cv::Matx33d truth = composeCameraMatrix(130, cv::Point2d(310, 250), 1.08, 0.02);
     const std::vector<cv::Mat> lines = sceneWithStraightLineImages(truth);
-    for (int flags : {0, int(op::CALIB_FIX_SKEW), kKnownAspect})
-    {
-        SCOPED_TRACE(flags);
-        cv::Matx33d K = truth;
-        calibrateParacatadioptric(lines, K, flags | op::CALIB_USE_INTRINSIC_GUESS);
-        expectSameCamera(truth, K, kExact);
-    }
+    for (int method : kMethods)
+        for (int flags : {0, int(op::CALIB_FIX_SKEW), kKnownAspect})
+        {
+            SCOPED_TRACE(flags | method);
+            cv::Matx33d K = truth;
+            calibrateParacatadioptric(lines, K, flags | method | op::CALIB_USE_INTRINSIC_GUESS);
+            expectSameCamera(truth, K, kExact);
+        }
 }
 
 TEST(CalibrateParacatadioptric, PaperAlgorithmRecoversNoiseFreeCamera)
@@ -191,7 +206,7 @@ TEST(CalibrateParacatadioptric, PaperAlgorithmRecoversNoiseFreeCamera)
         const bool known = flags == kKnownAspect;
         const std::vector<cv::Mat> lines =
                 noiseFreeScene(3, known ? 1.0 : 1.1, flags == 0 ? 0.03 : 0.0, 20, &truth);
-        calibrateParacatadioptric(lines, K, flags | op::CALIB_PAPER_ALGEBRAIC);
+        calibrateParacatadioptric(lines, K, flags | op::CALIB_PAPER_ALGEBRAIC | op::CALIB_CLOSED_FORM);
         expectSameCamera(truth, K, kExact);
     }
 }
@@ -213,7 +228,8 @@ TEST(CalibrateParacatadioptric, ReturnsRmsDistanceNearTheNoiseLevel)
     op::simulateLineImages(p, lines, K, normals);
     cv::Mat perLine;
     cv::Matx33d estimate;
-    const double rms = calibrateParacatadioptric(lines, estimate, kKnownAspect, perLine);
+    const double rms = calibrateParacatadioptric(lines, estimate, kKnownAspect, cv::TermCriteria(),
+                                                 cv::noArray(), perLine);
     // 400 points, 2 parameters per line and 3 intrinsics fitted: the residual RMS is
     // sigma * sqrt(1 - 43/400) = 0.945 sigma on average, with a spread of about 0.035.
     EXPECT_GT(rms, 0.8);

@@ -5,44 +5,41 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/SVD>
-
-#include "affine_step.hpp"
-#include "circle_fit.hpp"
+#include "closed_form.hpp"
 #include "input_arrays.hpp"
-#include "line_image.hpp"
+#include "refinement.hpp"
+#include "robust.hpp"
 
 namespace cv {
 namespace omnipara {
 
 namespace {
 
-using detail::Circle;
 using detail::Points2d;
 
 const int kKnownFlags = CALIB_USE_INTRINSIC_GUESS | CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW |
-                        CALIB_PAPER_ALGEBRAIC;
+                        CALIB_PAPER_ALGEBRAIC | CALIB_CLOSED_FORM | CALIB_ROBUST;
 
-/// Below this ratio of the smallest to the largest singular value, the spheres' equations are
-/// taken as rank deficient: the line images are coaxal (section 3.1).
-const double kMinSphereConditioning = 1e-10;
+/// CALIB_ROBUST: the refinement switches from squares to Huber's loss at this many noise
+/// deviations (95 % efficiency on Gaussian noise).
+const double kHuberThreshold = 1.345;
 
-std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t minPoints)
+std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t minPoints,
+                                     const char* function)
 {
-    if (lineImagePoints.kind() != _InputArray::STD_VECTOR_MAT &&
-        lineImagePoints.kind() != _InputArray::STD_VECTOR_VECTOR &&
-        lineImagePoints.kind() != _InputArray::STD_ARRAY_MAT &&
-        lineImagePoints.kind() != _InputArray::STD_VECTOR_UMAT)
-        CV_Error(Error::StsBadArg, "calibrateParacatadioptric: lineImagePoints must be a vector "
-                                   "of point arrays, one per line image");
+    const _InputArray::KindFlag kind = lineImagePoints.kind();
+    if (kind != _InputArray::STD_VECTOR_MAT && kind != _InputArray::STD_VECTOR_VECTOR &&
+        kind != _InputArray::STD_ARRAY_MAT && kind != _InputArray::STD_VECTOR_UMAT)
+        CV_Error(Error::StsBadArg, cv::format("%s: lineImagePoints must be a vector of point "
+                                              "arrays, one per line image", function));
     const int n = static_cast<int>(lineImagePoints.total());
     if (n < 3)
-        CV_Error(Error::StsBadArg, cv::format("calibrateParacatadioptric: need at least 3 line "
-                                              "images, got %d", n));
+        CV_Error(Error::StsBadArg, cv::format("%s: need at least 3 line images, got %d",
+                                              function, n));
     std::vector<Points2d> sets(n);
     for (int i = 0; i < n; ++i)
     {
-        const std::string what = cv::format("calibrateParacatadioptric: line image %d", i);
+        const std::string what = cv::format("%s: line image %d", function, i);
         sets[i] = detail::readPoints2d(lineImagePoints.getMat(i), what);
         if (sets[i].size() < minPoints)
             CV_Error(Error::StsBadArg, cv::format("%s has %d points, needs at least %d",
@@ -59,158 +56,147 @@ std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t 
     return sets;
 }
 
-/// The frame in which the closed form runs: all points moved to their centroid and scaled to
-/// unit RMS spread, so that every linear system holds O(1) numbers.
-struct Frame
+std::vector<Points2d> selected(const std::vector<Points2d>& sets, const std::vector<bool>& mask)
 {
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    double scale = 1;
-};
-
-Frame frameOf(const std::vector<Points2d>& sets)
-{
-    Frame frame;
-    size_t count = 0;
-    for (const Points2d& set : sets)
-        for (const Eigen::Vector2d& p : set)
-        {
-            frame.mean += p;
-            ++count;
-        }
-    frame.mean /= static_cast<double>(count);
-    double spread2 = 0;
-    for (const Points2d& set : sets)
-        for (const Eigen::Vector2d& p : set)
-            spread2 += (p - frame.mean).squaredNorm();
-    frame.scale = std::sqrt(spread2 / count);
-    return frame;
+    std::vector<Points2d> out;
+    for (size_t i = 0; i < sets.size(); ++i)
+        if (mask[i])
+            out.push_back(sets[i]);
+    return out;
 }
 
-/// Step 4: the point (xi, 2f) common to the spheres whose equators are the line images. Each
-/// circle A |p|^2 + D p_x + E p_y + F = 0 gives A w + D xi_x + E xi_y + F = 0 with
-/// w = |xi|^2 + 4 f^2 (Corollary 1); a straight line (A = 0) says that it passes through xi.
-void intersectSpheres(const std::vector<Circle>& circles, bool paperWeights, Eigen::Vector2d& xi,
-                      double& f)
+void writeStdDeviations(const Eigen::Matrix<double, 5, 5>& covariance, OutputArray out)
 {
-    const int n = static_cast<int>(circles.size());
-    Eigen::MatrixXd A(n, 3);
-    Eigen::VectorXd b(n);
-    for (int i = 0; i < n; ++i)
-    {
-        // The circles come with D^2 + E^2 - 4AF = 1, which makes each equation's residual the
-        // distance of (xi, 2f) to the sphere, to first order. The paper weighs the equations
-        // with A = 1 instead, in units of r^2 - d^2.
-        const Circle c = paperWeights ? Circle(circles[i] / circles[i][0]) : circles[i];
-        A.row(i) << c[1], c[2], c[0];
-        b[i] = -c[3];
-    }
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::Vector3d sigma = svd.singularValues();
-    if (sigma[2] <= kMinSphereConditioning * sigma[0])
-        CV_Error(Error::StsBadArg, cv::format("calibrateParacatadioptric: the line images are "
-                                              "coaxal (their planes share one line through the "
-                                              "viewpoint, as for parallel 3D lines): the mirror "
-                                              "center and focal length are not determined "
-                                              "(conditioning %.3g)", sigma[2] / sigma[0]));
-    const Eigen::Vector3d x = svd.solve(b);
-    xi = x.head<2>();
-    const double f2 = (x[2] - xi.squaredNorm()) / 4;
-    if (!(f2 > 0))
-        CV_Error(Error::StsNoConv, "calibrateParacatadioptric: the spheres of the line images do "
-                                   "not meet above the image plane (no real focal length); the "
-                                   "points are not images of lines");
-    f = std::sqrt(f2);
+    Mat deviations(5, 1, CV_64F);
+    for (int k = 0; k < 5; ++k)
+        deviations.at<double>(k) = std::sqrt(std::max(covariance(k, k), 0.0));
+    deviations.copyTo(out);
 }
 
 }  // namespace
 
 double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutputArray K, int flags,
-                                 OutputArray perLineErrors)
+                                 TermCriteria criteria, OutputArray stdDeviations,
+                                 OutputArray perLineErrors, OutputArray inlierMask)
 {
     if (flags & ~kKnownFlags)
         CV_Error(Error::StsBadFlag, cv::format("calibrateParacatadioptric: unknown flags 0x%x",
                                                flags & ~kKnownFlags));
-    const bool estimateAspect = !(flags & CALIB_FIX_ASPECT_RATIO);
-    const bool estimateSkew = !(flags & CALIB_FIX_SKEW);
-    const bool paper = (flags & CALIB_PAPER_ALGEBRAIC) != 0;
-    const int circleFit = paper ? CIRCLE_FIT_ALGEBRAIC : CIRCLE_FIT_HYPER;
+    const bool refine = !(flags & CALIB_CLOSED_FORM);
+    if (!refine && stdDeviations.needed())
+        CV_Error(Error::StsBadArg, "calibrateParacatadioptric: stdDeviations come from the "
+                                   "refinement, which CALIB_CLOSED_FORM turns off");
+    if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
+        CV_Error(Error::StsOutOfRange, "calibrateParacatadioptric: criteria.maxCount is negative");
 
-    detail::AspectSkew fixed;
+    detail::ClosedFormOptions options;
+    options.estimateAspect = !(flags & CALIB_FIX_ASPECT_RATIO);
+    options.estimateSkew = !(flags & CALIB_FIX_SKEW);
+    options.paper = (flags & CALIB_PAPER_ALGEBRAIC) != 0;
     if (flags & CALIB_USE_INTRINSIC_GUESS)
     {
         const detail::Intrinsics guess = detail::Intrinsics::fromCameraMatrix(K);
-        fixed.aspect = guess.aspect;
-        fixed.skew = guess.skew;
+        options.fixed.aspect = guess.aspect;
+        options.fixed.skew = guess.skew;
     }
-
-    const std::vector<Points2d> sets =
-            readLineImages(lineImagePoints, estimateAspect || estimateSkew ? 5 : 3);
+    const bool affine = options.estimateAspect || options.estimateSkew;
+    const std::vector<Points2d> sets = readLineImages(lineImagePoints, affine ? 5 : 3,
+                                                      "calibrateParacatadioptric");
     const int n = static_cast<int>(sets.size());
-    const Frame frame = frameOf(sets);
-    std::vector<Points2d> q(n);
-    for (int i = 0; i < n; ++i)
-        for (const Eigen::Vector2d& p : sets[i])
-            q[i].push_back((p - frame.mean) / frame.scale);
 
-    // Step 2: aspect ratio and skew. The paper sums the circle residuals as they are; a
-    // residual |p - c|^2 - r^2 is about 2r times the distance, so dividing by 4r^2 = 1/A^2
-    // (circles normalised as fitCircle does) weighs every line image by distances, and a
-    // straight one, which says nothing about the affine map, by zero.
-    std::vector<double> weights(n, 1.0);
-    if (!paper && (estimateAspect || estimateSkew))
-        for (int i = 0; i < n; ++i)
-        {
-            const double A = detail::fitCircle(q[i], CIRCLE_FIT_HYPER)[0];
-            weights[i] = A * A;
-        }
-    const detail::AspectSkew as =
-            detail::estimateAspectSkew(q, weights, estimateAspect, estimateSkew, fixed);
-
-    // Step 3: circles in the frame where the line images are circles, p = T^-1 q.
-    detail::Intrinsics intrinsics;
-    intrinsics.aspect = as.aspect;
-    intrinsics.skew = as.skew;
-    const Eigen::Matrix2d T = intrinsics.affine();
-    const Eigen::Matrix2d Tinv = T.inverse();
-    std::vector<Circle> circles(n);
-    for (int i = 0; i < n; ++i)
+    // Which line images to use: all of them, or those RANSAC finds consistent.
+    std::vector<bool> inliers(n, true);
+    detail::InlierTest test;
+    if (flags & CALIB_ROBUST)
     {
-        Points2d p(q[i].size());
-        for (size_t j = 0; j < p.size(); ++j)
-            p[j] = Tinv * q[i][j];
-        circles[i] = detail::fitCircle(p, circleFit);
-        if (paper && circles[i][0] == 0)
-            CV_Error(Error::StsBadArg, cv::format("calibrateParacatadioptric: line image %d is "
-                                                  "straight, which CALIB_PAPER_ALGEBRAIC cannot "
-                                                  "use", i));
+        // A floor keeps noise-free data from asking for agreement beyond rounding.
+        test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
+        inliers = detail::findConsistentLineImages(sets, options, test, 0x6d69727266ull);
     }
+    detail::Intrinsics intrinsics = detail::closedFormCalibration(selected(sets, inliers), options);
 
-    // Step 4, then back to pixels: xi = T xi_p in the normalised frame.
-    Eigen::Vector2d xi;
-    double f;
-    intersectSpheres(circles, paper, xi, f);
-    intrinsics.center = frame.mean + frame.scale * (T * xi);
-    intrinsics.f = frame.scale * f;
-    const Matx33d Kout = intrinsics.cameraMatrix();
-    Mat(Kout).copyTo(K);
+    std::vector<double> errors = detail::lineImageRms(sets, intrinsics);
+    if (refine)
+    {
+        detail::FreeIntrinsics free;
+        free.aspect = options.estimateAspect;
+        free.skew = options.estimateSkew;
+        const double huber = kHuberThreshold * test.sigma;
+        std::vector<Points2d> used = selected(sets, inliers);
+        detail::LineImageBundle bundle = detail::LineImageBundle::initialize(used, intrinsics);
+        detail::RefinementResult result = detail::refine(bundle, used, free, criteria, huber);
+        if (flags & CALIB_ROBUST)
+        {
+            // The refined camera may accept line images the rough one rejected, or the reverse.
+            const std::vector<double> rms = detail::lineImageRms(sets, bundle.intrinsics);
+            std::vector<bool> again(n);
+            for (int i = 0; i < n; ++i)
+                again[i] = test.accepts(rms[i], sets[i].size());
+            if (again != inliers && std::count(again.begin(), again.end(), true) >= 3)
+            {
+                inliers = again;
+                used = selected(sets, inliers);
+                bundle = detail::LineImageBundle::initialize(used, bundle.intrinsics);
+                result = detail::refine(bundle, used, free, criteria, huber);
+            }
+        }
+        intrinsics = bundle.intrinsics;
+        if (stdDeviations.needed())
+            writeStdDeviations(result.covariance, stdDeviations);
+        errors = detail::lineImageRms(sets, intrinsics);
+        // The refined line images of the inliers are the bundle's: their exact distances.
+        const std::vector<double> refined = detail::lineResidualRms(bundle, used);
+        for (int i = 0, k = 0; i < n; ++i)
+            if (inliers[i])
+                errors[i] = refined[k++];
+    }
+    Mat(intrinsics.cameraMatrix()).copyTo(K);
 
-    // The paper's measure of fit: distances to the line images fitted with these intrinsics.
-    Mat errors(n, 1, CV_64F);
     double sum2 = 0;
     size_t count = 0;
     for (int i = 0; i < n; ++i)
-    {
-        const Eigen::Vector3d normal = detail::fitLineImage(sets[i], intrinsics);
-        double line2 = 0;
-        for (double d : detail::lineImageDistances(sets[i], normal, intrinsics))
-            line2 += d * d;
-        errors.at<double>(i) = std::sqrt(line2 / sets[i].size());
-        sum2 += line2;
-        count += sets[i].size();
-    }
+        if (inliers[i])
+        {
+            sum2 += errors[i] * errors[i] * sets[i].size();
+            count += sets[i].size();
+        }
     if (perLineErrors.needed())
-        errors.copyTo(perLineErrors);
+        Mat(errors, true).copyTo(perLineErrors);
+    if (inlierMask.needed())
+    {
+        Mat mask(n, 1, CV_8U);
+        for (int i = 0; i < n; ++i)
+            mask.at<uchar>(i) = inliers[i] ? 1 : 0;
+        mask.copyTo(inlierMask);
+    }
     return std::sqrt(sum2 / count);
+}
+
+void computeCramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, InputArray K, double sigma,
+                           int flags, OutputArray stdDeviations, OutputArray covariance)
+{
+    if (!(sigma > 0) || !std::isfinite(sigma))
+        CV_Error(Error::StsOutOfRange, "computeCramerRaoBound: sigma must be positive and finite");
+    if (flags & ~(CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW))
+        CV_Error(Error::StsBadFlag, "computeCramerRaoBound: only CALIB_FIX_ASPECT_RATIO and "
+                                    "CALIB_FIX_SKEW apply");
+    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K);
+    const std::vector<Points2d> sets =
+            readLineImages(noiseFreeLineImagePoints, 2, "computeCramerRaoBound");
+    detail::FreeIntrinsics free;
+    free.aspect = !(flags & CALIB_FIX_ASPECT_RATIO);
+    free.skew = !(flags & CALIB_FIX_SKEW);
+    const Eigen::Matrix<double, 5, 5> bound = detail::cramerRaoBound(sets, intrinsics, sigma, free);
+    if (!bound.allFinite())
+        CV_Error(Error::StsBadArg, "computeCramerRaoBound: the scene does not determine the "
+                                   "intrinsics (singular Fisher information)");
+    writeStdDeviations(bound, stdDeviations);
+    if (covariance.needed())
+    {
+        Mat c;
+        eigen2cv(bound, c);
+        c.copyTo(covariance);
+    }
 }
 
 }  // namespace omnipara

@@ -27,18 +27,26 @@ enum CalibrationFlags {
     throws when one is given. Without this flag the closed form uses the hyper-accurate circle
     fit and weights every residual so that it approximates a distance in pixels; see
     calibrateParacatadioptric. */
-    CALIB_PAPER_ALGEBRAIC = 1 << 3
+    CALIB_PAPER_ALGEBRAIC = 1 << 3,
+    /** @brief Stop after the closed form: no maximum-likelihood refinement (and so no
+    stdDeviations). With CALIB_PAPER_ALGEBRAIC this is the paper's algorithm alone. */
+    CALIB_CLOSED_FORM = 1 << 4,
+    /** @brief Reject point sets that are not line images (arcs of other circles, the mirror
+    rim): RANSAC over line images, then refinement with Huber's loss. inlierMask tells which
+    sets were kept. */
+    CALIB_ROBUST = 1 << 5
 };
 
 /** @brief Calibrates a paracatadioptric camera from the images of three or more 3D lines,
-with no metric information (section 3.1 of @cite Geyer2002).
+with no metric information (section 3.1 of @cite Geyer2002), refined to the maximum-likelihood
+estimate.
 
-The algorithm is the paper's closed form:
+The closed form is the paper's:
 1. Aspect ratio and skew. The affine map \f$T\f$ with \f$\det T = 1\f$ that turns the line
    images (ellipses with parallel axes and equal eccentricity) into circles minimises the sum
    \f$\chi\f$ of algebraic circle residuals. \f$\chi\f$ is a quadratic form in the entries of
-   \f$Q = T^T T\f$, minimised under \f$\det Q = 1\f$ by a 3x3 generalised eigenproblem: a global,
-   closed-form solution, with skew or without. With the skew fixed at 0,
+   \f$Q = T^{-T} T^{-1}\f$, minimised under \f$\det Q = 1\f$ by a 3x3 generalised eigenproblem:
+   a global, closed-form solution, with skew or without. With the skew fixed at 0,
    \f$\chi(\alpha) = A/\alpha^4 + B + C\alpha^4\f$ and \f$\alpha^8 = A/C\f$ (the paper's "linear
    in \f$\alpha^{1/8}\f$" is a misprint). With one of the two fixed at another value, the
    minimum is a root of a polynomial of degree at most 8.
@@ -51,10 +59,17 @@ The algorithm is the paper's closed form:
    least-squares solution gives \f$\xi\f$ and \f$f = \sqrt{w - \|\xi\|^2}/2\f$.
 
 By default the circles are fitted with CIRCLE_FIT_HYPER, each circle's residual in step 1 is
-divided by its radius and each sphere's equation in step 3 is normalised by
-\f$\sqrt{D^2 + E^2 - 4AF}\f$, so that every term approximates a distance in pixels: near-straight
-arcs do not dominate and straight line images are ordinary inputs. CALIB_PAPER_ALGEBRAIC keeps
-the paper's weights.
+divided by its radius, and each sphere's equation in step 3 is normalised by
+\f$\sqrt{D^2 + E^2 - 4AF}\f$ and then weighted by its variance as the circle fit propagates it,
+so that short arcs count for less: near-straight arcs do not dominate and straight line images
+are ordinary inputs. CALIB_PAPER_ALGEBRAIC keeps the paper's weights.
+
+The refinement (unless CALIB_CLOSED_FORM) minimises the sum of squared pixel distances of the
+points to their line images over the estimated intrinsics and the plane of every line (two
+angles each): the maximum-likelihood estimate under isotropic Gaussian pixel noise. Every
+point has a latent angle along its line, so the distance is exact for elliptical line images
+too (aspect ratio or skew not 1 and 0). Levenberg-Marquardt eliminates the latent angles and
+the lines' angles block by block.
 
 @param lineImagePoints The points of each line image: a vector of Nx2 single-channel or Nx1 /
 1xN 2-channel arrays, CV_32F or CV_64F, in pixels. At least 3 line images; each needs at least
@@ -64,22 +79,53 @@ repeated within a line image.
 CALIB_USE_INTRINSIC_GUESS, for the parameters that are fixed; always written, 3x3 CV_64F.
 @param flags A combination of CalibrationFlags. The default estimates the mirror center and the
 focal length only, with aspect ratio 1 and skew 0.
+@param criteria Termination of the refinement: at most maxCount iterations (COUNT), stop when
+an iteration lowers the cost by less than the fraction epsilon (EPS).
+@param stdDeviations Optional output, 5x1 CV_64F: the standard deviations of
+\f$(f, c_x, c_y, a, \beta)\f$ from the final Jacobian and the noise level estimated from the
+residuals (zero for fixed parameters, NaN when no measurement is redundant). Needs the
+refinement: requesting it with CALIB_CLOSED_FORM throws.
 @param perLineErrors Optional output, n x 1 CV_64F: the RMS distance in pixels of each line
-image's points to its line image fitted with the estimated intrinsics (fitLineImage).
-@return The RMS over all points of the distances in pixels to their fitted line images
-(lineImageDistances): the paper's measure of fit (Table 1).
+image's points to its line image fitted with the estimated intrinsics (for rejected line
+images too).
+@param inlierMask Optional output, n x 1 CV_8U: 1 for the line images used, 0 for those
+CALIB_ROBUST rejected.
+@return The RMS over the points of the line images used of their distances in pixels to their
+fitted line images: the paper's measure of fit (Table 1).
 
 Bad input throws cv::Exception with a message that names the line image at fault: too few line
 images or points, NaN or Inf, repeated points. So do the configurations that do not determine
-the intrinsics, detected from the conditioning of the linear systems: coaxal line images (the
-images of parallel 3D lines, or of lines that all meet one line through the viewpoint), line
-images that are all straight when the aspect ratio or skew is estimated, and data whose
-spheres meet below the image plane (no real focal length).
+the intrinsics, detected from the conditioning of the linear systems: coaxal line images (their
+planes share one line through the viewpoint, as for parallel 3D lines), line images that are
+all straight when the aspect ratio or skew is estimated, and data whose spheres meet below the
+image plane (no real focal length).
  */
 CV_EXPORTS_W double calibrateParacatadioptric(
         InputArrayOfArrays lineImagePoints, InputOutputArray K,
         int flags = CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW,
-        OutputArray perLineErrors = noArray());
+        TermCriteria criteria = TermCriteria(TermCriteria::COUNT + TermCriteria::EPS, 100, 1e-10),
+        OutputArray stdDeviations = noArray(), OutputArray perLineErrors = noArray(),
+        OutputArray inlierMask = noArray());
+
+/** @brief The Cramer-Rao bound of the intrinsics for a scene: the smallest covariance that an
+unbiased estimator can reach from its line images under isotropic Gaussian pixel noise.
+
+It is the inverse Fisher information of the intrinsics, with the lines' planes and the points'
+positions along them as nuisance parameters: the covariance of calibrateParacatadioptric's
+refinement to first order.
+
+@param noiseFreeLineImagePoints The true pixels of each line image, as in
+calibrateParacatadioptric (at least 3 line images of at least 2 points).
+@param K The true camera matrix.
+@param sigma Standard deviation of the noise on each pixel coordinate (> 0).
+@param flags CALIB_FIX_ASPECT_RATIO and CALIB_FIX_SKEW: the parameters taken as known.
+@param stdDeviations Output, 5x1 CV_64F: the square roots of the bound's diagonal for
+\f$(f, c_x, c_y, a, \beta)\f$, zero for known parameters.
+@param covariance Optional output, 5x5 CV_64F: the bound itself.
+ */
+CV_EXPORTS_W void computeCramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, InputArray K,
+                                        double sigma, int flags, OutputArray stdDeviations,
+                                        OutputArray covariance = noArray());
 
 //! @}
 

@@ -1,0 +1,337 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#include "refinement.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+
+#include "line_image.hpp"
+#include "paracatadioptric_model.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+namespace {
+
+using Model = ParacatadioptricModel<double>;
+using Vec5 = Eigen::Matrix<double, 5, 1>;
+using Mat5 = Eigen::Matrix<double, 5, 5>;
+
+/// Positions of the free intrinsics in (f, cx, cy, a, beta).
+std::vector<int> freeIndices(const FreeIntrinsics& free)
+{
+    std::vector<int> idx = {0, 1, 2};
+    if (free.aspect)
+        idx.push_back(3);
+    if (free.skew)
+        idx.push_back(4);
+    return idx;
+}
+
+/// A rotation whose third column is n and whose first is the in-plane direction closest to
+/// the mirror axis.
+Eigen::Matrix3d rotationWithNormal(const Eigen::Vector3d& n)
+{
+    Eigen::Vector3d e1 = Eigen::Vector3d::UnitZ() - n.z() * n;
+    e1 = e1.norm() > 1e-9 ? Eigen::Vector3d(e1.normalized()) : n.unitOrthogonal();
+    Eigen::Matrix3d R;
+    R << e1, n.cross(e1), n;
+    return R;
+}
+
+Eigen::Vector3d rayOf(const Eigen::Matrix3d& R, double phi)
+{
+    return std::cos(phi) * R.col(0) + std::sin(phi) * R.col(1);
+}
+
+/// Huber's loss of the residual norm s and its IRLS weight; no threshold means least squares.
+struct Loss
+{
+    double threshold = 0;
+
+    double cost(double s) const
+    {
+        return threshold <= 0 || s <= threshold ? s * s : 2 * threshold * s - threshold * threshold;
+    }
+
+    double weight(double s) const
+    {
+        return threshold <= 0 || s <= threshold ? 1.0 : threshold / s;
+    }
+};
+
+/// The sum of the losses, or infinity when some ray no longer projects.
+double totalCost(const LineImageBundle& b, const std::vector<Points2d>& sets, const Loss& loss)
+{
+    const Vec5 params = b.intrinsics.params();
+    double cost = 0;
+    for (size_t i = 0; i < sets.size(); ++i)
+        for (size_t j = 0; j < sets[i].size(); ++j)
+        {
+            Eigen::Vector2d pixel;
+            if (!Model::project(params, rayOf(b.rotations[i], b.phi[i][j]), pixel))
+                return std::numeric_limits<double>::infinity();
+            cost += loss.cost((pixel - sets[i][j]).norm());
+        }
+    return cost;
+}
+
+/// One point's share of the normal equations after its latent angle is eliminated.
+struct PointBlock
+{
+    Vec5 vc;            ///< J_c^T w J_phi (first k entries)
+    Eigen::Vector2d vd; ///< J_d^T w J_phi
+    double gp = 0;      ///< J_phi^T w r
+    double hpp = 1;     ///< damped J_phi^T w J_phi
+};
+
+/// One line's share after its two angles are eliminated, kept for the back-substitution.
+struct LineBlock
+{
+    Eigen::Matrix<double, 5, 2> Hcd;
+    Eigen::Matrix2d HddInv;
+    Eigen::Vector2d gd;
+    std::vector<PointBlock> points;
+};
+
+/// The Gauss-Newton system reduced to the free intrinsics, with Marquardt's damping mu on
+/// every diagonal block: S dc = -b.
+struct ReducedSystem
+{
+    int k = 0;
+    Mat5 S = Mat5::Zero();
+    Vec5 b = Vec5::Zero();
+    std::vector<LineBlock> lines;
+};
+
+ReducedSystem linearize(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                        const std::vector<int>& idx, const Loss& loss, double mu)
+{
+    const Vec5 params = bundle.intrinsics.params();
+    ReducedSystem sys;
+    sys.k = static_cast<int>(idx.size());
+    const int k = sys.k;
+    Vec5 diagCC = Vec5::Zero();
+    sys.lines.resize(sets.size());
+    for (size_t i = 0; i < sets.size(); ++i)
+    {
+        const Eigen::Matrix3d& R = bundle.rotations[i];
+        const Eigen::Vector3d n = R.col(2);
+        LineBlock& line = sys.lines[i];
+        line.points.resize(sets[i].size());
+        Mat5 Hcc = Mat5::Zero();
+        Eigen::Matrix<double, 5, 2> Hcd = Eigen::Matrix<double, 5, 2>::Zero();
+        Eigen::Matrix2d Hdd = Eigen::Matrix2d::Zero();
+        Vec5 gc = Vec5::Zero();
+        Eigen::Vector2d gd = Eigen::Vector2d::Zero();
+        Eigen::Vector2d diagDD = Eigen::Vector2d::Zero();
+        for (size_t j = 0; j < sets[i].size(); ++j)
+        {
+            const double phi = bundle.phi[i][j];
+            const double c = std::cos(phi), s = std::sin(phi);
+            Eigen::Vector2d pixel;
+            Model::Mat23 dX;
+            Model::Mat2P dP;
+            Model::project(params, c * R.col(0) + s * R.col(1), pixel, &dX, &dP);
+            const Eigen::Vector2d r = pixel - sets[i][j];
+            const double w = loss.weight(r.norm());
+
+            Eigen::Matrix<double, 2, 5> Jc = Eigen::Matrix<double, 2, 5>::Zero();
+            for (int m = 0; m < k; ++m)
+                Jc.col(m) = dP.col(idx[m]);
+            // Rotating the plane by d about R e_x and R e_y moves the ray by n (d_x s - d_y c).
+            const Eigen::Vector2d dn = dX * n;
+            Eigen::Matrix2d Jd;
+            Jd << s * dn, -c * dn;
+            const Eigen::Vector2d Jp = dX * (-s * R.col(0) + c * R.col(1));
+
+            Hcc += w * Jc.transpose() * Jc;
+            Hcd += w * Jc.transpose() * Jd;
+            Hdd += w * Jd.transpose() * Jd;
+            gc += w * Jc.transpose() * r;
+            gd += w * Jd.transpose() * r;
+
+            PointBlock& p = line.points[j];
+            const double hpp = w * Jp.squaredNorm();
+            p.hpp = std::max(hpp * (1 + mu), 1e-300);
+            p.vc = w * Jc.transpose() * Jp;
+            p.vd = w * Jd.transpose() * Jp;
+            p.gp = w * Jp.dot(r);
+            // Eliminate the latent angle.
+            Hcc -= p.vc * p.vc.transpose() / p.hpp;
+            Hcd -= p.vc * p.vd.transpose() / p.hpp;
+            Hdd -= p.vd * p.vd.transpose() / p.hpp;
+            gc -= p.vc * (p.gp / p.hpp);
+            gd -= p.vd * (p.gp / p.hpp);
+            diagCC += w * Jc.colwise().squaredNorm().transpose();
+            diagDD += w * Jd.colwise().squaredNorm().transpose();
+        }
+        // Eliminate the line's angles.
+        Hdd.diagonal() += mu * diagDD;
+        line.HddInv = Hdd.inverse();
+        line.Hcd = Hcd;
+        line.gd = gd;
+        sys.S += Hcc - Hcd * line.HddInv * Hcd.transpose();
+        sys.b += gc - Hcd * (line.HddInv * gd);
+    }
+    sys.S.diagonal() += mu * diagCC;
+    return sys;
+}
+
+/// Solves the reduced system and applies the step to a copy of the bundle.
+LineImageBundle step(const LineImageBundle& bundle, const ReducedSystem& sys,
+                     const std::vector<int>& idx, bool& ok)
+{
+    const int k = sys.k;
+    const Eigen::MatrixXd S = sys.S.topLeftCorner(k, k);
+    const Eigen::VectorXd dc = -S.ldlt().solve(sys.b.head(k));
+    ok = dc.allFinite();
+    LineImageBundle next = bundle;
+    if (!ok)
+        return next;
+    Vec5 params = bundle.intrinsics.params();
+    for (int m = 0; m < k; ++m)
+        params[idx[m]] += dc[m];
+    next.intrinsics.f = params[0];
+    next.intrinsics.center = params.segment<2>(1);
+    next.intrinsics.aspect = params[3];
+    next.intrinsics.skew = params[4];
+    ok = params[0] > 0 && params[3] > 0;
+
+    Vec5 dc5 = Vec5::Zero();
+    dc5.head(k) = dc;
+    for (size_t i = 0; i < sys.lines.size(); ++i)
+    {
+        const LineBlock& line = sys.lines[i];
+        const Eigen::Vector2d dd = -line.HddInv * (line.gd + line.Hcd.transpose() * dc5);
+        for (size_t j = 0; j < line.points.size(); ++j)
+        {
+            const PointBlock& p = line.points[j];
+            next.phi[i][j] -= (p.gp + p.vc.dot(dc5) + p.vd.dot(dd)) / p.hpp;
+        }
+        const Eigen::Vector3d axis = bundle.rotations[i] * Eigen::Vector3d(dd.x(), dd.y(), 0);
+        const double angle = axis.norm();
+        if (angle > 0)
+            next.rotations[i] = Eigen::AngleAxisd(angle, axis / angle).toRotationMatrix() *
+                                bundle.rotations[i];
+    }
+    return next;
+}
+
+/// sigma^2 S^-1 in the layout of (f, cx, cy, a, beta).
+Mat5 covarianceOf(const ReducedSystem& sys, const std::vector<int>& idx, double sigma2)
+{
+    const int k = sys.k;
+    const Eigen::MatrixXd inv = Eigen::MatrixXd(sys.S.topLeftCorner(k, k)).inverse();
+    Mat5 cov = Mat5::Zero();
+    for (int a = 0; a < k; ++a)
+        for (int b = 0; b < k; ++b)
+            cov(idx[a], idx[b]) = sigma2 * inv(a, b);
+    return cov;
+}
+
+}  // namespace
+
+LineImageBundle LineImageBundle::initialize(const std::vector<Points2d>& sets,
+                                            const Intrinsics& intrinsics)
+{
+    LineImageBundle b;
+    b.intrinsics = intrinsics;
+    const Vec5 params = intrinsics.params();
+    for (const Points2d& set : sets)
+    {
+        const Eigen::Matrix3d R = rotationWithNormal(fitLineImage(set, intrinsics));
+        std::vector<double> phi(set.size());
+        for (size_t j = 0; j < set.size(); ++j)
+        {
+            const Eigen::Vector3d X = Model::unproject(params, set[j]);
+            phi[j] = std::atan2(X.dot(R.col(1)), X.dot(R.col(0)));
+        }
+        b.rotations.push_back(R);
+        b.phi.push_back(std::move(phi));
+    }
+    return b;
+}
+
+RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                        const FreeIntrinsics& free, const TermCriteria& criteria,
+                        double huberThreshold)
+{
+    const std::vector<int> idx = freeIndices(free);
+    Loss loss;
+    loss.threshold = huberThreshold;
+    const int maxIterations = (criteria.type & TermCriteria::COUNT) ? criteria.maxCount : 100;
+    const double epsilon = (criteria.type & TermCriteria::EPS) ? criteria.epsilon : 1e-12;
+
+    RefinementResult result;
+    double cost = totalCost(bundle, sets, loss);
+    double mu = 1e-4;
+    for (int it = 0; it < maxIterations && cost > 0; ++it)
+    {
+        result.iterations = it + 1;
+        bool ok = false;
+        const LineImageBundle next = step(bundle, linearize(bundle, sets, idx, loss, mu), idx, ok);
+        const double nextCost = ok ? totalCost(next, sets, loss) : std::numeric_limits<double>::infinity();
+        if (nextCost < cost)
+        {
+            const double decrease = (cost - nextCost) / cost;
+            bundle = next;
+            cost = nextCost;
+            mu = std::max(mu / 3, 1e-12);
+            if (decrease < epsilon)
+                break;
+        }
+        else
+        {
+            mu *= 4;
+            if (mu > 1e12)
+                break;  // no step lowers the cost: a minimum to working precision
+        }
+    }
+    result.cost = cost;
+
+    // Residual degrees of freedom: two per point, less one latent angle per point, two angles
+    // per line and the free intrinsics.
+    size_t points = 0;
+    for (const Points2d& set : sets)
+        points += set.size();
+    const double dof = static_cast<double>(points) - 2.0 * sets.size() - idx.size();
+    result.sigma = dof > 0 ? std::sqrt(cost / dof) : std::numeric_limits<double>::quiet_NaN();
+    result.covariance = covarianceOf(linearize(bundle, sets, idx, loss, 0), idx,
+                                     result.sigma * result.sigma);
+    return result;
+}
+
+std::vector<double> lineResidualRms(const LineImageBundle& bundle, const std::vector<Points2d>& sets)
+{
+    const Vec5 params = bundle.intrinsics.params();
+    std::vector<double> rms(sets.size(), 0.0);
+    for (size_t i = 0; i < sets.size(); ++i)
+    {
+        double sum2 = 0;
+        for (size_t j = 0; j < sets[i].size(); ++j)
+        {
+            Eigen::Vector2d pixel;
+            Model::project(params, rayOf(bundle.rotations[i], bundle.phi[i][j]), pixel);
+            sum2 += (pixel - sets[i][j]).squaredNorm();
+        }
+        rms[i] = std::sqrt(sum2 / sets[i].size());
+    }
+    return rms;
+}
+
+Eigen::Matrix<double, 5, 5> cramerRaoBound(const std::vector<Points2d>& sets,
+                                           const Intrinsics& intrinsics, double sigma,
+                                           const FreeIntrinsics& free)
+{
+    const LineImageBundle bundle = LineImageBundle::initialize(sets, intrinsics);
+    const std::vector<int> idx = freeIndices(free);
+    return covarianceOf(linearize(bundle, sets, idx, Loss(), 0), idx, sigma * sigma);
+}
+
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv

@@ -1,0 +1,165 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#include "robust.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "circle_fit.hpp"
+#include "line_image.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+namespace {
+
+const int kMaxHypotheses = 500;
+const double kConfidence = 0.999;
+/// Local optimisation: re-estimations from the inliers of a new best hypothesis.
+const int kLocalSteps = 3;
+
+double rmsOf(const std::vector<double>& d)
+{
+    double sum2 = 0;
+    for (double x : d)
+        sum2 += x * x;
+    return std::sqrt(sum2 / d.size());
+}
+
+struct Hypothesis
+{
+    double cost = std::numeric_limits<double>::infinity();
+    std::vector<bool> inliers;
+    int count = 0;
+};
+
+/// MSAC's truncated cost of the intrinsics over all sets: squared distances, capped per set at
+/// the test's limit.
+Hypothesis score(const std::vector<Points2d>& sets, const Intrinsics& intrinsics,
+                 const InlierTest& test)
+{
+    Hypothesis h;
+    h.cost = 0;
+    h.inliers.resize(sets.size());
+    const std::vector<double> rms = lineImageRms(sets, intrinsics);
+    for (size_t i = 0; i < sets.size(); ++i)
+    {
+        const double limit = test.maxRms(sets[i].size());
+        h.inliers[i] = rms[i] <= limit;
+        h.count += h.inliers[i];
+        h.cost += std::min(rms[i] * rms[i], limit * limit) * sets[i].size();
+    }
+    return h;
+}
+
+/// The closed form on the chosen sets, or false when they do not determine a camera.
+bool estimate(const std::vector<Points2d>& sets, const std::vector<bool>& chosen,
+              const ClosedFormOptions& options, Intrinsics& intrinsics)
+{
+    std::vector<Points2d> subset;
+    for (size_t i = 0; i < sets.size(); ++i)
+        if (chosen[i])
+            subset.push_back(sets[i]);
+    if (subset.size() < 3)
+        return false;
+    try
+    {
+        intrinsics = closedFormCalibration(subset, options);
+        return true;
+    }
+    catch (const cv::Exception&)
+    {
+        return false;  // a degenerate sample: draw another
+    }
+}
+
+}  // namespace
+
+double InlierTest::maxRms(size_t points) const
+{
+    // Wilson and Hilferty's approximation of the chi-square quantile, z = 3.09 for 99.9 %.
+    const double k = std::max(1.0, static_cast<double>(points) - 2);
+    const double z = 3.09, a = 2 / (9 * k);
+    const double quantile = k * std::pow(1 - a + z * std::sqrt(a), 3);
+    return sigma * std::sqrt(quantile / points);
+}
+
+double estimatePointNoise(const std::vector<Points2d>& sets)
+{
+    std::vector<double> rms;
+    for (const Points2d& set : sets)
+    {
+        const Circle c = fitCircle(set, CIRCLE_FIT_HYPER);
+        double sum2 = 0;
+        for (const Eigen::Vector2d& p : set)
+            sum2 += std::pow(circleDistance(c, p), 2);
+        // A circle has 3 parameters: m squared distances sum to sigma^2 chi^2(m - 3).
+        rms.push_back(std::sqrt(sum2 / std::max<double>(1, set.size() - 3.0)));
+    }
+    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+    return rms[rms.size() / 2];
+}
+
+std::vector<double> lineImageRms(const std::vector<Points2d>& sets, const Intrinsics& intrinsics)
+{
+    std::vector<double> rms;
+    for (const Points2d& set : sets)
+        rms.push_back(rmsOf(lineImageDistances(set, fitLineImage(set, intrinsics), intrinsics)));
+    return rms;
+}
+
+std::vector<bool> findConsistentLineImages(const std::vector<Points2d>& sets,
+                                           const ClosedFormOptions& options,
+                                           const InlierTest& test, uint64 seed)
+{
+    const int n = static_cast<int>(sets.size());
+    RNG rng(seed);
+    Hypothesis best;
+    int needed = kMaxHypotheses;
+    for (int it = 0; it < needed; ++it)
+    {
+        std::vector<bool> sample(n, false);
+        for (int drawn = 0; drawn < 3;)
+        {
+            const int i = rng.uniform(0, n);
+            if (!sample[i])
+            {
+                sample[i] = true;
+                ++drawn;
+            }
+        }
+        Intrinsics intrinsics;
+        if (!estimate(sets, sample, options, intrinsics))
+            continue;
+        Hypothesis h = score(sets, intrinsics, test);
+        if (!(h.cost < best.cost))
+            continue;
+        // A hypothesis from three noisy line images is rough: re-estimate from its inliers.
+        for (int step = 0; step < kLocalSteps; ++step)
+        {
+            Intrinsics refined;
+            if (!estimate(sets, h.inliers, options, refined))
+                break;
+            Hypothesis next = score(sets, refined, test);
+            if (!(next.cost < h.cost))
+                break;
+            h = std::move(next);
+        }
+        best = std::move(h);
+        const double allInliers = std::pow(static_cast<double>(best.count) / n, 3);
+        if (allInliers >= 1)
+            break;
+        needed = std::min(kMaxHypotheses, static_cast<int>(std::ceil(
+                std::log(1 - kConfidence) / std::log(1 - std::max(allInliers, 1e-12)))));
+    }
+    if (best.count < 3)
+        CV_Error(Error::StsNoConv, "calibrateParacatadioptric: CALIB_ROBUST found no three line "
+                                   "images that agree on a camera");
+    return best.inliers;
+}
+
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv
