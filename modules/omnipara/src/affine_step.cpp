@@ -20,6 +20,12 @@ namespace {
 /// the frame where the points have unit RMS spread.
 const double kMinCurvaturePerPoint = 1e-12;
 
+[[noreturn]] void throwUndetermined(const char* what)
+{
+    CV_Error(Error::StsBadArg, cv::format("calibrateParacatadioptric: the line images do not "
+                                          "determine the %s (too few of them are curved)", what));
+}
+
 /// One line image's share of M: W^T P W, where W has rows (x^2, 2xy, y^2) and P projects out
 /// the span of the columns (x, y, 1), over which the circle's center and radius are free.
 Eigen::Matrix3d circleResidualForm(const Points2d& points)
@@ -106,8 +112,7 @@ AspectSkew solveBoth(const Eigen::Matrix3d& M, double minCurvature)
     const Eigen::Matrix<double, 3, 2> B = tangent.rightCols<2>();
     const Eigen::Matrix2d H = B.transpose() * (M - bestChi * N) * B;
     if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(H).eigenvalues()[0] <= minCurvature)
-        CV_Error(Error::StsBadArg, "calibrateParacatadioptric: the line images do not determine "
-                                   "the aspect ratio and skew (too few of them are curved)");
+        throwUndetermined("aspect ratio and skew");
     return aspectSkewOf(best);
 }
 
@@ -164,9 +169,7 @@ double minimizeOnCurve(const CurveChi& chi, bool positiveOnly, double minCurvatu
             ? (chi(bestX + step) - 2 * bestChi + chi(bestX - step)) / (h * h)
             : 0.0;
     if (!(curvature > minCurvature))
-        CV_Error(Error::StsBadArg, cv::format("calibrateParacatadioptric: the line images do not "
-                                              "determine the %s (too few of them are curved)",
-                                              what));
+        throwUndetermined(what);
     return bestX;
 }
 
@@ -187,6 +190,10 @@ AspectSkew estimateAspectSkew(const std::vector<Points2d>& sets, const std::vect
         count += sets[i].size();
     }
     const double minCurvature = kMinCurvaturePerPoint * static_cast<double>(count);
+    // No curved line image at all (straight ones weigh zero): nothing to solve.
+    if (!(M.trace() > minCurvature))
+        throwUndetermined(estimateAspect && estimateSkew ? "aspect ratio and skew"
+                          : estimateAspect ? "aspect ratio" : "skew");
 
     if (estimateAspect && estimateSkew)
         return solveBoth(M, minCurvature);

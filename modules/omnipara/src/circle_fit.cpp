@@ -61,6 +61,16 @@ Circle denormalize(const Circle& a, const Normalized& n)
     return c;
 }
 
+/// A circle whose sagitta over the (unit) spread of the points, about A / 4, is below 1e-12 of
+/// it is their line to working precision: A = 0 exactly, as documented for straight lines.
+Circle asLineIfFlat(Circle a)
+{
+    const double pratt = a[1] * a[1] + a[2] * a[2] - 4 * a[0] * a[3];
+    if (pratt > 0 && std::abs(a[0]) <= 4e-12 * std::sqrt(pratt))
+        a[0] = 0;
+    return a;
+}
+
 /// The paper's fit (eqs. 6 to 8) in centered coordinates, where its sums reduce to the 2x2
 /// system S (D, E) = -(sum x z, sum y z) with F = -mean(z), z = x^2 + y^2.
 Circle fitKasa(const Points2d& p)
@@ -79,8 +89,9 @@ Circle fitKasa(const Points2d& p)
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(S);
     if (eig.eigenvalues()[0] <= 1e-12 * eig.eigenvalues()[1])
     {
-        // Collinear to working precision: no circle with A = 1 fits; return the line
-        // through the centroid (the origin here) with the normal of least spread.
+        // Collinear to the precision of this 2x2 solve (deviations from the line below about
+        // 1e-6 of the spread): no circle with A = 1 fits reliably; return the line through
+        // the centroid (the origin here) with the normal of least spread.
         const Eigen::Vector2d normal = eig.eigenvectors().col(0);
         return Circle(0, normal.x(), normal.y(), 0);
     }
@@ -107,7 +118,7 @@ Circle fitHyper(const Points2d& p)
     const Eigen::Vector4d sigma = svd.singularValues();
     const Eigen::Matrix4d V = svd.matrixV();
     if (sigma[3] <= 1e-12 * sigma[0])
-        return V.col(3);  // the points lie exactly on a circle or line
+        return V.col(3);  // the points lie on a circle or line to working precision
 
     // M a = eta N a with M = V S^2 V^T: with Y = V S V^T, (Y N^-1 Y) (Y a) = eta (Y a).
     const Eigen::Matrix4d Y = V * sigma.asDiagonal() * V.transpose();
@@ -117,17 +128,10 @@ Circle fitHyper(const Points2d& p)
             0, 0, 1, 0,
             0.5, 0, 0, -2 * zMean;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Y * Ninv * Y);
-    // N has one negative eigenvalue, so exactly one eta is negative; the smallest positive
-    // one is the fit.
-    int best = -1;
-    for (int k = 0; k < 4; ++k)
-        if (eig.eigenvalues()[k] > 0)
-        {
-            best = k;
-            break;
-        }
-    if (best < 0)
-        CV_Error(Error::StsNoConv, "fitCircle: the hyper fit has no positive eigenvalue");
+    // N has one negative eigenvalue, so exactly one eta is negative and the fit is the second
+    // smallest (sorted ascending). Not "the smallest positive": on nearly exact data the fit's
+    // eta is zero to rounding and may come out negative.
+    const int best = 1;
     const Eigen::Vector4d Yinv_diag = sigma.cwiseInverse();
     return V * Yinv_diag.asDiagonal() * V.transpose() * eig.eigenvectors().col(best);
 }
@@ -145,7 +149,7 @@ Circle fitCircle(const Points2d& points, int method)
     case CIRCLE_FIT_ALGEBRAIC:
         return denormalize(fitKasa(n.points), n);
     case CIRCLE_FIT_HYPER:
-        return denormalize(fitHyper(n.points), n);
+        return denormalize(asLineIfFlat(fitHyper(n.points)), n);
     default:
         CV_Error(Error::StsBadFlag, cv::format("fitCircle: unknown method %d", method));
     }
