@@ -16,6 +16,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(OMNIPARA_BUILD_SAMPLES "Build the sample programs into bin/" ON)
 option(OMNIPARA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OMNIPARA_BUILD_PERF "Build the Google Benchmark programs into bin/" ON)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -24,6 +25,12 @@ add_subdirectory(modules/omnipara)
 
 if(OMNIPARA_BUILD_SAMPLES)
   add_subdirectory(samples)
+endif()
+
+if(OMNIPARA_BUILD_PERF)
+  find_package(benchmark REQUIRED)
+  add_executable(omnipara_perf modules/omnipara/perf/perf_calibration.cpp)
+  target_link_libraries(omnipara_perf PRIVATE opencv_omnipara opencv_core benchmark::benchmark)
 endif()
 
 if(OMNIPARA_BUILD_TESTS)

@@ -1,7 +1,8 @@
 // omnipara_calibrate: calibrates a paracatadioptric camera from points on line images.
 //
 //   omnipara_calibrate --points=FILE [--estimate-aspect] [--estimate-skew]
-//                      [--method=closed-form] --output=camera.yml
+//                      [--method=ml|closed-form] [--robust] [--paper-weights]
+//                      --output=camera.yml
 //
 // FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
 // matrices, one per line image. When it also holds `true_camera_matrix` (as the files of
@@ -23,8 +24,10 @@ const char* const kKeys =
         "{output         |             | camera file to write (YAML, JSON or XML) }"
         "{estimate-aspect|             | estimate the aspect ratio (default: fixed at 1) }"
         "{estimate-skew  |             | estimate the skew (default: fixed at 0) }"
-        "{method         | closed-form | closed-form (the paper's algorithm, section 3.1) }"
-        "{paper-weights  |             | use the paper's algebraic weights unchanged }";
+        "{method         | ml          | ml (closed form refined to maximum likelihood) or "
+        "closed-form (the paper's algorithm, section 3.1, alone) }"
+        "{robust         |             | reject point sets that are not line images (RANSAC) }"
+        "{paper-weights  |             | use the paper's algebraic weights in the closed form }";
 
 /// Reads the `lines` sequence; throws a one-line message when the file does not have it.
 std::vector<cv::Mat> readLines(const cv::FileStorage& fs, const std::string& path)
@@ -61,8 +64,8 @@ int run(const cv::CommandLineParser& parser)
     const std::string method = parser.get<std::string>("method");
     if (pointsPath.empty() || outputPath.empty())
         throw std::runtime_error("--points and --output are required (see --help)");
-    if (method != "closed-form")
-        throw std::runtime_error("unknown --method '" + method + "' (known: closed-form)");
+    if (method != "ml" && method != "closed-form")
+        throw std::runtime_error("unknown --method '" + method + "' (known: ml, closed-form)");
 
     cv::FileStorage fs;
     try
@@ -84,18 +87,37 @@ int run(const cv::CommandLineParser& parser)
         flags |= cv::omnipara::CALIB_FIX_SKEW;
     if (parser.has("paper-weights"))
         flags |= cv::omnipara::CALIB_PAPER_ALGEBRAIC;
+    if (parser.has("robust"))
+        flags |= cv::omnipara::CALIB_ROBUST;
+    const bool refine = method == "ml";
+    if (!refine)
+        flags |= cv::omnipara::CALIB_CLOSED_FORM;
 
+    // The deviations come from the refinement; the closed form has none to give.
     cv::Matx33d K;
-    const double rms = cv::omnipara::calibrateParacatadioptric(lines, K, flags);
+    cv::Mat deviations, inliers;
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
+    const double rms = refine
+            ? cv::omnipara::calibrateParacatadioptric(lines, K, flags, criteria, deviations,
+                                                      cv::noArray(), inliers)
+            : cv::omnipara::calibrateParacatadioptric(lines, K, flags, criteria, cv::noArray(),
+                                                      cv::noArray(), inliers);
 
     cv::Size imageSize;
     const cv::FileNode w = fs["image_width"], h = fs["image_height"];
     if (w.isInt() && h.isInt())
         imageSize = cv::Size(static_cast<int>(w), static_cast<int>(h));
-    cv::omnipara::writeCameraFile(outputPath, K, imageSize, rms);
+    cv::omnipara::writeCameraFile(outputPath, K, imageSize, rms, deviations);
 
-    std::printf("%zu line images, %s\n", lines.size(), method.c_str());
+    std::printf("%zu line images, %d used, method %s\n", lines.size(), cv::countNonZero(inliers),
+                method.c_str());
     printIntrinsics("estimate", K);
+    if (!deviations.empty())
+    {
+        const double* sd = deviations.ptr<double>();
+        std::printf("%-10s f = %10.4f  center = (%10.4f, %10.4f)  aspect = %.6f  skew =  %.6f\n",
+                    "std dev", sd[0], sd[1], sd[2], sd[3], sd[4]);
+    }
     cv::Mat truth;
     fs["true_camera_matrix"] >> truth;
     if (!truth.empty())

@@ -6,6 +6,7 @@ packages=(
   libopencv-contrib-dev  # cv::omnidir (ccalib), the reference model of the tests
   libeigen3-dev          # Eigen 3.4
   libgtest-dev           # GoogleTest
+  libbenchmark-dev       # Google Benchmark, for build/bin/omnipara_perf
   cmake ninja-build g++
 )
 missing=()

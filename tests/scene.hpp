@@ -40,6 +40,24 @@ inline cv::Vec3d randomUnit(cv::RNG& rng)
     return cv::normalize(v);
 }
 
+/// An arc of a random circle that is not a line image: center within 400 px of `near`, radius
+/// 30 to 400 px, the arc drawn like the simulation's subtended angles, `count` points, Gaussian
+/// noise `sigma`.
+inline cv::Mat impostorArc(cv::RNG& rng, cv::Point2d near, int count, double sigma)
+{
+    const cv::Point2d center = near + cv::Point2d(rng.uniform(-400.0, 400.0), rng.uniform(-400.0, 400.0));
+    const double radius = rng.uniform(30.0, 400.0), start = rng.uniform(0.0, 2 * CV_PI);
+    const double arc = std::max(45.0, std::min(180.0, 90 + rng.gaussian(28))) * CV_PI / 180;
+    cv::Mat points(count, 2, CV_64F);
+    for (int j = 0; j < count; ++j)
+    {
+        const double a = start + arc * rng.uniform(0.0, 1.0);
+        points.at<double>(j, 0) = center.x + radius * std::cos(a) + rng.gaussian(sigma);
+        points.at<double>(j, 1) = center.y + radius * std::sin(a) + rng.gaussian(sigma);
+    }
+    return points;
+}
+
 }  // namespace omnipara_test
 
 #endif  // OMNIPARA_TESTS_SCENE_HPP

@@ -79,6 +79,35 @@ TEST(OmniparaCalibrate, EstimatesTheAspectRatioOnRequest)
     EXPECT_EQ(static_cast<double>(fs["xi"]), 1.0);
 }
 
+TEST(OmniparaCalibrate, WritesDeviationsOnlyForTheRefinedMethod)
+{
+    const std::string points = tempPath("scene_methods.yml");
+    ASSERT_EQ(runSample("omnipara_simulate", "--output=" + points + " --seed=6").status, 0);
+    const std::string ml = tempPath("camera_ml.yml"), closed = tempPath("camera_closed.yml");
+    const SampleRun run = runSample("omnipara_calibrate", "--points=" + points + " --output=" + ml);
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find("std dev"), std::string::npos);
+    ASSERT_EQ(runSample("omnipara_calibrate", "--points=" + points + " --output=" + closed +
+                        " --method=closed-form").status, 0);
+    cv::FileStorage a(ml, cv::FileStorage::READ), b(closed, cv::FileStorage::READ);
+    cv::Mat sd;
+    a["std_deviations"] >> sd;
+    ASSERT_EQ(sd.total(), 5u);
+    EXPECT_GT(sd.at<double>(0), 0);  // f
+    EXPECT_EQ(sd.at<double>(3), 0);  // aspect ratio, fixed
+    EXPECT_TRUE(b["std_deviations"].empty());
+    // Both fit the data; the refinement a little better.
+    EXPECT_LE(static_cast<double>(a["rms"]), static_cast<double>(b["rms"]) + 1e-9);
+}
+
+TEST(OmniparaCalibrate, RobustMethodSaysHowManySetsItUsed)
+{
+    const SampleRun run = runSample("omnipara_calibrate", "--points=" + std::string(OMNIPARA_DATA_DIR) +
+                                    "/simulated_lines.yml --robust --output=" + tempPath("robust.yml"));
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find("20 line images, 20 used"), std::string::npos) << run.out;
+}
+
 TEST(OmniparaCalibrate, CalibratesTheBundledData)
 {
     const SampleRun run = runSample("omnipara_calibrate", "--points=" + std::string(OMNIPARA_DATA_DIR) +
@@ -98,7 +127,7 @@ TEST(OmniparaCalibrate, FailsWithOneLineOnBadInput)
     ASSERT_EQ(runSample("omnipara_simulate", "--output=" + points).status, 0);
     expectOneLineError(runSample("omnipara_calibrate",
                                  "--points=" + points + " --output=" + camera + " --method=magic"),
-                       "unknown --method");
+                       "unknown --method 'magic' (known: ml, closed-form)");
 
     const std::string noLines = tempPath("no_lines.yml");
     {

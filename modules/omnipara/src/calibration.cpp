@@ -20,10 +20,6 @@ using detail::Points2d;
 const int kKnownFlags = CALIB_USE_INTRINSIC_GUESS | CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW |
                         CALIB_PAPER_ALGEBRAIC | CALIB_CLOSED_FORM | CALIB_ROBUST;
 
-/// CALIB_ROBUST: the refinement switches from squares to Huber's loss at this many noise
-/// deviations (95 % efficiency on Gaussian noise).
-const double kHuberThreshold = 1.345;
-
 std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t minPoints,
                                      const char* function)
 {
@@ -54,15 +50,6 @@ std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t 
             CV_Error(Error::StsBadArg, what + " has a repeated point");
     }
     return sets;
-}
-
-std::vector<Points2d> selected(const std::vector<Points2d>& sets, const std::vector<bool>& mask)
-{
-    std::vector<Points2d> out;
-    for (size_t i = 0; i < sets.size(); ++i)
-        if (mask[i])
-            out.push_back(sets[i]);
-    return out;
 }
 
 void writeStdDeviations(const Eigen::Matrix<double, 5, 5>& covariance, OutputArray out)
@@ -113,7 +100,7 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
         test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
         inliers = detail::findConsistentLineImages(sets, options, test, 0x6d69727266ull);
     }
-    detail::Intrinsics intrinsics = detail::closedFormCalibration(selected(sets, inliers), options);
+    detail::Intrinsics intrinsics = detail::closedFormCalibration(detail::selected(sets, inliers), options);
 
     std::vector<double> errors = detail::lineImageRms(sets, intrinsics);
     if (refine)
@@ -121,34 +108,21 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
         detail::FreeIntrinsics free;
         free.aspect = options.estimateAspect;
         free.skew = options.estimateSkew;
-        const double huber = kHuberThreshold * test.sigma;
-        std::vector<Points2d> used = selected(sets, inliers);
-        detail::LineImageBundle bundle = detail::LineImageBundle::initialize(used, intrinsics);
-        detail::RefinementResult result = detail::refine(bundle, used, free, criteria, huber);
-        if (flags & CALIB_ROBUST)
-        {
-            // The refined camera may accept line images the rough one rejected, or the reverse.
-            const std::vector<double> rms = detail::lineImageRms(sets, bundle.intrinsics);
-            std::vector<bool> again(n);
-            for (int i = 0; i < n; ++i)
-                again[i] = test.accepts(rms[i], sets[i].size());
-            if (again != inliers && std::count(again.begin(), again.end(), true) >= 3)
-            {
-                inliers = again;
-                used = selected(sets, inliers);
-                bundle = detail::LineImageBundle::initialize(used, bundle.intrinsics);
-                result = detail::refine(bundle, used, free, criteria, huber);
-            }
-        }
-        intrinsics = bundle.intrinsics;
+        const detail::MaskedRefinement refined =
+                (flags & CALIB_ROBUST)
+                        ? detail::refineRobustly(sets, inliers, intrinsics, free, criteria, test)
+                        : detail::refineMasked(sets, inliers, intrinsics, free, criteria);
+        inliers = refined.inliers;
+        intrinsics = refined.bundle.intrinsics;
         if (stdDeviations.needed())
-            writeStdDeviations(result.covariance, stdDeviations);
+            writeStdDeviations(refined.result.covariance, stdDeviations);
         errors = detail::lineImageRms(sets, intrinsics);
         // The refined line images of the inliers are the bundle's: their exact distances.
-        const std::vector<double> refined = detail::lineResidualRms(bundle, used);
+        const std::vector<double> exact =
+                detail::lineResidualRms(refined.bundle, detail::selected(sets, inliers));
         for (int i = 0, k = 0; i < n; ++i)
             if (inliers[i])
-                errors[i] = refined[k++];
+                errors[i] = exact[k++];
     }
     Mat(intrinsics.cameraMatrix()).copyTo(K);
 

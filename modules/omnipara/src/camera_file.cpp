@@ -11,9 +11,18 @@ namespace {
 const char* const kCameraModel = "paracatadioptric";
 }
 
-void writeCameraFile(const String& filename, InputArray K, Size imageSize, double rms)
+void writeCameraFile(const String& filename, InputArray K, Size imageSize, double rms,
+                     InputArray stdDeviations)
 {
     const detail::Intrinsics in = detail::Intrinsics::fromCameraMatrix(K);
+    Mat deviations;
+    if (!stdDeviations.empty())
+    {
+        if (stdDeviations.total() != 5 || stdDeviations.channels() != 1)
+            CV_Error(Error::StsBadSize, "writeCameraFile: stdDeviations must have 5 elements "
+                                        "(f, cx, cy, aspect ratio, skew)");
+        stdDeviations.getMat().reshape(1, 5).convertTo(deviations, CV_64F);
+    }
     FileStorage fs(filename, FileStorage::WRITE);
     if (!fs.isOpened())
         CV_Error(Error::StsError, "cannot open camera file for writing: " + filename);
@@ -25,6 +34,8 @@ void writeCameraFile(const String& filename, InputArray K, Size imageSize, doubl
     fs << "aspect_ratio" << in.aspect << "skew" << in.skew;
     if (rms >= 0)
         fs << "rms" << rms;
+    if (!deviations.empty())
+        fs << "std_deviations" << deviations;
     // The same camera for cv::omnidir: the unified model with xi = 1 and no distortion.
     fs << "xi" << 1.0;
     fs << "distortion_coefficients" << Mat::zeros(1, 4, CV_64F);

@@ -54,14 +54,17 @@ Hypothesis score(const std::vector<Points2d>& sets, const Intrinsics& intrinsics
     return h;
 }
 
+/// CALIB_ROBUST's refinement switches from squares to Huber's loss at this many noise
+/// deviations (95 % efficiency on Gaussian noise).
+const double kHuberThreshold = 1.345;
+/// Rounds of dropping the sets that the refined camera rejects.
+const int kMaxDropRounds = 3;
+
 /// The closed form on the chosen sets, or false when they do not determine a camera.
 bool estimate(const std::vector<Points2d>& sets, const std::vector<bool>& chosen,
               const ClosedFormOptions& options, Intrinsics& intrinsics)
 {
-    std::vector<Points2d> subset;
-    for (size_t i = 0; i < sets.size(); ++i)
-        if (chosen[i])
-            subset.push_back(sets[i]);
+    const std::vector<Points2d> subset = selected(sets, chosen);
     if (subset.size() < 3)
         return false;
     try
@@ -76,6 +79,15 @@ bool estimate(const std::vector<Points2d>& sets, const std::vector<bool>& chosen
 }
 
 }  // namespace
+
+std::vector<Points2d> selected(const std::vector<Points2d>& sets, const std::vector<bool>& mask)
+{
+    std::vector<Points2d> out;
+    for (size_t i = 0; i < sets.size(); ++i)
+        if (mask[i])
+            out.push_back(sets[i]);
+    return out;
+}
 
 double InlierTest::maxRms(size_t points) const
 {
@@ -158,6 +170,56 @@ std::vector<bool> findConsistentLineImages(const std::vector<Points2d>& sets,
         CV_Error(Error::StsNoConv, "calibrateParacatadioptric: CALIB_ROBUST found no three line "
                                    "images that agree on a camera");
     return best.inliers;
+}
+
+MaskedRefinement refineMasked(const std::vector<Points2d>& sets, const std::vector<bool>& inliers,
+                              const Intrinsics& start, const FreeIntrinsics& free,
+                              const TermCriteria& criteria, double huberThreshold)
+{
+    MaskedRefinement m;
+    m.inliers = inliers;
+    const std::vector<Points2d> used = selected(sets, inliers);
+    m.bundle = LineImageBundle::initialize(used, start);
+    m.result = refine(m.bundle, used, free, criteria, huberThreshold);
+    return m;
+}
+
+MaskedRefinement refineRobustly(const std::vector<Points2d>& sets, const std::vector<bool>& inliers,
+                                const Intrinsics& start, const FreeIntrinsics& free,
+                                const TermCriteria& criteria, const InlierTest& test)
+{
+    const double huber = kHuberThreshold * test.sigma;
+    MaskedRefinement current = refineMasked(sets, inliers, start, free, criteria, huber);
+    const size_t n = sets.size();
+
+    for (int round = 0; round < kMaxDropRounds; ++round)
+    {
+        const std::vector<double> rms = lineImageRms(sets, current.bundle.intrinsics);
+        std::vector<bool> kept = current.inliers;
+        for (size_t i = 0; i < n; ++i)
+            kept[i] = kept[i] && test.accepts(rms[i], sets[i].size());
+        if (kept == current.inliers || std::count(kept.begin(), kept.end(), true) < 3)
+            break;
+        current = refineMasked(sets, kept, current.bundle.intrinsics, free, criteria, huber);
+    }
+
+    // Readmission, the closest candidates first.
+    const std::vector<double> rms = lineImageRms(sets, current.bundle.intrinsics);
+    std::vector<size_t> rejected;
+    for (size_t i = 0; i < n; ++i)
+        if (!current.inliers[i])
+            rejected.push_back(i);
+    std::sort(rejected.begin(), rejected.end(), [&](size_t a, size_t b) { return rms[a] < rms[b]; });
+    for (size_t i : rejected)
+    {
+        std::vector<bool> withIt = current.inliers;
+        withIt[i] = true;
+        MaskedRefinement candidate =
+                refineMasked(sets, withIt, current.bundle.intrinsics, free, criteria, huber);
+        if (candidate.result.cost - current.result.cost <= test.maxCost(sets[i].size()))
+            current = std::move(candidate);
+    }
+    return current;
 }
 
 }  // namespace detail

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "closed_form.hpp"
+#include "refinement.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -27,6 +28,11 @@ struct InlierTest
     double sigma = 0;
 
     double maxRms(size_t points) const;
+    /// The same limit on a sum of squared distances.
+    double maxCost(size_t points) const
+    {
+        return std::pow(maxRms(points), 2) * points;
+    }
     bool accepts(double rms, size_t points) const
     {
         return rms <= maxRms(points);
@@ -40,6 +46,29 @@ struct InlierTest
 std::vector<bool> findConsistentLineImages(const std::vector<Points2d>& sets,
                                            const ClosedFormOptions& options,
                                            const InlierTest& test, uint64 seed);
+
+/// The sets where mask is true.
+std::vector<Points2d> selected(const std::vector<Points2d>& sets, const std::vector<bool>& mask);
+
+/// The refinement of the sets in `inliers`, from `start`.
+struct MaskedRefinement
+{
+    std::vector<bool> inliers;
+    LineImageBundle bundle;  ///< over the inlier sets, in their order
+    RefinementResult result;
+};
+
+MaskedRefinement refineMasked(const std::vector<Points2d>& sets, const std::vector<bool>& inliers,
+                              const Intrinsics& start, const FreeIntrinsics& free,
+                              const TermCriteria& criteria, double huberThreshold = 0);
+
+/// CALIB_ROBUST after RANSAC: refines with Huber's loss, drops the sets the refined camera
+/// rejects until none is left to drop, then readmits each rejected set whose joint refinement
+/// raises the cost by no more than its noise explains (a likelihood-ratio test; a set can fail
+/// the distance test against a camera that its own absence has biased).
+MaskedRefinement refineRobustly(const std::vector<Points2d>& sets, const std::vector<bool>& inliers,
+                                const Intrinsics& start, const FreeIntrinsics& free,
+                                const TermCriteria& criteria, const InlierTest& test);
 
 }  // namespace detail
 }  // namespace omnipara

@@ -85,16 +85,18 @@ CV_EXPORTS_W void backprojectPoints(InputArray imagePoints, OutputArray rays, In
 
 The file holds `camera_model: paracatadioptric`, `image_width` and `image_height` (when
 imageSize is not empty), `camera_matrix`, `f`, `cx`, `cy`, `aspect_ratio`, `skew`, `rms` (when
-not negative), and `xi: 1` with `distortion_coefficients: [0, 0, 0, 0]`, so that the
+not negative), `std_deviations` (when given), and `xi: 1` with `distortion_coefficients: [0, 0, 0, 0]`, so that the
 `cv::omnidir` functions read the same intrinsics.
 
 @param filename Path of the file to write. Failing to open it throws.
 @param K Camera matrix (see composeCameraMatrix).
 @param imageSize Size of the images, or Size() when unknown.
 @param rms RMS error of the calibration in pixels, or a negative value to leave it out.
+@param stdDeviations Optional 5x1 standard deviations of \f$(f, c_x, c_y, a, \beta)\f$ (the
+output of calibrateParacatadioptric), written as `std_deviations`.
  */
 CV_EXPORTS_W void writeCameraFile(const String& filename, InputArray K, Size imageSize = Size(),
-                                  double rms = -1.0);
+                                  double rms = -1.0, InputArray stdDeviations = noArray());
 
 /** @brief Reads the camera matrix and image size from a camera file written by
 writeCameraFile.
