@@ -219,6 +219,50 @@ AspectSkew estimateAspectSkew(const std::vector<Points2d>& sets, const std::vect
     return as;
 }
 
+AspectSkew estimateAspectSkewWithInvariant(const std::vector<Points2d>& sets,
+                                           const std::vector<double>& weights,
+                                           const Eigen::Vector2d& xi, double f,
+                                           bool estimateAspect, bool estimateSkew,
+                                           const AspectSkew& fixed, const AspectSkew& first)
+{
+    // Least squares in theta = (Q11, Q12, Q22) with each line's m_i eliminated: residuals
+    // P (W theta - 4 f^2), P projecting out the columns (x, y) of the centered points.
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < sets.size(); ++i)
+    {
+        if (weights[i] == 0)
+            continue;
+        const int n = static_cast<int>(sets[i].size());
+        Eigen::MatrixXd X(n, 2), W(n, 3);
+        for (int j = 0; j < n; ++j)
+        {
+            const Eigen::Vector2d d = sets[i][j] - xi;
+            X.row(j) << d.x(), d.y();
+            W.row(j) << d.x() * d.x(), 2 * d.x() * d.y(), d.y() * d.y();
+        }
+        const Eigen::VectorXd b = Eigen::VectorXd::Constant(n, 4 * f * f);
+        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+        qr.setThreshold(1e-12);
+        const Eigen::MatrixXd U = Eigen::MatrixXd(qr.householderQ()).leftCols(qr.rank());
+        const Eigen::MatrixXd RW = W - U * (U.transpose() * W);
+        const Eigen::VectorXd Rb = b - U * (U.transpose() * b);
+        H += weights[i] * RW.transpose() * RW;
+        g += weights[i] * RW.transpose() * Rb;
+    }
+    const Eigen::Vector3d theta = H.ldlt().solve(g);
+    const double det = theta[0] * theta[2] - theta[1] * theta[1];
+    if (!theta.allFinite() || !(det > 0) || !(theta[0] > 0))
+        return first;
+    const AspectSkew both = aspectSkewOf(theta / std::sqrt(det));
+    AspectSkew as = fixed;
+    if (estimateAspect)
+        as.aspect = both.aspect;
+    if (estimateSkew)
+        as.skew = both.skew;
+    return as;
+}
+
 }  // namespace detail
 }  // namespace omnipara
 }  // namespace cv

@@ -34,6 +34,19 @@ struct AspectSkew
 AspectSkew estimateAspectSkew(const std::vector<Points2d>& sets, const std::vector<double>& weights,
                               bool estimateAspect, bool estimateSkew, const AspectSkew& fixed);
 
+/// Beyond the paper: the aspect ratio and skew again, now with the invariant (eq. 3), from the
+/// mirror center xi and focal length f of a first pass (in the frame of `sets`). A line image
+/// through u = T^-1 (q - xi) is (q - xi)^T Q (q - xi) - m_i^T (q - xi) - 4 f^2 = 0, with m_i
+/// free per line: linear in Q, and far more telling than circles of free radius, since the
+/// invariant ties every arc to the mirror center. The scale of Q moves f, which the caller
+/// estimates again; the parameters not estimated keep the values in `fixed`. Returns `first`
+/// when the line images do not determine Q.
+AspectSkew estimateAspectSkewWithInvariant(const std::vector<Points2d>& sets,
+                                           const std::vector<double>& weights,
+                                           const Eigen::Vector2d& xi, double f,
+                                           bool estimateAspect, bool estimateSkew,
+                                           const AspectSkew& fixed, const AspectSkew& first);
+
 }  // namespace detail
 }  // namespace omnipara
 }  // namespace cv

@@ -98,6 +98,59 @@ Eigen::Vector3d solveSpheres(const std::vector<Circle>& circles, bool paperWeigh
     return svd.solve(b);
 }
 
+/// Steps 3 and 4 for a given aspect ratio and skew: circles in the frame where the line images
+/// are circles, p = T^-1 q, then the spheres' common point. Returns the mirror center in the
+/// frame of q and the focal length.
+void centerAndFocal(const std::vector<Points2d>& q, const AspectSkew& as, bool paper,
+                    Eigen::Vector2d& center, double& f)
+{
+    const int n = static_cast<int>(q.size());
+    Intrinsics intrinsics;
+    intrinsics.aspect = as.aspect;
+    intrinsics.skew = as.skew;
+    const Eigen::Matrix2d T = intrinsics.affine();
+    const Eigen::Matrix2d Tinv = T.inverse();
+    std::vector<Points2d> p(n);
+    std::vector<Circle> circles(n);
+    for (int i = 0; i < n; ++i)
+    {
+        for (const Eigen::Vector2d& qj : q[i])
+            p[i].push_back(Tinv * qj);
+        circles[i] = fitCircle(p[i], paper ? CIRCLE_FIT_ALGEBRAIC : CIRCLE_FIT_HYPER);
+        if (paper && circles[i][0] == 0)
+            CV_Error(Error::StsBadArg, cv::format("calibrateParacatadioptric: line image %d is "
+                                                  "straight, which CALIB_PAPER_ALGEBRAIC cannot "
+                                                  "use", i));
+    }
+
+    // Beyond the paper, the equations are then weighted by their variance: a short arc pins
+    // its circle, and so its sphere, far less than a long one.
+    Eigen::Vector3d x = solveSpheres(circles, paper, nullptr);
+    if (!paper)
+    {
+        std::vector<Eigen::Matrix4d> covariances(n);
+        for (int i = 0; i < n; ++i)
+            covariances[i] = circleCovariance(circles[i], p[i]);
+        const int kReweightings = 2;
+        for (int pass = 0; pass < kReweightings; ++pass)
+        {
+            const Eigen::Vector4d g(x[2], x[0], x[1], 1);
+            std::vector<double> variances(n);
+            for (int i = 0; i < n; ++i)
+                variances[i] = std::max(g.dot(covariances[i] * g), 1e-300);
+            x = solveSpheres(circles, false, &variances);
+        }
+    }
+    const Eigen::Vector2d xi = x.head<2>();
+    const double f2 = (x[2] - xi.squaredNorm()) / 4;
+    if (!(f2 > 0))
+        CV_Error(Error::StsNoConv, "calibrateParacatadioptric: the spheres of the line images do "
+                                   "not meet above the image plane (no real focal length); the "
+                                   "points are not images of lines");
+    center = T * xi;
+    f = std::sqrt(f2);
+}
+
 }  // namespace
 
 Intrinsics closedFormCalibration(const std::vector<Points2d>& sets, const ClosedFormOptions& options)
@@ -121,56 +174,28 @@ Intrinsics closedFormCalibration(const std::vector<Points2d>& sets, const Closed
             const double A = fitCircle(q[i], CIRCLE_FIT_HYPER)[0];
             weights[i] = A * A;
         }
-    const AspectSkew as = estimateAspectSkew(q, weights, options.estimateAspect,
+    AspectSkew as = estimateAspectSkew(q, weights, options.estimateAspect,
                                              options.estimateSkew, options.fixed);
 
-    // Step 3: circles in the frame where the line images are circles, p = T^-1 q.
+    // Steps 3 and 4.
+    Eigen::Vector2d center;
+    double f;
+    centerAndFocal(q, as, options.paper, center, f);
+    const int kInvariantPasses = 2;
+    for (int pass = 0; affine && !options.paper && pass < kInvariantPasses; ++pass)
+    {
+        // Beyond the paper: the aspect ratio and skew once more, with the invariant, and the
+        // center and focal length that go with them.
+        as = estimateAspectSkewWithInvariant(q, weights, center, f, options.estimateAspect,
+                                             options.estimateSkew, options.fixed, as);
+        centerAndFocal(q, as, false, center, f);
+    }
+
     Intrinsics intrinsics;
     intrinsics.aspect = as.aspect;
     intrinsics.skew = as.skew;
-    const Eigen::Matrix2d T = intrinsics.affine();
-    const Eigen::Matrix2d Tinv = T.inverse();
-    std::vector<Points2d> p(n);
-    std::vector<Circle> circles(n);
-    for (int i = 0; i < n; ++i)
-    {
-        for (const Eigen::Vector2d& qj : q[i])
-            p[i].push_back(Tinv * qj);
-        circles[i] = fitCircle(p[i], options.paper ? CIRCLE_FIT_ALGEBRAIC : CIRCLE_FIT_HYPER);
-        if (options.paper && circles[i][0] == 0)
-            CV_Error(Error::StsBadArg, cv::format("calibrateParacatadioptric: line image %d is "
-                                                  "straight, which CALIB_PAPER_ALGEBRAIC cannot "
-                                                  "use", i));
-    }
-
-    // Step 4. Beyond the paper, the equations are then weighted by their variance: a short arc
-    // pins its circle, and so its sphere, far less than a long one.
-    Eigen::Vector3d x = solveSpheres(circles, options.paper, nullptr);
-    if (!options.paper)
-    {
-        std::vector<Eigen::Matrix4d> covariances(n);
-        for (int i = 0; i < n; ++i)
-            covariances[i] = circleCovariance(circles[i], p[i]);
-        const int kReweightings = 2;
-        for (int pass = 0; pass < kReweightings; ++pass)
-        {
-            const Eigen::Vector4d g(x[2], x[0], x[1], 1);
-            std::vector<double> variances(n);
-            for (int i = 0; i < n; ++i)
-                variances[i] = std::max(g.dot(covariances[i] * g), 1e-300);
-            x = solveSpheres(circles, false, &variances);
-        }
-    }
-    const Eigen::Vector2d xi = x.head<2>();
-    const double f2 = (x[2] - xi.squaredNorm()) / 4;
-    if (!(f2 > 0))
-        CV_Error(Error::StsNoConv, "calibrateParacatadioptric: the spheres of the line images do "
-                                   "not meet above the image plane (no real focal length); the "
-                                   "points are not images of lines");
-
-    // Back to pixels: xi = T xi_p in the normalised frame.
-    intrinsics.center = frame.mean + frame.scale * (T * xi);
-    intrinsics.f = frame.scale * std::sqrt(f2);
+    intrinsics.center = frame.mean + frame.scale * center;
+    intrinsics.f = frame.scale * f;
     return intrinsics;
 }
 
