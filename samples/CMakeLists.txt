@@ -1,5 +1,5 @@
 # Sample programs, built into bin/.
-foreach(sample omnipara_calibrate omnipara_simulate omnipara_experiments)
+foreach(sample omnipara_calibrate omnipara_simulate omnipara_experiments omnipara_accuracy)
   add_executable(${sample} ${sample}.cpp)
   target_link_libraries(${sample} PRIVATE opencv_omnipara opencv_core opencv_imgproc opencv_imgcodecs)
   target_compile_options(${sample} PRIVATE -Wall -Wextra)

@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,19 +23,19 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "sample_utils.hpp"
+
 namespace {
 
 namespace op = cv::omnipara;
+using omnipara_samples::FailureLog;
+using omnipara_samples::kMaxTrials;
+using omnipara_samples::kSeedStride;
 
 const char* const kKeys =
         "{help h usage ? |      | print this message }"
         "{trials         | 1000 | simulated scenes per point of every curve (1 to 1000000) }"
         "{out            | .    | directory to write the PNG plots into (must exist) }";
-
-// Trial t of configuration k uses the seed k * kSeedStride + t, so a run with fewer trials
-// repeats the first scenes of a longer one.
-const int kSeedStride = 1000000;
-const int kMaxTrials = kSeedStride;
 
 // The two variants of the closed form compared in every cell.
 const int kNumMethods = 2;
@@ -75,9 +74,6 @@ struct Sweep
     std::vector<Curve> curves;
 };
 
-/// Failure reasons over the whole run, by method, with their counts.
-using FailureLog = std::map<std::string, int>;
-
 /// The state shared by all configurations of a run.
 struct Run
 {
@@ -86,48 +82,12 @@ struct Run
     FailureLog failures;
 };
 
-double median(std::vector<double> v)
-{
-    if (v.empty())
-        return std::numeric_limits<double>::quiet_NaN();
-    const size_t mid = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + mid, v.end());
-    if (v.size() % 2 == 1)
-        return v[mid];
-    return (v[mid] + *std::max_element(v.begin(), v.begin() + mid)) / 2;
-}
-
 ErrorStats statsOf(const std::vector<double>& errors)
 {
     ErrorStats s;
-    if (errors.empty())
-        return s;
-    double sumSquares = 0;
-    for (double e : errors)
-        sumSquares += e * e;
-    s.rms = std::sqrt(sumSquares / errors.size());
-    s.median = median(errors);
+    s.rms = omnipara_samples::rms(errors);
+    s.median = omnipara_samples::median(errors);
     return s;
-}
-
-/// Groups messages that differ only in their numbers (line indices, condition numbers).
-std::string withoutNumbers(const std::string& message)
-{
-    std::string out;
-    for (size_t i = 0; i < message.size(); ++i)
-    {
-        if (std::isdigit(static_cast<unsigned char>(message[i])))
-        {
-            while (i + 1 < message.size() &&
-                   (std::isalnum(static_cast<unsigned char>(message[i + 1])) ||
-                    message[i + 1] == '.' || message[i + 1] == '-' || message[i + 1] == '+'))
-                ++i;
-            out += '#';
-        }
-        else
-            out += message[i];
-    }
-    return out;
 }
 
 /// The outcome of one simulated scene: the absolute errors, or why the calibration failed.
@@ -188,7 +148,7 @@ void runTrials(op::SimulationParams scene, int flags, int trials, int firstSeed,
         if (!o.failure.empty())
         {
             ++failures;
-            ++log[std::string(method) + ": " + withoutNumbers(o.failure)];
+            ++log[std::string(method) + ": " + omnipara_samples::withoutNumbers(o.failure)];
             continue;
         }
         for (int q = 0; q < kNumQuantities; ++q)
@@ -346,16 +306,6 @@ void printTable(const std::string& title, const Sweep& sweep, Quantity q)
     std::printf("\n");
 }
 
-void printFailures(const FailureLog& log)
-{
-    std::printf("Failure reasons over the whole run (numbers replaced by #):\n");
-    if (log.empty())
-        std::printf("  none\n");
-    for (const auto& entry : log)
-        std::printf("  %6d  %s\n", entry.second, entry.first.c_str());
-    std::printf("\n");
-}
-
 // ---- Plots ------------------------------------------------------------------------------
 
 const cv::Scalar kBlack(0, 0, 0), kGrey(200, 200, 200), kWhite(255, 255, 255);
@@ -488,23 +438,7 @@ void plotPanel(const std::string& title, const std::string& yName, const Sweep& 
 
 // ---- Command line -----------------------------------------------------------------------
 
-/// cv::CommandLineParser ignores options it does not know; a misspelt --trials would then
-/// silently start the default run of several minutes.
-void rejectUnknownOptions(int argc, char** argv)
-{
-    const std::vector<std::string> known = {"help", "h", "usage", "?", "trials", "out"};
-    for (int i = 1; i < argc; ++i)
-    {
-        std::string arg = argv[i];
-        if (arg.empty() || arg[0] != '-')
-            throw std::runtime_error("unexpected argument '" + arg + "' (see --help)");
-        arg.erase(0, arg.find_first_not_of('-'));
-        const std::string name = arg.substr(0, arg.find('='));
-        if (std::find(known.begin(), known.end(), name) == known.end())
-            throw std::runtime_error("unknown option '" + std::string(argv[i]) +
-                                     "' (see --help)");
-    }
-}
+const std::vector<std::string> kOptionNames = {"help", "h", "usage", "?", "trials", "out"};
 
 int run(const cv::CommandLineParser& parser)
 {
@@ -536,7 +470,7 @@ int run(const cv::CommandLineParser& parser)
                "sigma 1 px (estimated: true aspect 1.1)", fov, CENTER);
     printTable("Fig. 3d: error of the focal length f (px) against field of view; 20 lines, "
                "sigma 1 px (estimated: true aspect 1.1)", fov, FOCAL);
-    printFailures(state.failures);
+    omnipara_samples::printFailures(state.failures);
 
     const std::filesystem::path dir(outDir);
     const std::string trialsNote = cv::format(", RMS over %d trials", trials);
@@ -569,7 +503,7 @@ int main(int argc, char** argv)
     }
     try
     {
-        rejectUnknownOptions(argc, argv);
+        omnipara_samples::rejectUnknownOptions(argc, argv, kOptionNames);
         return run(parser);
     }
     catch (const cv::Exception& e)

@@ -1,0 +1,99 @@
+// Helpers shared by the simulation samples (omnipara_experiments, omnipara_accuracy): the
+// seeds of the trials, the statistics of their errors, the grouping of their failures and the
+// check of the command line. Header-only; the samples are single files otherwise.
+#ifndef OMNIPARA_SAMPLES_SAMPLE_UTILS_HPP
+#define OMNIPARA_SAMPLES_SAMPLE_UTILS_HPP
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace omnipara_samples {
+
+// Trial t of configuration k uses the seed k * kSeedStride + t, so a run with fewer trials
+// repeats the first scenes of a longer one.
+const int kSeedStride = 1000000;
+const int kMaxTrials = kSeedStride;
+
+/// The median of v (NaN if v is empty).
+inline double median(std::vector<double> v)
+{
+    if (v.empty())
+        return std::numeric_limits<double>::quiet_NaN();
+    const size_t mid = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + mid, v.end());
+    if (v.size() % 2 == 1)
+        return v[mid];
+    return (v[mid] + *std::max_element(v.begin(), v.begin() + mid)) / 2;
+}
+
+/// The root mean square of v (NaN if v is empty).
+inline double rms(const std::vector<double>& v)
+{
+    if (v.empty())
+        return std::numeric_limits<double>::quiet_NaN();
+    double sumSquares = 0;
+    for (double e : v)
+        sumSquares += e * e;
+    return std::sqrt(sumSquares / v.size());
+}
+
+/// Groups messages that differ only in their numbers (line indices, condition numbers).
+inline std::string withoutNumbers(const std::string& message)
+{
+    std::string out;
+    for (size_t i = 0; i < message.size(); ++i)
+    {
+        if (std::isdigit(static_cast<unsigned char>(message[i])))
+        {
+            while (i + 1 < message.size() &&
+                   (std::isalnum(static_cast<unsigned char>(message[i + 1])) ||
+                    message[i + 1] == '.' || message[i + 1] == '-' || message[i + 1] == '+'))
+                ++i;
+            out += '#';
+        }
+        else
+            out += message[i];
+    }
+    return out;
+}
+
+/// Failure reasons over the whole run, by method, with their counts.
+using FailureLog = std::map<std::string, int>;
+
+inline void printFailures(const FailureLog& log)
+{
+    std::printf("Failure reasons over the whole run (numbers replaced by #):\n");
+    if (log.empty())
+        std::printf("  none\n");
+    for (const auto& entry : log)
+        std::printf("  %6d  %s\n", entry.second, entry.first.c_str());
+    std::printf("\n");
+}
+
+/// cv::CommandLineParser ignores options it does not know; a misspelt --trials would then
+/// silently start the default run of several minutes. `known` lists the names of the keys.
+inline void rejectUnknownOptions(int argc, char** argv, const std::vector<std::string>& known)
+{
+    for (int i = 1; i < argc; ++i)
+    {
+        std::string arg = argv[i];
+        if (arg.empty() || arg[0] != '-')
+            throw std::runtime_error("unexpected argument '" + arg + "' (see --help)");
+        arg.erase(0, arg.find_first_not_of('-'));
+        const std::string name = arg.substr(0, arg.find('='));
+        if (std::find(known.begin(), known.end(), name) == known.end())
+            throw std::runtime_error("unknown option '" + std::string(argv[i]) +
+                                     "' (see --help)");
+    }
+}
+
+}  // namespace omnipara_samples
+
+#endif  // OMNIPARA_SAMPLES_SAMPLE_UTILS_HPP
