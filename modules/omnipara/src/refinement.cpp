@@ -18,6 +18,9 @@ namespace {
 
 using Model = ParacatadioptricModel<double>;
 using Vec5 = Eigen::Matrix<double, 5, 1>;
+
+/// Marquardt's damping at the start, relative to the diagonal of the normal equations.
+const double kInitialDamping = 1e-4;
 using Mat5 = Eigen::Matrix<double, 5, 5>;
 
 /// Positions of the free intrinsics in (f, cx, cy, a, beta).
@@ -268,7 +271,7 @@ RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& se
 
     RefinementResult result;
     double cost = totalCost(bundle, sets, loss);
-    double mu = 1e-4;
+    double mu = kInitialDamping;
     for (int it = 0; it < maxIterations && cost > 0; ++it)
     {
         result.iterations = it + 1;
@@ -278,10 +281,13 @@ RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& se
         if (nextCost < cost)
         {
             const double decrease = (cost - nextCost) / cost;
+            const bool gaussNewton = mu <= kInitialDamping;
             bundle = next;
             cost = nextCost;
             mu = std::max(mu / 3, 1e-12);
-            if (decrease < epsilon)
+            // A small decrease after a heavily damped step says little about convergence;
+            // after a (nearly) Gauss-Newton one it means the minimum.
+            if (decrease < epsilon && gaussNewton)
                 break;
         }
         else

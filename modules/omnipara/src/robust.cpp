@@ -89,13 +89,52 @@ std::vector<Points2d> selected(const std::vector<Points2d>& sets, const std::vec
     return out;
 }
 
+/// The 99.9 % quantile of chi-square with k degrees of freedom, by Wilson and Hilferty's
+/// approximation (z = 3.09); exact for k = 1.
+double chiSquare999(double k)
+{
+    if (k <= 1)
+        return 10.828;
+    const double z = 3.09, a = 2 / (9 * k);
+    return k * std::pow(1 - a + z * std::sqrt(a), 3);
+}
+
 double InlierTest::maxRms(size_t points) const
 {
-    // Wilson and Hilferty's approximation of the chi-square quantile, z = 3.09 for 99.9 %.
-    const double k = std::max(1.0, static_cast<double>(points) - 2);
-    const double z = 3.09, a = 2 / (9 * k);
-    const double quantile = k * std::pow(1 - a + z * std::sqrt(a), 3);
-    return sigma * std::sqrt(quantile / points);
+    return sigma * std::sqrt(chiSquare999(static_cast<double>(points) - 2) / points);
+}
+
+bool InlierTest::acceptsInvariant(double invariantCost) const
+{
+    return invariantCost <= sigma * sigma * chiSquare999(1);
+}
+
+bool InlierTest::acceptsCircle(double circleCost, size_t points) const
+{
+    return circleCost <= sigma * sigma * chiSquare999(static_cast<double>(points) - 3);
+}
+
+std::vector<SetCosts> setCosts(const std::vector<Points2d>& sets, const Intrinsics& intrinsics)
+{
+    const Eigen::Matrix2d Tinv = intrinsics.affine().inverse();
+    const double f = intrinsics.f;
+    std::vector<SetCosts> costs(sets.size());
+    for (size_t i = 0; i < sets.size(); ++i)
+    {
+        Points2d u;
+        for (const Eigen::Vector2d& q : sets[i])
+            u.push_back(Tinv * (q - intrinsics.center));
+        // The line image of normal n in u, normalised as fitCircle's circles (eq. 5).
+        const Eigen::Vector3d n = fitLineImage(sets[i], intrinsics);
+        const Circle lineImage(n.z() / (4 * f), -n.x(), -n.y(), -f * n.z());
+        const Circle circle = fitCircle(u, CIRCLE_FIT_HYPER);
+        for (const Eigen::Vector2d& p : u)
+        {
+            costs[i].circle += std::pow(circleDistance(circle, p), 2);
+            costs[i].lineImage += std::pow(circleDistance(lineImage, p), 2);
+        }
+    }
+    return costs;
 }
 
 double estimatePointNoise(const std::vector<Points2d>& sets)
@@ -194,29 +233,33 @@ MaskedRefinement refineRobustly(const std::vector<Points2d>& sets, const std::ve
 
     for (int round = 0; round < kMaxDropRounds; ++round)
     {
-        const std::vector<double> rms = lineImageRms(sets, current.bundle.intrinsics);
+        const std::vector<SetCosts> costs = setCosts(sets, current.bundle.intrinsics);
         std::vector<bool> kept = current.inliers;
         for (size_t i = 0; i < n; ++i)
-            kept[i] = kept[i] && test.accepts(rms[i], sets[i].size());
+            kept[i] = kept[i] && test.acceptsCircle(costs[i].circle, sets[i].size()) &&
+                      test.acceptsInvariant(costs[i].lineImage - costs[i].circle);
         if (kept == current.inliers || std::count(kept.begin(), kept.end(), true) < 3)
             break;
         current = refineMasked(sets, kept, current.bundle.intrinsics, free, criteria, huber);
     }
 
-    // Readmission, the closest candidates first.
-    const std::vector<double> rms = lineImageRms(sets, current.bundle.intrinsics);
+    // Readmission, the closest candidates first: the joint refinement's cost increase beyond
+    // the set's own circle is what its invariant costs, camera adjustment included.
+    const std::vector<SetCosts> costs = setCosts(sets, current.bundle.intrinsics);
     std::vector<size_t> rejected;
     for (size_t i = 0; i < n; ++i)
-        if (!current.inliers[i])
+        if (!current.inliers[i] && test.acceptsCircle(costs[i].circle, sets[i].size()))
             rejected.push_back(i);
-    std::sort(rejected.begin(), rejected.end(), [&](size_t a, size_t b) { return rms[a] < rms[b]; });
+    std::sort(rejected.begin(), rejected.end(), [&](size_t a, size_t b) {
+        return costs[a].lineImage - costs[a].circle < costs[b].lineImage - costs[b].circle;
+    });
     for (size_t i : rejected)
     {
         std::vector<bool> withIt = current.inliers;
         withIt[i] = true;
         MaskedRefinement candidate =
                 refineMasked(sets, withIt, current.bundle.intrinsics, free, criteria, huber);
-        if (candidate.result.cost - current.result.cost <= test.maxCost(sets[i].size()))
+        if (test.acceptsInvariant(candidate.result.cost - current.result.cost - costs[i].circle))
             current = std::move(candidate);
     }
     return current;

@@ -28,16 +28,29 @@ struct InlierTest
     double sigma = 0;
 
     double maxRms(size_t points) const;
-    /// The same limit on a sum of squared distances.
-    double maxCost(size_t points) const
-    {
-        return std::pow(maxRms(points), 2) * points;
-    }
     bool accepts(double rms, size_t points) const
     {
         return rms <= maxRms(points);
     }
+    /// The sharper test once the camera is accurate: a set of m points whose best free circle
+    /// leaves the squared distances circleCost, and its best line image lineImageCost, is a
+    /// line image if the invariant costs what one degree of freedom of noise explains,
+    /// lineImageCost - circleCost <= sigma^2 chi^2_999(1), and the circle fits,
+    /// circleCost <= sigma^2 chi^2_999(m - 3). The invariant is what an arc of another circle
+    /// violates, and this test does not dilute it over the m - 2 degrees of freedom of
+    /// the distance test.
+    bool acceptsInvariant(double invariantCost) const;
+    bool acceptsCircle(double circleCost, size_t points) const;
 };
+
+/// For each set, the sums of squared distances to its best free circle and to its best line
+/// image for the intrinsics, both in the frame where line images are circles.
+struct SetCosts
+{
+    double circle = 0;
+    double lineImage = 0;
+};
+std::vector<SetCosts> setCosts(const std::vector<Points2d>& sets, const Intrinsics& intrinsics);
 
 /// RANSAC over line images (CALIB_ROBUST): three line images give the intrinsics in closed
 /// form, every other one votes with its distance to the line image those intrinsics fit to it;
