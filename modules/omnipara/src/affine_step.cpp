@@ -26,6 +26,16 @@ const double kMinCurvaturePerPoint = 1e-12;
                                           "determine the %s (too few of them are curved)", what));
 }
 
+/// The part of the columns of W orthogonal to the span of the columns of X, with a
+/// rank-revealing basis of the span: collinear points span fewer dimensions than X has columns.
+Eigen::MatrixXd orthogonalPart(const Eigen::MatrixXd& X, const Eigen::MatrixXd& W)
+{
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+    qr.setThreshold(1e-12);
+    const Eigen::MatrixXd U = qr.householderQ() * Eigen::MatrixXd::Identity(X.rows(), qr.rank());
+    return W - U * (U.transpose() * W);
+}
+
 /// One line image's share of M: W^T P W, where W has rows (x^2, 2xy, y^2) and P projects out
 /// the span of the columns (x, y, 1), over which the circle's center and radius are free.
 Eigen::Matrix3d circleResidualForm(const Points2d& points)
@@ -44,11 +54,7 @@ Eigen::Matrix3d circleResidualForm(const Points2d& points)
         X.row(i) << p.x(), p.y(), 1;
         W.row(i) << p.x() * p.x(), 2 * p.x() * p.y(), p.y() * p.y();
     }
-    // A rank-revealing basis of the span: collinear points span only two dimensions.
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
-    qr.setThreshold(1e-12);
-    const Eigen::MatrixXd U = Eigen::MatrixXd(qr.householderQ()).leftCols(qr.rank());
-    const Eigen::MatrixXd R = W - U * (U.transpose() * W);
+    const Eigen::MatrixXd R = orthogonalPart(X, W);
     return R.transpose() * R;
 }
 
@@ -234,21 +240,17 @@ AspectSkew estimateAspectSkewWithInvariant(const std::vector<Points2d>& sets,
         if (weights[i] == 0)
             continue;
         const int n = static_cast<int>(sets[i].size());
-        Eigen::MatrixXd X(n, 2), W(n, 3);
+        // Columns of Wb: the three of W, then the constant 4 f^2.
+        Eigen::MatrixXd X(n, 2), Wb(n, 4);
         for (int j = 0; j < n; ++j)
         {
             const Eigen::Vector2d d = sets[i][j] - xi;
             X.row(j) << d.x(), d.y();
-            W.row(j) << d.x() * d.x(), 2 * d.x() * d.y(), d.y() * d.y();
+            Wb.row(j) << d.x() * d.x(), 2 * d.x() * d.y(), d.y() * d.y(), 4 * f * f;
         }
-        const Eigen::VectorXd b = Eigen::VectorXd::Constant(n, 4 * f * f);
-        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
-        qr.setThreshold(1e-12);
-        const Eigen::MatrixXd U = Eigen::MatrixXd(qr.householderQ()).leftCols(qr.rank());
-        const Eigen::MatrixXd RW = W - U * (U.transpose() * W);
-        const Eigen::VectorXd Rb = b - U * (U.transpose() * b);
-        H += weights[i] * RW.transpose() * RW;
-        g += weights[i] * RW.transpose() * Rb;
+        const Eigen::MatrixXd R = orthogonalPart(X, Wb);
+        H += weights[i] * R.leftCols<3>().transpose() * R.leftCols<3>();
+        g += weights[i] * R.leftCols<3>().transpose() * R.col(3);
     }
     const Eigen::Vector3d theta = H.ldlt().solve(g);
     const double det = theta[0] * theta[2] - theta[1] * theta[1];
