@@ -39,7 +39,6 @@ using omnipara_samples::rms;
 const char* const kKeys =
         "{help h usage ? |      | print this message }"
         "{trials         | 1000 | simulated scenes per configuration (1 to 1000000) }";
-const std::vector<std::string> kOptionNames = {"help", "h", "usage", "?", "trials"};
 
 const cv::TermCriteria kCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
 
@@ -762,7 +761,7 @@ int main(int argc, char** argv)
     }
     try
     {
-        omnipara_samples::rejectUnknownOptions(argc, argv, kOptionNames);
+        omnipara_samples::rejectUnknownOptions(argc, argv, kKeys);
         return run(parser);
     }
     catch (const cv::Exception& e)

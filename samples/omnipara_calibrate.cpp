@@ -16,6 +16,8 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "sample_utils.hpp"
+
 namespace {
 
 const char* const kKeys =
@@ -141,6 +143,7 @@ int main(int argc, char** argv)
     }
     try
     {
+        omnipara_samples::rejectUnknownOptions(argc, argv, kKeys);
         return run(parser);
     }
     catch (const cv::Exception& e)

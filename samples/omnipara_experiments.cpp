@@ -438,7 +438,6 @@ void plotPanel(const std::string& title, const std::string& yName, const Sweep& 
 
 // ---- Command line -----------------------------------------------------------------------
 
-const std::vector<std::string> kOptionNames = {"help", "h", "usage", "?", "trials", "out"};
 
 int run(const cv::CommandLineParser& parser)
 {
@@ -503,7 +502,7 @@ int main(int argc, char** argv)
     }
     try
     {
-        omnipara_samples::rejectUnknownOptions(argc, argv, kOptionNames);
+        omnipara_samples::rejectUnknownOptions(argc, argv, kKeys);
         return run(parser);
     }
     catch (const cv::Exception& e)

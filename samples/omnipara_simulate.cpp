@@ -13,6 +13,8 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "sample_utils.hpp"
+
 namespace {
 
 const char* const kKeys =
@@ -77,6 +79,7 @@ int main(int argc, char** argv)
     }
     try
     {
+        omnipara_samples::rejectUnknownOptions(argc, argv, kKeys);
         return run(parser);
     }
     catch (const cv::Exception& e)

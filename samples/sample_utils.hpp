@@ -1,6 +1,6 @@
-// Helpers shared by the simulation samples (omnipara_experiments, omnipara_accuracy): the
-// seeds of the trials, the statistics of their errors, the grouping of their failures and the
-// check of the command line. Header-only; the samples are single files otherwise.
+// Helpers shared by the sample programs: the seeds of the simulated trials, the statistics of
+// their errors and the grouping of their failures (omnipara_experiments, omnipara_accuracy),
+// and the check of the command line (all of them). Header-only; the samples are single files otherwise.
 #ifndef OMNIPARA_SAMPLES_SAMPLE_UTILS_HPP
 #define OMNIPARA_SAMPLES_SAMPLE_UTILS_HPP
 
@@ -77,10 +77,29 @@ inline void printFailures(const FailureLog& log)
     std::printf("\n");
 }
 
-/// cv::CommandLineParser ignores options it does not know; a misspelt --trials would then
-/// silently start the default run of several minutes. `known` lists the names of the keys.
-inline void rejectUnknownOptions(int argc, char** argv, const std::vector<std::string>& known)
+/// The option names of a cv::CommandLineParser key string: "{name alias | default | help}...".
+inline std::vector<std::string> optionNames(const std::string& keys)
 {
+    std::vector<std::string> names;
+    for (size_t open = keys.find('{'); open != std::string::npos; open = keys.find('{', open + 1))
+    {
+        const std::string field = keys.substr(open + 1, keys.find('|', open) - open - 1);
+        size_t start = field.find_first_not_of(' ');
+        while (start != std::string::npos)
+        {
+            const size_t end = field.find(' ', start);
+            names.push_back(field.substr(start, end - start));
+            start = end == std::string::npos ? end : field.find_first_not_of(' ', end);
+        }
+    }
+    return names;
+}
+
+/// cv::CommandLineParser ignores options it does not know: a typo would silently fall back to
+/// the default. Throws a one-line message for any argument that is not one of `keys`' options.
+inline void rejectUnknownOptions(int argc, char** argv, const char* keys)
+{
+    const std::vector<std::string> known = optionNames(keys);
     for (int i = 1; i < argc; ++i)
     {
         std::string arg = argv[i];

@@ -146,6 +146,15 @@ TEST(OmniparaCalibrate, FailsWithOneLineOnBadInput)
                        "at least 3 line images");
 }
 
+TEST(OmniparaCalibrate, RejectsMisspeltOptions)
+{
+    // A typo must not silently fall back to the default (here: a fixed aspect ratio).
+    expectOneLineError(runSample("omnipara_calibrate", "--points=" + std::string(OMNIPARA_DATA_DIR) +
+                                 "/simulated_lines.yml --output=" + tempPath("typo.yml") +
+                                 " --estimate-aspct"),
+                       "unknown option '--estimate-aspct'");
+}
+
 TEST(OmniparaSimulate, FailsWithOneLineOnBadParameters)
 {
     expectOneLineError(runSample("omnipara_simulate", "--output=" + tempPath("x.yml") + " --fov=400"),
