@@ -52,6 +52,34 @@ std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t 
     return sets;
 }
 
+double sumOfSquares(const std::vector<Points2d>& sets, const detail::Intrinsics& intrinsics)
+{
+    const std::vector<double> rms = detail::lineImageRms(sets, intrinsics);
+    double sum = 0;
+    for (size_t i = 0; i < sets.size(); ++i)
+        sum += rms[i] * rms[i] * sets[i].size();
+    return sum;
+}
+
+/// With few line images the estimated aspect ratio can land far from the truth, in another
+/// basin of the likelihood. The closed form with the aspect ratio and skew fixed (at 1 and 0,
+/// or at the guess) is a second start; the refinement begins from whichever fits better.
+detail::Intrinsics betterStart(const std::vector<Points2d>& sets, const detail::Intrinsics& estimated,
+                               detail::ClosedFormOptions options)
+{
+    options.estimateAspect = options.estimateSkew = false;
+    detail::Intrinsics fixed;
+    try
+    {
+        fixed = detail::closedFormCalibration(sets, options);
+    }
+    catch (const cv::Exception&)
+    {
+        return estimated;  // these sets need the estimated aspect ratio to make sense
+    }
+    return sumOfSquares(sets, fixed) < sumOfSquares(sets, estimated) ? fixed : estimated;
+}
+
 void writeStdDeviations(const Eigen::Matrix<double, 5, 5>& covariance, OutputArray out)
 {
     Mat deviations(5, 1, CV_64F);
@@ -100,11 +128,14 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
         test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
         inliers = detail::findConsistentLineImages(sets, options, test, 0x6d69727266ull);
     }
-    detail::Intrinsics intrinsics = detail::closedFormCalibration(detail::selected(sets, inliers), options);
+    const std::vector<Points2d> used = detail::selected(sets, inliers);
+    detail::Intrinsics intrinsics = detail::closedFormCalibration(used, options);
 
     std::vector<double> errors = detail::lineImageRms(sets, intrinsics);
     if (refine)
     {
+        if (affine)
+            intrinsics = betterStart(used, intrinsics, options);
         detail::FreeIntrinsics free;
         free.aspect = options.estimateAspect;
         free.skew = options.estimateSkew;
