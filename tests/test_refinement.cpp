@@ -111,6 +111,29 @@ TEST(Refinement, ReachesTheCramerRaoBoundWhenEstimatingTheAspectRatio)
     checkEfficiencyAndHonesty(1.1, op::CALIB_FIX_SKEW);
 }
 
+TEST(Refinement, LeavesAFalseBasinOfTheClosedForm)
+{
+    // Five line images whose estimated aspect ratio lands at 0.014 (f near 1200) in the
+    // closed form: the refinement starts from the fixed-aspect closed form instead, which fits
+    // better, and ends within its reported deviations of the truth.
+    op::SimulationParams p;
+    p.numLines = 5;
+    p.aspectRatio = 1.1;
+    p.seed = 1000635;
+    std::vector<cv::Mat> lines;
+    cv::Mat trueK, normals;
+    op::simulateLineImages(p, lines, trueK, normals);
+    cv::Matx33d closed, refined;
+    cv::Mat sd;
+    op::calibrateParacatadioptric(lines, closed, op::CALIB_FIX_SKEW | op::CALIB_CLOSED_FORM);
+    op::calibrateParacatadioptric(lines, refined, op::CALIB_FIX_SKEW, kCriteria, sd);
+    const cv::Vec<double, 5> truth = intrinsics(cv::Matx33d(trueK));
+    ASSERT_LT(intrinsics(closed)[3], 0.5) << "the scene no longer has a false closed form";
+    const cv::Vec<double, 5> error = intrinsics(refined) - truth;
+    for (int k = 0; k < 4; ++k)
+        EXPECT_LT(std::abs(error[k]), 3 * sd.at<double>(k)) << k;
+}
+
 TEST(Refinement, NeverFitsWorseThanTheClosedForm)
 {
     for (int seed = 0; seed < 20; ++seed)
