@@ -54,10 +54,9 @@ std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t 
 
 double sumOfSquares(const std::vector<Points2d>& sets, const detail::Intrinsics& intrinsics)
 {
-    const std::vector<double> rms = detail::lineImageRms(sets, intrinsics);
     double sum = 0;
-    for (size_t i = 0; i < sets.size(); ++i)
-        sum += rms[i] * rms[i] * sets[i].size();
+    for (const Points2d& set : sets)
+        sum += std::pow(detail::lineImageRms(set, intrinsics), 2) * set.size();
     return sum;
 }
 
@@ -131,7 +130,9 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
     const std::vector<Points2d> used = detail::selected(sets, inliers);
     detail::Intrinsics intrinsics = detail::closedFormCalibration(used, options);
 
-    std::vector<double> errors = detail::lineImageRms(sets, intrinsics);
+    // Distances to the refined line images of the inliers are the bundle's, exact; the others
+    // are measured against the line images fitted with the final intrinsics.
+    std::vector<double> exact;
     if (refine)
     {
         if (affine)
@@ -147,14 +148,11 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
         intrinsics = refined.bundle.intrinsics;
         if (stdDeviations.needed())
             writeStdDeviations(refined.result.covariance, stdDeviations);
-        errors = detail::lineImageRms(sets, intrinsics);
-        // The refined line images of the inliers are the bundle's: their exact distances.
-        const std::vector<double> exact =
-                detail::lineResidualRms(refined.bundle, detail::selected(sets, inliers));
-        for (int i = 0, k = 0; i < n; ++i)
-            if (inliers[i])
-                errors[i] = exact[k++];
+        exact = detail::lineResidualRms(refined.bundle, detail::selected(sets, inliers));
     }
+    std::vector<double> errors(n);
+    for (int i = 0, k = 0; i < n; ++i)
+        errors[i] = refine && inliers[i] ? exact[k++] : detail::lineImageRms(sets[i], intrinsics);
     Mat(intrinsics.cameraMatrix()).copyTo(K);
 
     double sum2 = 0;

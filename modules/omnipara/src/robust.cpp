@@ -153,11 +153,16 @@ double estimatePointNoise(const std::vector<Points2d>& sets)
     return rms[rms.size() / 2];
 }
 
+double lineImageRms(const Points2d& set, const Intrinsics& intrinsics)
+{
+    return rmsOf(lineImageDistances(set, fitLineImage(set, intrinsics), intrinsics));
+}
+
 std::vector<double> lineImageRms(const std::vector<Points2d>& sets, const Intrinsics& intrinsics)
 {
     std::vector<double> rms;
     for (const Points2d& set : sets)
-        rms.push_back(rmsOf(lineImageDistances(set, fitLineImage(set, intrinsics), intrinsics)));
+        rms.push_back(lineImageRms(set, intrinsics));
     return rms;
 }
 

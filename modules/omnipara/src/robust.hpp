@@ -17,7 +17,9 @@ namespace detail {
 /// it is robust to them.
 double estimatePointNoise(const std::vector<Points2d>& sets);
 
-/// The RMS distance of each set to its line image fitted with `intrinsics` (fitLineImage).
+/// The RMS distance of a set to its line image fitted with `intrinsics` (fitLineImage).
+double lineImageRms(const Points2d& set, const Intrinsics& intrinsics);
+/// The same for each set.
 std::vector<double> lineImageRms(const std::vector<Points2d>& sets, const Intrinsics& intrinsics);
 
 /// Whether a set's RMS distance to its line image is what noise of deviation sigma explains:
