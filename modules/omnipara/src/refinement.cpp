@@ -274,7 +274,6 @@ RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& se
     double mu = kInitialDamping;
     for (int it = 0; it < maxIterations && cost > 0; ++it)
     {
-        result.iterations = it + 1;
         bool ok = false;
         const LineImageBundle next = step(bundle, linearize(bundle, sets, idx, loss, mu), idx, ok);
         const double nextCost = ok ? totalCost(next, sets, loss) : std::numeric_limits<double>::infinity();

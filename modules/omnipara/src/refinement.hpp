@@ -38,7 +38,6 @@ struct LineImageBundle
 
 struct RefinementResult
 {
-    int iterations = 0;
     double cost = 0;           ///< sum of (robustified) squared pixel residuals
     double sigma = 0;          ///< noise estimated from the residuals and the degrees of freedom
     /// Covariance of (f, cx, cy, a, beta) at the solution, from the final Jacobian and sigma;

@@ -19,6 +19,11 @@ const int kMaxHypotheses = 500;
 const double kConfidence = 0.999;
 /// Local optimisation: re-estimations from the inliers of a new best hypothesis.
 const int kLocalSteps = 3;
+/// CALIB_ROBUST's refinement switches from squares to Huber's loss at this many noise
+/// deviations (95 % efficiency on Gaussian noise).
+const double kHuberThreshold = 1.345;
+/// Rounds of dropping the sets that the refined camera rejects.
+const int kMaxDropRounds = 3;
 
 double rmsOf(const std::vector<double>& d)
 {
@@ -54,11 +59,6 @@ Hypothesis score(const std::vector<Points2d>& sets, const Intrinsics& intrinsics
     return h;
 }
 
-/// CALIB_ROBUST's refinement switches from squares to Huber's loss at this many noise
-/// deviations (95 % efficiency on Gaussian noise).
-const double kHuberThreshold = 1.345;
-/// Rounds of dropping the sets that the refined camera rejects.
-const int kMaxDropRounds = 3;
 
 /// The closed form on the chosen sets, or false when they do not determine a camera.
 bool estimate(const std::vector<Points2d>& sets, const std::vector<bool>& chosen,

@@ -69,7 +69,9 @@ points to their line images over the estimated intrinsics and the plane of every
 angles each): the maximum-likelihood estimate under isotropic Gaussian pixel noise. Every
 point has a latent angle along its line, so the distance is exact for elliptical line images
 too (aspect ratio or skew not 1 and 0). Levenberg-Marquardt eliminates the latent angles and
-the lines' angles block by block.
+the lines' angles block by block. When the aspect ratio or skew is estimated, it starts from
+the better fitting of the closed form and the closed form with them fixed, since with few line
+images the estimated aspect ratio can land in another basin.
 
 @param lineImagePoints The points of each line image: a vector of Nx2 single-channel or Nx1 /
 1xN 2-channel arrays, CV_32F or CV_64F, in pixels. At least 3 line images; each needs at least
@@ -79,8 +81,9 @@ repeated within a line image.
 CALIB_USE_INTRINSIC_GUESS, for the parameters that are fixed; always written, 3x3 CV_64F.
 @param flags A combination of CalibrationFlags. The default estimates the mirror center and the
 focal length only, with aspect ratio 1 and skew 0.
-@param criteria Termination of the refinement: at most maxCount iterations (COUNT), stop when
-an iteration lowers the cost by less than the fraction epsilon (EPS).
+@param criteria Termination of the refinement: at most maxCount iterations (COUNT; 100 without
+it), and stop when an undamped iteration lowers the cost by less than the fraction epsilon
+(EPS; 1e-12 without it). maxCount = 0 stops at the starting point of the refinement.
 @param stdDeviations Optional output, 5x1 CV_64F: the standard deviations of
 \f$(f, c_x, c_y, a, \beta)\f$ from the final Jacobian and the noise level estimated from the
 residuals (zero for fixed parameters, NaN when no measurement is redundant). Needs the
