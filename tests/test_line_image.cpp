@@ -184,6 +184,18 @@ TEST(FitCircle, RecoversExactCircle)
     }
 }
 
+TEST(FitCircle, RecoversTheCircleThroughThreePoints)
+{
+    // The minimum: three points determine the circle exactly, for both fits.
+    const cv::Point2d center(120, -40);
+    const cv::Mat points = arcPoints(center, 75, 0.2, 1.5, 3);
+    for (int method : kMethods)
+    {
+        SCOPED_TRACE(methodName(method));
+        expectCircle(op::fitCircle(points, method), center, 75);
+    }
+}
+
 TEST(FitCircle, RecoversExactCircleFarFromOrigin)
 {
     const cv::Point2d center(1e4, -1e4);

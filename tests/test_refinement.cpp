@@ -166,6 +166,26 @@ TEST(Refinement, ReportsZeroDeviationForFixedParameters)
     EXPECT_GT(sd.at<double>(4), 0);
 }
 
+TEST(Refinement, ReportsNaNDeviationsWithoutRedundantMeasurements)
+{
+    // Three line images of three points: 9 points, 9 unknowns (3 intrinsics, 2 angles a line):
+    // nothing is left to estimate the noise from. (Noise-free: with noise, so few points often
+    // leave no real focal length.)
+    op::SimulationParams p;
+    p.numLines = 3;
+    p.pointsPerLine = 3;
+    p.noiseSigma = 0;
+    p.seed = 12;
+    std::vector<cv::Mat> lines;
+    cv::Mat trueK, normals;
+    op::simulateLineImages(p, lines, trueK, normals);
+    cv::Matx33d K;
+    cv::Mat sd;
+    op::calibrateParacatadioptric(lines, K, kKnownAspect, kCriteria, sd);
+    for (int k = 0; k < 3; ++k)
+        EXPECT_TRUE(std::isnan(sd.at<double>(k))) << k;
+}
+
 TEST(Refinement, RefusesDeviationsWithoutRefinement)
 {
     const Scene s = simulate(3);

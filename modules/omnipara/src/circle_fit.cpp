@@ -114,9 +114,13 @@ Circle fitHyper(const Points2d& p)
         zMean += z;
     }
     zMean /= n;
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Z, Eigen::ComputeThinV);
-    const Eigen::Vector4d sigma = svd.singularValues();
+    // The full V: three points leave Z with three rows, and the circle through them is the
+    // fourth right singular vector.
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Z, Eigen::ComputeFullV);
     const Eigen::Matrix4d V = svd.matrixV();
+    if (n < 4)
+        return V.col(3);
+    const Eigen::Vector4d sigma = svd.singularValues();
     if (sigma[3] <= 1e-12 * sigma[0])
         return V.col(3);  // the points lie on a circle or line to working precision
 
