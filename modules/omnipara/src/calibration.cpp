@@ -7,6 +7,7 @@
 
 #include "closed_form.hpp"
 #include "input_arrays.hpp"
+#include "line_image.hpp"
 #include "refinement.hpp"
 #include "robust.hpp"
 
@@ -52,14 +53,6 @@ std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t 
     return sets;
 }
 
-double sumOfSquares(const std::vector<Points2d>& sets, const detail::Intrinsics& intrinsics)
-{
-    double sum = 0;
-    for (const Points2d& set : sets)
-        sum += std::pow(detail::lineImageRms(set, intrinsics), 2) * set.size();
-    return sum;
-}
-
 /// With few line images the estimated aspect ratio can land far from the truth, in another
 /// basin of the likelihood. The closed form with the aspect ratio and skew fixed (at 1 and 0,
 /// or at the guess) is a second start; the refinement begins from whichever fits better.
@@ -76,7 +69,8 @@ detail::Intrinsics betterStart(const std::vector<Points2d>& sets, const detail::
     {
         return estimated;  // these sets need the estimated aspect ratio to make sense
     }
-    return sumOfSquares(sets, fixed) < sumOfSquares(sets, estimated) ? fixed : estimated;
+    return detail::lineImageSumOfSquares(sets, fixed) < detail::lineImageSumOfSquares(sets, estimated)
+                   ? fixed : estimated;
 }
 
 void writeStdDeviations(const Eigen::Matrix<double, 5, 5>& covariance, OutputArray out)

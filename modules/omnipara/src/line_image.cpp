@@ -99,6 +99,30 @@ std::vector<double> lineImageDistances(const Points2d& pixels, const Eigen::Vect
     return d;
 }
 
+double lineImageRms(const Points2d& set, const Intrinsics& intrinsics)
+{
+    double sum2 = 0;
+    for (double d : lineImageDistances(set, fitLineImage(set, intrinsics), intrinsics))
+        sum2 += d * d;
+    return std::sqrt(sum2 / set.size());
+}
+
+std::vector<double> lineImageRms(const std::vector<Points2d>& sets, const Intrinsics& intrinsics)
+{
+    std::vector<double> rms;
+    for (const Points2d& set : sets)
+        rms.push_back(lineImageRms(set, intrinsics));
+    return rms;
+}
+
+double lineImageSumOfSquares(const std::vector<Points2d>& sets, const Intrinsics& intrinsics)
+{
+    double sum = 0;
+    for (const Points2d& set : sets)
+        sum += std::pow(lineImageRms(set, intrinsics), 2) * set.size();
+    return sum;
+}
+
 }  // namespace detail
 
 Vec3d fitLineImage(InputArray points, InputArray K)

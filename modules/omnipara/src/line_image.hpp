@@ -17,6 +17,14 @@ Eigen::Vector3d fitLineImage(const Points2d& pixels, const Intrinsics& intrinsic
 std::vector<double> lineImageDistances(const Points2d& pixels, const Eigen::Vector3d& normal,
                                        const Intrinsics& intrinsics);
 
+/// The RMS distance of a set to its line image fitted with `intrinsics`.
+double lineImageRms(const Points2d& set, const Intrinsics& intrinsics);
+/// The same for each set.
+std::vector<double> lineImageRms(const std::vector<Points2d>& sets, const Intrinsics& intrinsics);
+/// The sum over the sets of their squared distances to their fitted line images: how well
+/// intrinsics explain the sets.
+double lineImageSumOfSquares(const std::vector<Points2d>& sets, const Intrinsics& intrinsics);
+
 }  // namespace detail
 }  // namespace omnipara
 }  // namespace cv

@@ -25,14 +25,6 @@ const double kHuberThreshold = 1.345;
 /// Rounds of dropping the sets that the refined camera rejects.
 const int kMaxDropRounds = 3;
 
-double rmsOf(const std::vector<double>& d)
-{
-    double sum2 = 0;
-    for (double x : d)
-        sum2 += x * x;
-    return std::sqrt(sum2 / d.size());
-}
-
 struct Hypothesis
 {
     double cost = std::numeric_limits<double>::infinity();
@@ -151,19 +143,6 @@ double estimatePointNoise(const std::vector<Points2d>& sets)
     }
     std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
     return rms[rms.size() / 2];
-}
-
-double lineImageRms(const Points2d& set, const Intrinsics& intrinsics)
-{
-    return rmsOf(lineImageDistances(set, fitLineImage(set, intrinsics), intrinsics));
-}
-
-std::vector<double> lineImageRms(const std::vector<Points2d>& sets, const Intrinsics& intrinsics)
-{
-    std::vector<double> rms;
-    for (const Points2d& set : sets)
-        rms.push_back(lineImageRms(set, intrinsics));
-    return rms;
 }
 
 std::vector<bool> findConsistentLineImages(const std::vector<Points2d>& sets,

@@ -17,11 +17,6 @@ namespace detail {
 /// it is robust to them.
 double estimatePointNoise(const std::vector<Points2d>& sets);
 
-/// The RMS distance of a set to its line image fitted with `intrinsics` (fitLineImage).
-double lineImageRms(const Points2d& set, const Intrinsics& intrinsics);
-/// The same for each set.
-std::vector<double> lineImageRms(const std::vector<Points2d>& sets, const Intrinsics& intrinsics);
-
 /// Whether a set's RMS distance to its line image is what noise of deviation sigma explains:
 /// m squared distances to a curve with 2 free parameters sum to sigma^2 chi^2(m - 2), and the
 /// test accepts up to its 99.9 % quantile.
