@@ -111,11 +111,11 @@ TEST(Refinement, ReachesTheCramerRaoBoundWhenEstimatingTheAspectRatio)
     checkEfficiencyAndHonesty(1.1, op::CALIB_FIX_SKEW);
 }
 
-TEST(Refinement, LeavesAFalseBasinOfTheClosedForm)
+TEST(Calibration, EscapesAFalseBasinOfTheFirstAspectEstimate)
 {
-    // Five line images whose estimated aspect ratio lands at 0.014 (f near 1200) in the
-    // closed form: the refinement starts from the fixed-aspect closed form instead, which fits
-    // better, and ends within its reported deviations of the truth.
+    // Five line images whose first aspect estimate (section 3.1, step 2) lands at 0.014, with f
+    // near 1200: the passes with the invariant from the fixed aspect ratio fit better, and
+    // both the closed form and the refinement end near the truth.
     op::SimulationParams p;
     p.numLines = 5;
     p.aspectRatio = 1.1;
@@ -128,10 +128,13 @@ TEST(Refinement, LeavesAFalseBasinOfTheClosedForm)
     op::calibrateParacatadioptric(lines, closed, op::CALIB_FIX_SKEW | op::CALIB_CLOSED_FORM);
     op::calibrateParacatadioptric(lines, refined, op::CALIB_FIX_SKEW, kCriteria, sd);
     const cv::Vec<double, 5> truth = intrinsics(cv::Matx33d(trueK));
-    ASSERT_LT(intrinsics(closed)[3], 0.5) << "the scene no longer has a false closed form";
-    const cv::Vec<double, 5> error = intrinsics(refined) - truth;
+    const cv::Vec<double, 5> closedError = intrinsics(closed) - truth;
+    const cv::Vec<double, 5> refinedError = intrinsics(refined) - truth;
     for (int k = 0; k < 4; ++k)
-        EXPECT_LT(std::abs(error[k]), 3 * sd.at<double>(k)) << k;
+    {
+        EXPECT_LT(std::abs(closedError[k]), 5 * sd.at<double>(k)) << k;
+        EXPECT_LT(std::abs(refinedError[k]), 3 * sd.at<double>(k)) << k;
+    }
 }
 
 TEST(Refinement, NeverFitsWorseThanTheClosedForm)

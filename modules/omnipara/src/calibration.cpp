@@ -53,26 +53,6 @@ std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t 
     return sets;
 }
 
-/// With few line images the estimated aspect ratio can land far from the truth, in another
-/// basin of the likelihood. The closed form with the aspect ratio and skew fixed (at 1 and 0,
-/// or at the guess) is a second start; the refinement begins from whichever fits better.
-detail::Intrinsics betterStart(const std::vector<Points2d>& sets, const detail::Intrinsics& estimated,
-                               detail::ClosedFormOptions options)
-{
-    options.estimateAspect = options.estimateSkew = false;
-    detail::Intrinsics fixed;
-    try
-    {
-        fixed = detail::closedFormCalibration(sets, options);
-    }
-    catch (const cv::Exception&)
-    {
-        return estimated;  // these sets need the estimated aspect ratio to make sense
-    }
-    return detail::lineImageSumOfSquares(sets, fixed) < detail::lineImageSumOfSquares(sets, estimated)
-                   ? fixed : estimated;
-}
-
 void writeStdDeviations(const Eigen::Matrix<double, 5, 5>& covariance, OutputArray out)
 {
     Mat deviations(5, 1, CV_64F);
@@ -129,8 +109,6 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
     std::vector<double> exact;
     if (refine)
     {
-        if (affine)
-            intrinsics = betterStart(used, intrinsics, options);
         detail::FreeIntrinsics free;
         free.aspect = options.estimateAspect;
         free.skew = options.estimateSkew;

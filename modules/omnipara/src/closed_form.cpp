@@ -8,6 +8,7 @@
 #include <Eigen/SVD>
 
 #include "circle_fit.hpp"
+#include "line_image.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -151,6 +152,27 @@ void centerAndFocal(const std::vector<Points2d>& q, const AspectSkew& as, bool p
     f = std::sqrt(f2);
 }
 
+/// The passes of estimateAspectSkewWithInvariant and of steps 3 and 4 from a start, in the
+/// frame of q.
+Intrinsics withInvariant(const std::vector<Points2d>& q, const std::vector<double>& weights,
+                         const ClosedFormOptions& options, AspectSkew as, Eigen::Vector2d center,
+                         double f)
+{
+    const int kInvariantPasses = 2;
+    for (int pass = 0; pass < kInvariantPasses; ++pass)
+    {
+        as = estimateAspectSkewWithInvariant(q, weights, center, f, options.estimateAspect,
+                                             options.estimateSkew, options.fixed, as);
+        centerAndFocal(q, as, false, center, f);
+    }
+    Intrinsics intrinsics;
+    intrinsics.aspect = as.aspect;
+    intrinsics.skew = as.skew;
+    intrinsics.center = center;
+    intrinsics.f = f;
+    return intrinsics;
+}
+
 }  // namespace
 
 Intrinsics closedFormCalibration(const std::vector<Points2d>& sets, const ClosedFormOptions& options)
@@ -181,14 +203,31 @@ Intrinsics closedFormCalibration(const std::vector<Points2d>& sets, const Closed
     Eigen::Vector2d center;
     double f;
     centerAndFocal(q, as, options.paper, center, f);
-    const int kInvariantPasses = 2;
-    for (int pass = 0; affine && !options.paper && pass < kInvariantPasses; ++pass)
+    if (affine && !options.paper)
     {
-        // Beyond the paper: the aspect ratio and skew once more, with the invariant, and the
-        // center and focal length that go with them.
-        as = estimateAspectSkewWithInvariant(q, weights, center, f, options.estimateAspect,
-                                             options.estimateSkew, options.fixed, as);
-        centerAndFocal(q, as, false, center, f);
+        // Beyond the paper: the aspect ratio and skew once more, with the invariant. With few
+        // line images the first estimate can be far off, in another basin; the same passes
+        // from the fixed aspect ratio and skew (1 and 0, or the guess) are a second start,
+        // and the better fitting of the two wins.
+        Intrinsics estimated = withInvariant(q, weights, options, as, center, f);
+        Intrinsics fixedStart;
+        try
+        {
+            Eigen::Vector2d c0;
+            double f0;
+            centerAndFocal(q, options.fixed, false, c0, f0);
+            fixedStart = withInvariant(q, weights, options, options.fixed, c0, f0);
+            if (lineImageSumOfSquares(q, fixedStart) < lineImageSumOfSquares(q, estimated))
+                estimated = fixedStart;
+        }
+        catch (const cv::Exception&)
+        {
+            // The line images make no sense with the fixed values: keep the first start.
+        }
+        as.aspect = estimated.aspect;
+        as.skew = estimated.skew;
+        center = estimated.center;
+        f = estimated.f;
     }
 
     Intrinsics intrinsics;

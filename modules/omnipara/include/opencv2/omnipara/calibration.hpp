@@ -62,16 +62,19 @@ By default the circles are fitted with CIRCLE_FIT_HYPER, each circle's residual 
 divided by its radius, and each sphere's equation in step 3 is normalised by
 \f$\sqrt{D^2 + E^2 - 4AF}\f$ and then weighted by its variance as the circle fit propagates it,
 so that short arcs count for less: near-straight arcs do not dominate and straight line images
-are ordinary inputs. CALIB_PAPER_ALGEBRAIC keeps the paper's weights.
+are ordinary inputs. When the aspect ratio or skew is estimated, two more linear passes
+estimate them with the invariant, \f$(q - \xi)^T Q (q - \xi) - m_i^T (q - \xi) - 4f^2 = 0\f$
+being linear in \f$Q\f$ and in each line's \f$m_i\f$; they run from the first estimate and from
+the fixed values (1 and 0, or the guess), and the better fitting result is kept, since with few
+line images the first estimate can land in another basin. CALIB_PAPER_ALGEBRAIC keeps the
+paper's weights and skips these passes.
 
 The refinement (unless CALIB_CLOSED_FORM) minimises the sum of squared pixel distances of the
 points to their line images over the estimated intrinsics and the plane of every line (two
 angles each): the maximum-likelihood estimate under isotropic Gaussian pixel noise. Every
 point has a latent angle along its line, so the distance is exact for elliptical line images
 too (aspect ratio or skew not 1 and 0). Levenberg-Marquardt eliminates the latent angles and
-the lines' angles block by block. When the aspect ratio or skew is estimated, it starts from
-the better fitting of the closed form and the closed form with them fixed, since with few line
-images the estimated aspect ratio can land in another basin.
+the lines' angles block by block.
 
 @param lineImagePoints The points of each line image: a vector of Nx2 single-channel or Nx1 /
 1xN 2-channel arrays, CV_32F or CV_64F, in pixels. At least 3 line images; each needs at least
