@@ -196,45 +196,50 @@ Intrinsics closedFormCalibration(const std::vector<Points2d>& sets, const Closed
             const double A = fitCircle(q[i], CIRCLE_FIT_HYPER)[0];
             weights[i] = A * A;
         }
-    AspectSkew as = estimateAspectSkew(q, weights, options.estimateAspect,
+    const AspectSkew as = estimateAspectSkew(q, weights, options.estimateAspect,
                                              options.estimateSkew, options.fixed);
 
     // Steps 3 and 4.
-    Eigen::Vector2d center;
-    double f;
-    centerAndFocal(q, as, options.paper, center, f);
-    if (affine && !options.paper)
+    Intrinsics intrinsics;
+    if (!affine || options.paper)
+    {
+        centerAndFocal(q, as, options.paper, intrinsics.center, intrinsics.f);
+        intrinsics.aspect = as.aspect;
+        intrinsics.skew = as.skew;
+    }
+    else
     {
         // Beyond the paper: the aspect ratio and skew once more, with the invariant. With few
-        // line images the first estimate can be far off, in another basin; the same passes
-        // from the fixed aspect ratio and skew (1 and 0, or the guess) are a second start,
-        // and the better fitting of the two wins.
-        Intrinsics estimated = withInvariant(q, weights, options, as, center, f);
-        Intrinsics fixedStart;
-        try
+        // line images the first estimate can be far off, in another basin (or leave no real
+        // focal length); the same passes from the fixed aspect ratio and skew (1 and 0, or the
+        // guess) are a second start, and the better fitting of the two wins.
+        std::vector<Intrinsics> candidates;
+        std::vector<cv::Exception> failures;
+        for (const AspectSkew& start : {as, options.fixed})
         {
-            Eigen::Vector2d c0;
-            double f0;
-            centerAndFocal(q, options.fixed, false, c0, f0);
-            fixedStart = withInvariant(q, weights, options, options.fixed, c0, f0);
-            if (lineImageSumOfSquares(q, fixedStart) < lineImageSumOfSquares(q, estimated))
-                estimated = fixedStart;
+            try
+            {
+                Eigen::Vector2d center;
+                double f;
+                centerAndFocal(q, start, false, center, f);
+                candidates.push_back(withInvariant(q, weights, options, start, center, f));
+            }
+            catch (const cv::Exception& e)
+            {
+                failures.push_back(e);
+            }
         }
-        catch (const cv::Exception&)
-        {
-            // The line images make no sense with the fixed values: keep the first start.
-        }
-        as.aspect = estimated.aspect;
-        as.skew = estimated.skew;
-        center = estimated.center;
-        f = estimated.f;
+        if (candidates.empty())
+            throw failures.front();
+        intrinsics = candidates.front();
+        for (const Intrinsics& c : candidates)
+            if (lineImageSumOfSquares(q, c) < lineImageSumOfSquares(q, intrinsics))
+                intrinsics = c;
     }
 
-    Intrinsics intrinsics;
-    intrinsics.aspect = as.aspect;
-    intrinsics.skew = as.skew;
-    intrinsics.center = frame.mean + frame.scale * center;
-    intrinsics.f = frame.scale * f;
+    // Back to pixels.
+    intrinsics.center = frame.mean + frame.scale * intrinsics.center;
+    intrinsics.f *= frame.scale;
     return intrinsics;
 }
 
