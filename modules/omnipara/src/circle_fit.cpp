@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 namespace cv {
@@ -114,12 +115,17 @@ Circle fitHyper(const Points2d& p)
         zMean += z;
     }
     zMean /= n;
-    // The full V: three points leave Z with three rows, and the circle through them is the
-    // fourth right singular vector.
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Z, Eigen::ComputeFullV);
-    const Eigen::Matrix4d V = svd.matrixV();
     if (n < 4)
-        return V.col(3);
+    {
+        // The circle through three points: the null vector of Z (the full V of its SVD).
+        const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Z, Eigen::ComputeFullV);
+        return svd.matrixV().col(3);
+    }
+    // Z = QR: R has Z's singular values and right singular vectors, and its SVD is 4x4.
+    const Eigen::Matrix4d R = Eigen::HouseholderQR<Eigen::MatrixXd>(Z).matrixQR()
+                                      .topRows<4>().triangularView<Eigen::Upper>();
+    const Eigen::JacobiSVD<Eigen::Matrix4d> svd(R, Eigen::ComputeFullV);
+    const Eigen::Matrix4d V = svd.matrixV();
     const Eigen::Vector4d sigma = svd.singularValues();
     if (sigma[3] <= 1e-12 * sigma[0])
         return V.col(3);  // the points lie on a circle or line to working precision
