@@ -32,8 +32,10 @@ enum CalibrationFlags {
     stdDeviations). With CALIB_PAPER_ALGEBRAIC this is the paper's algorithm alone. */
     CALIB_CLOSED_FORM = 1 << 4,
     /** @brief Reject point sets that are not line images (arcs of other circles, the mirror
-    rim): RANSAC over line images, then refinement with Huber's loss. inlierMask tells which
-    sets were kept. */
+    rim): RANSAC over line images, then refinement with Huber's loss, with each set tested by
+    a chi-square test of its invariant (one degree of freedom, at 99.9 %) to be dropped or
+    readmitted. inlierMask tells which sets were kept. Needs the refinement for the test;
+    with CALIB_CLOSED_FORM only RANSAC's distance test applies. */
     CALIB_ROBUST = 1 << 5
 };
 
