@@ -293,6 +293,25 @@ TEST(RobustCalibration, RejectsArcsThatAreNotLineImages)
     EXPECT_LT(std::sqrt(robustErr2 / cleanErr2), 1.3);
 }
 
+TEST(RobustCalibration, WorksWithTheClosedFormAlone)
+{
+    const std::vector<int> impostors = {1, 4, 7, 10, 13, 16};
+    const Scene s = simulate(400);
+    const std::vector<cv::Mat> data = contaminate(s, impostors, 400);
+    cv::Matx33d K;
+    cv::Mat mask;
+    op::calibrateParacatadioptric(data, K, kKnownAspect | op::CALIB_ROBUST | op::CALIB_CLOSED_FORM,
+                                  kCriteria, cv::noArray(), cv::noArray(), mask);
+    int flagged = 0;
+    for (int i : impostors)
+        flagged += mask.at<uchar>(i) == 0;
+    EXPECT_GE(flagged, 5);
+    // 14 genuine line images, 1 px noise: the closed form is within a few pixels.
+    const cv::Vec<double, 5> error = intrinsics(K) - intrinsics(s.K);
+    EXPECT_LT(std::hypot(error[1], error[2]), 15);
+    EXPECT_LT(std::abs(error[0]), 5);
+}
+
 TEST(RobustCalibration, KeepsEverythingOnCleanData)
 {
     const Scene s = simulate(8);
