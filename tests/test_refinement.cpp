@@ -285,9 +285,11 @@ TEST(RobustCalibration, RejectsArcsThatAreNotLineImages)
     }
     // Some random arcs are line images to within the noise, and no test can tell them from
     // real ones; over 180 impostors, more than 85 % are flagged (the bench measures the rate
-    // on 1000 trials), and a genuine set is rarely rejected (0.1 % by the test's design).
+    // on 1000 trials). A genuine set is rejected about 1 % of the time by design (the final
+    // leave-one-out test at 99 %): about 4 of these 420, and more than 12 would happen with a
+    // probability below 0.1 %.
     EXPECT_GT(flagged, 0.85 * trials * impostors.size());
-    EXPECT_LE(wronglyRejected, 3);
+    EXPECT_LE(wronglyRejected, 12);
     // The estimate is about as good as without the impostors: 1.3 allows for the spread of
     // 30 trials.
     EXPECT_LT(std::sqrt(robustErr2 / cleanErr2), 1.3);

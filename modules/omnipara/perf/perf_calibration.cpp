@@ -1,6 +1,6 @@
 // Google Benchmark of calibrateParacatadioptric on the paper's scenes (section 4.1): the closed
-// form alone and with the maximum-likelihood refinement, for 20 lines of 20 points and for
-// 100 lines of 100 points. Run build/bin/omnipara_perf; the machine's load moves absolute
+// form alone, with the maximum-likelihood refinement, and CALIB_ROBUST (on clean scenes: the
+// price of the tests), for 20 lines of 20 points and for 100 lines of 100 points. Run build/bin/omnipara_perf; the machine's load moves absolute
 // times, the ratios between the rows of one run hold.
 #include <vector>
 
@@ -39,6 +39,9 @@ BENCHMARK_CAPTURE(BM_Calibrate, closed_form, kKnownAspect | op::CALIB_CLOSED_FOR
         ->ArgNames({"lines", "points"})->Args({20, 20})->Args({100, 100})
         ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Calibrate, refined, kKnownAspect)
+        ->ArgNames({"lines", "points"})->Args({20, 20})->Args({100, 100})
+        ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Calibrate, robust, kKnownAspect | op::CALIB_ROBUST)
         ->ArgNames({"lines", "points"})->Args({20, 20})->Args({100, 100})
         ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Calibrate, refined_aspect, int(op::CALIB_FIX_SKEW))

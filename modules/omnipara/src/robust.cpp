@@ -24,6 +24,8 @@ const int kLocalSteps = 3;
 const double kHuberThreshold = 1.345;
 /// Rounds of dropping the sets that the refined camera rejects.
 const int kMaxDropRounds = 3;
+/// The 99 % quantile of chi-square with one degree of freedom.
+const double kLeaveOneOutQuantile = 6.635;
 
 struct Hypothesis
 {
@@ -96,9 +98,9 @@ double InlierTest::maxRms(size_t points) const
     return sigma * std::sqrt(chiSquare999(static_cast<double>(points) - 2) / points);
 }
 
-bool InlierTest::acceptsInvariant(double invariantCost) const
+bool InlierTest::acceptsInvariant(double invariantCost, double quantile) const
 {
-    return invariantCost <= sigma * sigma * chiSquare999(1);
+    return invariantCost <= sigma * sigma * (quantile > 0 ? quantile : chiSquare999(1));
 }
 
 bool InlierTest::acceptsCircle(double circleCost, size_t points) const
@@ -246,6 +248,25 @@ MaskedRefinement refineRobustly(const std::vector<Points2d>& sets, const std::ve
         if (test.acceptsInvariant(candidate.result.cost - current.result.cost - costs[i].circle))
             current = std::move(candidate);
     }
+
+    // Last, each kept set against the camera refined without it: a set that pulled the camera
+    // towards itself passes the tests above more easily than it should. The 99 % quantile
+    // here: a genuine set lost costs a little variance, an arc kept biases the camera.
+    const std::vector<SetCosts> last = setCosts(sets, current.bundle.intrinsics);
+    std::vector<bool> confirmed = current.inliers;
+    for (size_t i = 0; i < n; ++i)
+    {
+        std::vector<bool> without = current.inliers;
+        without[i] = false;
+        if (!current.inliers[i] || std::count(without.begin(), without.end(), true) < 3)
+            continue;
+        const MaskedRefinement other =
+                refineMasked(sets, without, current.bundle.intrinsics, free, criteria, huber);
+        confirmed[i] = test.acceptsInvariant(current.result.cost - other.result.cost - last[i].circle,
+                                             kLeaveOneOutQuantile);
+    }
+    if (confirmed != current.inliers && std::count(confirmed.begin(), confirmed.end(), true) >= 3)
+        current = refineMasked(sets, confirmed, current.bundle.intrinsics, free, criteria, huber);
     return current;
 }
 

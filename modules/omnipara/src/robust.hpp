@@ -35,8 +35,8 @@ struct InlierTest
     /// lineImageCost - circleCost <= sigma^2 chi^2_999(1), and the circle fits,
     /// circleCost <= sigma^2 chi^2_999(m - 3). The invariant is what an arc of another circle
     /// violates, and this test does not dilute it over the m - 2 degrees of freedom of
-    /// the distance test.
-    bool acceptsInvariant(double invariantCost) const;
+    /// the distance test. A positive `quantile` replaces the 99.9 % one.
+    bool acceptsInvariant(double invariantCost, double quantile = 0) const;
     bool acceptsCircle(double circleCost, size_t points) const;
 };
 
@@ -75,7 +75,8 @@ MaskedRefinement refineMasked(const std::vector<Points2d>& sets, const std::vect
 /// CALIB_ROBUST after RANSAC: refines with Huber's loss, drops the sets the refined camera
 /// rejects until none is left to drop, then readmits each rejected set whose joint refinement
 /// raises the cost by no more than its noise explains (a likelihood-ratio test; a set can fail
-/// the distance test against a camera that its own absence has biased).
+/// the distance test against a camera that its own absence has biased), and last confirms each
+/// kept set against the camera refined without it.
 MaskedRefinement refineRobustly(const std::vector<Points2d>& sets, const std::vector<bool>& inliers,
                                 const Intrinsics& start, const FreeIntrinsics& free,
                                 const TermCriteria& criteria, const InlierTest& test);
