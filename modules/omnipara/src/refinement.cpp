@@ -98,6 +98,8 @@ struct LineBlock
     Eigen::Matrix2d HddInv;
     Eigen::Vector2d gd;
     std::vector<PointBlock> points;
+    Mat5 S;  ///< the line's share of the reduced system
+    Vec5 b;
 };
 
 /// The Gauss-Newton system reduced to the free intrinsics, with Marquardt's damping mu on
@@ -177,8 +179,10 @@ ReducedSystem linearize(const LineImageBundle& bundle, const std::vector<Points2
         line.HddInv = Hdd.inverse();
         line.Hcd = Hcd;
         line.gd = gd;
-        sys.S += Hcc - Hcd * line.HddInv * Hcd.transpose();
-        sys.b += gc - Hcd * (line.HddInv * gd);
+        line.S = Hcc - Hcd * line.HddInv * Hcd.transpose();
+        line.b = gc - Hcd * (line.HddInv * gd);
+        sys.S += line.S;
+        sys.b += line.b;
     }
     sys.S.diagonal() += mu * diagCC;
     return sys;
@@ -326,6 +330,35 @@ std::vector<double> lineResidualRms(const LineImageBundle& bundle, const std::ve
         rms[i] = std::sqrt(sum2 / sets[i].size());
     }
     return rms;
+}
+
+std::vector<double> leaveOneOutCosts(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                                     const FreeIntrinsics& free, double huberThreshold)
+{
+    const std::vector<int> idx = freeIndices(free);
+    Loss loss;
+    loss.threshold = huberThreshold;
+    const ReducedSystem sys = linearize(bundle, sets, idx, loss, 0);
+    const int k = sys.k;
+    const Vec5 params = bundle.intrinsics.params();
+    std::vector<double> increase(sets.size());
+    for (size_t i = 0; i < sets.size(); ++i)
+    {
+        double own = 0;
+        for (size_t j = 0; j < sets[i].size(); ++j)
+        {
+            Eigen::Vector2d pixel;
+            Model::project(params, rayOf(bundle.rotations[i], bundle.phi[i][j]), pixel);
+            own += loss.cost((pixel - sets[i][j]).norm());
+        }
+        // Without line i the others' gradient is -b_i; one Gauss-Newton step on their system
+        // S - S_i lowers their cost by b_i^T (S - S_i)^-1 b_i.
+        const LineBlock& line = sys.lines[i];
+        const Eigen::MatrixXd others = (sys.S - line.S).topLeftCorner(k, k);
+        const Eigen::VectorXd bi = line.b.head(k);
+        increase[i] = own + bi.dot(others.ldlt().solve(bi));
+    }
+    return increase;
 }
 
 Eigen::Matrix<double, 5, 5> cramerRaoBound(const std::vector<Points2d>& sets,

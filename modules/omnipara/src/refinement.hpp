@@ -55,6 +55,13 @@ RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& se
 /// line image, at the latent angles of the bundle).
 std::vector<double> lineResidualRms(const LineImageBundle& bundle, const std::vector<Points2d>& sets);
 
+/// For each line of a refined bundle, how much the total cost exceeds that of the best fit
+/// without the line: the line's own cost plus what the other lines regain once the camera no
+/// longer has to serve it, to first order (one Gauss-Newton step from the joint optimum).
+/// A likelihood-ratio statistic of the line, at the price of one linearisation for all lines.
+std::vector<double> leaveOneOutCosts(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                                     const FreeIntrinsics& free, double huberThreshold = 0);
+
 /// The inverse of the Fisher information of the free intrinsics for the noise-free pixels
 /// `sets` of a camera `intrinsics` and pixel noise sigma, the other unknowns being nuisance
 /// parameters: the Cramer-Rao bound, in the layout of RefinementResult::covariance.

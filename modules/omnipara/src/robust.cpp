@@ -253,18 +253,12 @@ MaskedRefinement refineRobustly(const std::vector<Points2d>& sets, const std::ve
     // towards itself passes the tests above more easily than it should. The 99 % quantile
     // here: a genuine set lost costs a little variance, an arc kept biases the camera.
     const std::vector<SetCosts> last = setCosts(sets, current.bundle.intrinsics);
+    const std::vector<double> increase = leaveOneOutCosts(
+            current.bundle, selected(sets, current.inliers), free, huber);
     std::vector<bool> confirmed = current.inliers;
-    for (size_t i = 0; i < n; ++i)
-    {
-        std::vector<bool> without = current.inliers;
-        without[i] = false;
-        if (!current.inliers[i] || std::count(without.begin(), without.end(), true) < 3)
-            continue;
-        const MaskedRefinement other =
-                refineMasked(sets, without, current.bundle.intrinsics, free, criteria, huber);
-        confirmed[i] = test.acceptsInvariant(current.result.cost - other.result.cost - last[i].circle,
-                                             kLeaveOneOutQuantile);
-    }
+    for (size_t i = 0, k = 0; i < n; ++i)
+        if (current.inliers[i])
+            confirmed[i] = test.acceptsInvariant(increase[k++] - last[i].circle, kLeaveOneOutQuantile);
     if (confirmed != current.inliers && std::count(confirmed.begin(), confirmed.end(), true) >= 3)
         current = refineMasked(sets, confirmed, current.bundle.intrinsics, free, criteria, huber);
     return current;
