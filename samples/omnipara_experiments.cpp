@@ -494,24 +494,5 @@ int run(const cv::CommandLineParser& parser)
 
 int main(int argc, char** argv)
 {
-    const cv::CommandLineParser parser(argc, argv, kKeys);
-    if (parser.has("help"))
-    {
-        parser.printMessage();
-        return 0;
-    }
-    try
-    {
-        omnipara_samples::rejectUnknownOptions(argc, argv, kKeys);
-        return run(parser);
-    }
-    catch (const cv::Exception& e)
-    {
-        std::fprintf(stderr, "omnipara_experiments: %s\n", e.err.c_str());
-    }
-    catch (const std::exception& e)
-    {
-        std::fprintf(stderr, "omnipara_experiments: %s\n", e.what());
-    }
-    return 1;
+    return omnipara_samples::runMain(argc, argv, "omnipara_experiments", kKeys, run);
 }

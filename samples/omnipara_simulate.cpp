@@ -10,7 +10,6 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/omnipara.hpp>
 
 #include "sample_utils.hpp"
@@ -69,26 +68,5 @@ int run(const cv::CommandLineParser& parser)
 
 int main(int argc, char** argv)
 {
-    // Errors reach the user as one line from this program, not as OpenCV's log.
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    const cv::CommandLineParser parser(argc, argv, kKeys);
-    if (parser.has("help"))
-    {
-        parser.printMessage();
-        return 0;
-    }
-    try
-    {
-        omnipara_samples::rejectUnknownOptions(argc, argv, kKeys);
-        return run(parser);
-    }
-    catch (const cv::Exception& e)
-    {
-        std::fprintf(stderr, "omnipara_simulate: %s\n", e.err.c_str());
-    }
-    catch (const std::exception& e)
-    {
-        std::fprintf(stderr, "omnipara_simulate: %s\n", e.what());
-    }
-    return 1;
+    return omnipara_samples::runMain(argc, argv, "omnipara_simulate", kKeys, run);
 }

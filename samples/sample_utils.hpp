@@ -14,6 +14,9 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+
 namespace omnipara_samples {
 
 // Trial t of configuration k uses the seed k * kSeedStride + t, so a run with fewer trials
@@ -111,6 +114,35 @@ inline void rejectUnknownOptions(int argc, char** argv, const char* keys)
             throw std::runtime_error("unknown option '" + std::string(argv[i]) +
                                      "' (see --help)");
     }
+}
+
+/// The main of every sample: --help prints the usage; an unknown option, a cv::Exception or
+/// another exception from `run` ends the program with status 1 and one line on stderr, in
+/// place of OpenCV's log.
+inline int runMain(int argc, char** argv, const char* name, const char* keys,
+                   int (*run)(const cv::CommandLineParser&))
+{
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    const cv::CommandLineParser parser(argc, argv, keys);
+    if (parser.has("help"))
+    {
+        parser.printMessage();
+        return 0;
+    }
+    try
+    {
+        rejectUnknownOptions(argc, argv, keys);
+        return run(parser);
+    }
+    catch (const cv::Exception& e)
+    {
+        std::fprintf(stderr, "%s: %s\n", name, e.err.c_str());
+    }
+    catch (const std::exception& e)
+    {
+        std::fprintf(stderr, "%s: %s\n", name, e.what());
+    }
+    return 1;
 }
 
 }  // namespace omnipara_samples
