@@ -27,6 +27,24 @@ double angleDegrees(const cv::Vec3d& a, const cv::Vec3d& b)
     return std::acos(std::max(-1.0, std::min(1.0, a.dot(b)))) * 180 / CV_PI;
 }
 
+/// The rays of a line image's pixels.
+std::vector<cv::Vec3d> raysOf(const cv::Mat& pixels, const cv::Matx33d& K)
+{
+    std::vector<cv::Vec3d> rays;
+    op::backprojectPoints(pixels, rays, K);
+    return rays;
+}
+
+/// The largest angle between two of the rays, in degrees.
+double widestAngle(const std::vector<cv::Vec3d>& rays)
+{
+    double widest = 0;
+    for (const cv::Vec3d& r : rays)
+        for (const cv::Vec3d& t : rays)
+            widest = std::max(widest, angleDegrees(r, t));
+    return widest;
+}
+
 TEST(SimulateLineImages, IsReproducibleFromItsSeed)
 {
     op::SimulationParams p;
@@ -82,16 +100,10 @@ TEST(SimulateLineImages, KeepsRaysInTheFieldOfViewAndWithinTheSubtendedAngle)
         const Scene s = simulate(p);
         for (const cv::Mat& points : s.clean)
         {
-            std::vector<cv::Vec3d> rays;
-            op::backprojectPoints(points, rays, s.K);
-            double widest = 0;
+            const std::vector<cv::Vec3d> rays = raysOf(points, cv::Matx33d(s.K));
             for (const cv::Vec3d& r : rays)
-            {
                 EXPECT_LE(angleDegrees(r, cv::Vec3d(0, 0, 1)), fov / 2 + 1e-9);
-                for (const cv::Vec3d& t : rays)
-                    widest = std::max(widest, angleDegrees(r, t));
-            }
-            EXPECT_LE(widest, 180 + 1e-9);
+            EXPECT_LE(widestAngle(rays), 180 + 1e-9);
         }
     }
 }
@@ -106,15 +118,7 @@ TEST(SimulateLineImages, SpreadsMostLinesOverTheDrawnAngle)
     const Scene s = simulate(p);
     double sum = 0;
     for (const cv::Mat& points : s.clean)
-    {
-        std::vector<cv::Vec3d> rays;
-        op::backprojectPoints(points, rays, s.K);
-        double widest = 0;
-        for (const cv::Vec3d& r : rays)
-            for (const cv::Vec3d& t : rays)
-                widest = std::max(widest, angleDegrees(r, t));
-        sum += widest;
-    }
+        sum += widestAngle(raysOf(points, cv::Matx33d(s.K)));
     const double mean = sum / p.numLines;
     EXPECT_GT(mean, 60);
     EXPECT_LT(mean, 110);
