@@ -106,7 +106,7 @@ Circle fitKasa(const Points2d& p)
 Circle fitHyper(const Points2d& p)
 {
     const int n = static_cast<int>(p.size());
-    Eigen::MatrixXd Z(n, 4);
+    Eigen::Matrix<double, Eigen::Dynamic, 4> Z(n, 4);
     double zMean = 0;
     for (int i = 0; i < n; ++i)
     {
@@ -118,12 +118,12 @@ Circle fitHyper(const Points2d& p)
     if (n < 4)
     {
         // The circle through three points: the null vector of Z (the full V of its SVD).
-        const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Z, Eigen::ComputeFullV);
+        const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 4>> svd(Z, Eigen::ComputeFullV);
         return svd.matrixV().col(3);
     }
     // Z = QR: R has Z's singular values and right singular vectors, and its SVD is 4x4.
-    const Eigen::Matrix4d R = Eigen::HouseholderQR<Eigen::MatrixXd>(Z).matrixQR()
-                                      .topRows<4>().triangularView<Eigen::Upper>();
+    const Eigen::Matrix4d R = Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 4>>(Z)
+                                      .matrixQR().topRows<4>().triangularView<Eigen::Upper>();
     const Eigen::JacobiSVD<Eigen::Matrix4d> svd(R, Eigen::ComputeFullV);
     const Eigen::Matrix4d V = svd.matrixV();
     const Eigen::Vector4d sigma = svd.singularValues();

@@ -115,6 +115,7 @@ void centerAndFocal(const std::vector<Points2d>& q, const AspectSkew& as, bool p
     std::vector<Circle> circles(n);
     for (int i = 0; i < n; ++i)
     {
+        p[i].reserve(q[i].size());
         for (const Eigen::Vector2d& qj : q[i])
             p[i].push_back(Tinv * qj);
         circles[i] = fitCircle(p[i], paper ? CIRCLE_FIT_ALGEBRAIC : CIRCLE_FIT_HYPER);
@@ -152,24 +153,20 @@ void centerAndFocal(const std::vector<Points2d>& q, const AspectSkew& as, bool p
     f = std::sqrt(f2);
 }
 
-/// The passes of estimateAspectSkewWithInvariant and of steps 3 and 4 from a start, in the
-/// frame of q.
+/// estimateAspectSkewWithInvariant from a start, then steps 3 and 4 again, in the frame of q.
+/// (A second pass changes little: measured, it lowers the accuracy slightly once the better
+/// of two starts is kept.)
 Intrinsics withInvariant(const std::vector<Points2d>& q, const std::vector<double>& weights,
-                         const ClosedFormOptions& options, AspectSkew as, Eigen::Vector2d center,
-                         double f)
+                         const ClosedFormOptions& options, const AspectSkew& start,
+                         const Eigen::Vector2d& startCenter, double startF)
 {
-    const int kInvariantPasses = 2;
-    for (int pass = 0; pass < kInvariantPasses; ++pass)
-    {
-        as = estimateAspectSkewWithInvariant(q, weights, center, f, options.estimateAspect,
-                                             options.estimateSkew, options.fixed, as);
-        centerAndFocal(q, as, false, center, f);
-    }
+    const AspectSkew as = estimateAspectSkewWithInvariant(
+            q, weights, startCenter, startF, options.estimateAspect, options.estimateSkew,
+            options.fixed, start);
     Intrinsics intrinsics;
     intrinsics.aspect = as.aspect;
     intrinsics.skew = as.skew;
-    intrinsics.center = center;
-    intrinsics.f = f;
+    centerAndFocal(q, as, false, intrinsics.center, intrinsics.f);
     return intrinsics;
 }
 

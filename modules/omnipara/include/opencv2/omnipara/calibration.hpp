@@ -64,12 +64,12 @@ By default the circles are fitted with CIRCLE_FIT_HYPER, each circle's residual 
 divided by its radius, and each sphere's equation in step 3 is normalised by
 \f$\sqrt{D^2 + E^2 - 4AF}\f$ and then weighted by its variance as the circle fit propagates it,
 so that short arcs count for less: near-straight arcs do not dominate and straight line images
-are ordinary inputs. When the aspect ratio or skew is estimated, two more linear passes
-estimate them with the invariant, \f$(q - \xi)^T Q (q - \xi) - m_i^T (q - \xi) - 4f^2 = 0\f$
-being linear in \f$Q\f$ and in each line's \f$m_i\f$; they run from the first estimate and from
+are ordinary inputs. When the aspect ratio or skew is estimated, a second linear pass
+estimates them with the invariant, \f$(q - \xi)^T Q (q - \xi) - m_i^T (q - \xi) - 4f^2 = 0\f$
+being linear in \f$Q\f$ and in each line's \f$m_i\f$; it runs from the first estimate and from
 the fixed values (1 and 0, or the guess), and the better fitting result is kept, since with few
 line images the first estimate can land in another basin. CALIB_PAPER_ALGEBRAIC keeps the
-paper's weights and skips these passes.
+paper's weights and skips this pass.
 
 The refinement (unless CALIB_CLOSED_FORM) minimises the sum of squared pixel distances of the
 points to their line images over the estimated intrinsics and the plane of every line (two
