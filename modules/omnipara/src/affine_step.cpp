@@ -232,7 +232,7 @@ AspectSkew estimateAspectSkewWithInvariant(const std::vector<Points2d>& sets,
                                            const AspectSkew& fixed, const AspectSkew& first)
 {
     // Least squares in theta = (Q11, Q12, Q22) with each line's m_i eliminated: residuals
-    // P (W theta - 4 f^2), P projecting out the columns (x, y) of the centered points.
+    // P (W theta - 4 f^2), P projecting out the columns (x, y) of the points relative to xi.
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (size_t i = 0; i < sets.size(); ++i)
