@@ -21,12 +21,14 @@ struct Scene
     cv::Matx33d K;
 };
 
-Scene simulate(int seed, double aspect = 1, int lines = 20)
+Scene simulate(int seed, double aspect = 1, int lines = 20, int points = 20, double noise = 1)
 {
     op::SimulationParams p;
     p.seed = seed;
     p.aspectRatio = aspect;
     p.numLines = lines;
+    p.pointsPerLine = points;
+    p.noiseSigma = noise;
     Scene s;
     cv::Mat K, normals;
     op::simulateLineImages(p, s.noisy, K, normals, s.clean);
@@ -116,18 +118,14 @@ TEST(Calibration, EscapesAFalseBasinOfTheFirstAspectEstimate)
     // Five line images whose first aspect estimate (section 3.1, step 2) lands at 0.014, with f
     // near 1200: the passes with the invariant from the fixed aspect ratio fit better, and
     // both the closed form and the refinement end near the truth.
-    op::SimulationParams p;
-    p.numLines = 5;
-    p.aspectRatio = 1.1;
-    p.seed = 1000635;
-    std::vector<cv::Mat> lines;
-    cv::Mat trueK, normals;
-    op::simulateLineImages(p, lines, trueK, normals);
+    const Scene s = simulate(1000635, 1.1, 5);
+    const std::vector<cv::Mat>& lines = s.noisy;
+    const cv::Matx33d trueK = s.K;
     cv::Matx33d closed, refined;
     cv::Mat sd;
     op::calibrateParacatadioptric(lines, closed, op::CALIB_FIX_SKEW | op::CALIB_CLOSED_FORM);
     op::calibrateParacatadioptric(lines, refined, op::CALIB_FIX_SKEW, kCriteria, sd);
-    const cv::Vec<double, 5> truth = intrinsics(cv::Matx33d(trueK));
+    const cv::Vec<double, 5> truth = intrinsics(trueK);
     const cv::Vec<double, 5> closedError = intrinsics(closed) - truth;
     const cv::Vec<double, 5> refinedError = intrinsics(refined) - truth;
     for (int k = 0; k < 4; ++k)
@@ -174,17 +172,10 @@ TEST(Refinement, ReportsNaNDeviationsWithoutRedundantMeasurements)
     // Three line images of three points: 9 points, 9 unknowns (3 intrinsics, 2 angles a line):
     // nothing is left to estimate the noise from. (Noise-free: with noise, so few points often
     // leave no real focal length.)
-    op::SimulationParams p;
-    p.numLines = 3;
-    p.pointsPerLine = 3;
-    p.noiseSigma = 0;
-    p.seed = 12;
-    std::vector<cv::Mat> lines;
-    cv::Mat trueK, normals;
-    op::simulateLineImages(p, lines, trueK, normals);
+    const Scene s = simulate(12, 1, 3, 3, 0);
     cv::Matx33d K;
     cv::Mat sd;
-    op::calibrateParacatadioptric(lines, K, kKnownAspect, kCriteria, sd);
+    op::calibrateParacatadioptric(s.noisy, K, kKnownAspect, kCriteria, sd);
     for (int k = 0; k < 3; ++k)
         EXPECT_TRUE(std::isnan(sd.at<double>(k))) << k;
 }
