@@ -7,6 +7,7 @@
 #include "opencv2/omnipara/line_image.hpp"
 #include "opencv2/omnipara/calibration.hpp"
 #include "opencv2/omnipara/simulation.hpp"
+#include "opencv2/omnipara/unwarp.hpp"
 
 /** @defgroup omnipara Paracatadioptric camera calibration
 

@@ -1,0 +1,189 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_UNWARP_HPP
+#define OPENCV_OMNIPARA_UNWARP_HPP
+
+#include <opencv2/core.hpp>
+
+namespace cv {
+namespace omnipara {
+
+//! @addtogroup omnipara
+//! @{
+
+/** @brief The kinds of view that initUnwarpMaps and Unwarper make, with the values and the
+ray formulas of `cv::omnidir::RECTIFY_*`, so that either name works with either function.
+
+For a view pixel \f$(u, v)\f$ let \f$(p, q, w)^T = \mathtt{newK}^{-1} (u, v, 1)^T\f$; the
+ray in the view's frame is then, before the rotation R is undone:
+ */
+enum UnwarpViews {
+    /** @brief A pinhole camera: the ray \f$(p, q, w)\f$. */
+    VIEW_PERSPECTIVE = 1,
+    /** @brief A cylinder around the view's \f$z\f$ axis: \f$(\cos p, \sin p, q)\f$. With
+    R = I the axis is the mirror axis: a panorama (see panoramaViewMatrix). */
+    VIEW_CYLINDRICAL = 2,
+    /** @brief Longitude and latitude about the view's \f$x\f$ axis, as `cv::omnidir`:
+    \f$(-\cos p, -\sin p \cos q, \sin p \sin q)\f$. */
+    VIEW_LONGLAT = 3,
+    /** @brief The stereographic projection from the view's \f$-y\f$ pole onto the plane
+    through its \f$+y\f$ pole, as `cv::omnidir`: the ray \f$((1 - t)p/2, t, (1 - t)q/2)\f$
+    with \f$t\f$ the smaller root that makes it a unit vector. */
+    VIEW_STEREOGRAPHIC = 4
+};
+
+/** @brief Computes the maps from a view of the camera to the camera's image, for cv::remap
+or Unwarper::create, with the semantics of `cv::omnidir::initUndistortRectifyMap`.
+
+A view pixel \f$(u, v)\f$ looks along the ray \f$X = R^T X_v\f$ in the camera frame, where
+\f$X_v\f$ is the ray of the view (UnwarpViews) and R rotates the camera frame into the view's.
+\f$X\f$ projects with the unified model of `cv::omnidir`,
+\f[
+m = \frac{1}{z + \xi \|X\|}\begin{pmatrix} x \\ y \end{pmatrix},\quad
+m_d = (1 + k_1 r^2 + k_2 r^4)\, m + \begin{pmatrix} 2 p_1 m_x m_y + p_2 (r^2 + 2 m_x^2) \\
+p_1 (r^2 + 2 m_y^2) + 2 p_2 m_x m_y \end{pmatrix},\quad r = \|m\|,\quad
+\begin{pmatrix} u_s \\ v_s \\ 1 \end{pmatrix} = K \begin{pmatrix} m_d \\ 1 \end{pmatrix},
+\f]
+which with \f$\xi = 1\f$ and no distortion is the paracatadioptric camera of projectPoints.
+
+The map holds \f$(u_s, v_s)\f$, OpenCV's pixel convention. Where the ray does not project
+(\f$z + \xi\|X\| \le 0\f$) or leaves the camera's field of view (its angle to the mirror axis
+\f$+z\f$ exceeds fieldOfView / 2) the map holds (-1, -1), which cv::remap and Unwarper
+treat as outside the source.
+
+@param K Camera matrix of the source image, 3x3 CV_32F or CV_64F, upper triangular with
+K(2,2) = 1 (see composeCameraMatrix; any `cv::omnidir` camera matrix qualifies).
+@param D Distortion \f$(k_1, k_2, p_1, p_2)\f$ of `cv::omnidir`, 4 values CV_32F or CV_64F,
+or empty for none.
+@param xi The mirror parameter \f$\xi\f$ of the unified model (>= 0): 1 for a parabolic
+mirror seen through an orthographic lens.
+@param R Rotation from the camera frame to the view's: 3x3 or a 3-vector (Rodrigues), CV_32F
+or CV_64F; empty for the identity. See viewRotation.
+@param newK Intrinsics of the view, 3x3 CV_32F or CV_64F, invertible, with last row (0, 0, 1)
+for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix and panoramaViewMatrix.
+@param size Size of the view, each side in [1, 32767].
+@param m1type CV_32FC1 (map1 holds \f$u_s\f$, map2 \f$v_s\f$), CV_32FC2 (map1 holds both,
+map2 is released) or CV_16SC2 (map1 holds the integer parts and map2, CV_16UC1, the index of
+the 1/32-pixel fractions, as cv::convertMaps makes them).
+@param map1 Output map, size `size`, of type m1type.
+@param map2 Output map (see m1type).
+@param view One of UnwarpViews.
+@param fieldOfView The camera's full field of view in degrees, in (0, 360]; 360 leaves only
+the rays that do not project out.
+ */
+CV_EXPORTS_W void initUnwarpMaps(InputArray K, InputArray D, double xi, InputArray R,
+                                 InputArray newK, Size size, int m1type, OutputArray map1,
+                                 OutputArray map2, int view = VIEW_PERSPECTIVE,
+                                 double fieldOfView = 360);
+
+/** @brief The intrinsics of a square-pixel perspective view of a given horizontal field of
+view, centered on its optical axis.
+
+@param size Size of the view.
+@param horizontalFov Horizontal field of view in degrees, in (0, 180).
+@return \f$[[f, 0, (w - 1)/2], [0, f, (h - 1)/2], [0, 0, 1]]\f$ with
+\f$f = (w/2) / \tan(\mathrm{fov}/2)\f$, for VIEW_PERSPECTIVE.
+ */
+CV_EXPORTS_W Matx33d perspectiveViewMatrix(Size size, double horizontalFov);
+
+/** @brief The intrinsics of a full 360-degree panorama around the mirror axis between two
+elevations, for VIEW_CYLINDRICAL with R = I (or a rotation about the axis, to turn it).
+
+Elevation is the angle above the mirror's horizon plane \f$z = 0\f$, positive away from the
+direction \f$+z\f$ that images at the mirror center (the paper's own \f$z\f$, eq. 1): a
+camera of 180 degrees sees the elevations from -90 (the mirror center) to 0 (the circle of
+radius \f$2f\f$). The panorama's top row is at maxElevation, its bottom row at minElevation;
+its columns cover the azimuths \f$[-\pi, \pi)\f$ with 0, the direction \f$+x\f$, at the middle
+column, increasing to the right; it is upright and not mirrored when \f$-z\f$ is up.
+
+@param size Size of the panorama.
+@param minElevation Elevation of the bottom row in degrees, in (-90, 90).
+@param maxElevation Elevation of the top row in degrees, in (minElevation, 90).
+@return \f$[[w / 2\pi, 0, w/2], [0, f_y, f_y \tan e_{max}], [0, 0, 1]]\f$ with
+\f$f_y = (h - 1) / (\tan e_{max} - \tan e_{min})\f$.
+ */
+CV_EXPORTS_W Matx33d panoramaViewMatrix(Size size, double minElevation, double maxElevation);
+
+/** @brief The rotation R (camera frame to view frame) of a view aimed by yaw, pitch and roll.
+
+With all three 0 the view looks along the mirror axis \f$+z\f$ (the direction imaged at the
+mirror center), its \f$x\f$ and \f$y\f$ axes along the source image's. The view's axes in
+the camera frame are the columns of \f$R^T = R_z(\mathrm{yaw})\, R_x(\mathrm{pitch})\,
+R_z(\mathrm{roll})\f$, right-handed rotations: pitch tilts the optical axis away from the
+mirror axis towards the view's \f$-y\f$ (up in the view), yaw then turns it about the mirror
+axis (from \f$+x\f$ towards \f$+y\f$), and roll turns the view about its own optical axis first.
+
+@param yaw Degrees.
+@param pitch Degrees.
+@param roll Degrees.
+@return R, 3x3 CV_64F, as initUnwarpMaps and Unwarper::setRotation take it.
+ */
+CV_EXPORTS_W Matx33d viewRotation(double yaw, double pitch, double roll);
+
+/** @brief Applies a remap table to 8-bit images fast: bilinear interpolation with a zero
+border, with SIMD and threads.
+
+create() turns any maps that cv::remap takes into a compact table of its own (source offsets
+and 1/32-pixel fixed-point weights). apply() equals
+`cv::remap(src, dst, map1, map2, INTER_LINEAR, BORDER_CONSTANT)` within one gray level:
+the same 1/32-pixel rounding of the coordinates, the same weights.
+
+createView() makes an Unwarper of a view of the camera that can be re-aimed before every
+frame with setRotation(): it computes the source coordinates of each row on the fly instead
+of reading a table, so a new rotation costs nothing but the frame.
+
+apply() is const and may be called from several threads at once; setRotation() may not run
+concurrently with apply() on the same object.
+ */
+class CV_EXPORTS_W Unwarper
+{
+public:
+    virtual ~Unwarper();
+
+    /** @brief An Unwarper from maps.
+
+    @param map1 CV_32FC1 x coordinates with map2 CV_32FC1 y coordinates; CV_32FC2 (x, y) with
+    map2 empty; or CV_16SC2 integer coordinates with map2 CV_16UC1 fraction indices (or
+    empty, for nearest positions), as cv::remap takes them. At most 32767 columns and rows.
+    @param map2 See map1.
+    @param srcSize Size of the source images that apply() will take.
+    @param srcType Their type: CV_8UC1, CV_8UC3 or CV_8UC4.
+     */
+    CV_WRAP static Ptr<Unwarper> create(InputArray map1, InputArray map2, Size srcSize,
+                                        int srcType);
+
+    /** @brief An Unwarper of a view of the camera, aimed by setRotation (identity at first).
+
+    The camera and view parameters are those of initUnwarpMaps; apply() gives what remapping
+    with initUnwarpMaps' CV_32FC1 maps gives.
+     */
+    CV_WRAP static Ptr<Unwarper> createView(InputArray K, InputArray D, double xi, int view,
+                                            InputArray newK, Size size, Size srcSize,
+                                            int srcType, double fieldOfView = 360);
+
+    /** @brief Unwarps one image.
+
+    @param src Image of the size and type given to create (a view into a larger image is
+    fine).
+    @param dst Output image of the map's size and the source's type.
+     */
+    CV_WRAP virtual void apply(InputArray src, OutputArray dst) const = 0;
+
+    /** @brief Re-aims a view made by createView: R as initUnwarpMaps takes it. An Unwarper
+    made from maps has no camera to turn and throws. */
+    CV_WRAP virtual void setRotation(InputArray R) = 0;
+
+    /** @brief Size of the output images. */
+    CV_WRAP virtual Size dstSize() const = 0;
+    /** @brief Size of the source images that apply() takes. */
+    CV_WRAP virtual Size srcSize() const = 0;
+    /** @brief Type of the source (and output) images. */
+    CV_WRAP virtual int srcType() const = 0;
+};
+
+//! @}
+
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_UNWARP_HPP
