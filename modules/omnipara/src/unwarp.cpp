@@ -1,0 +1,352 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+
+// Unwarping: the maps of initUnwarpMaps, the view helpers, and the two Unwarpers, one applying
+// a table made from maps, one computing each row's coordinates on the fly so that its view can
+// turn every frame. The row kernels are in unwarp_kernels.simd.hpp.
+#include "precomp.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "unwarp_view.hpp"
+
+namespace cv {
+namespace omnipara {
+
+using detail::paddedLength;
+
+namespace {
+
+/// Rows of work per stripe of parallel_for_: enough to pay for the buffers of a stripe.
+double stripesFor(int rows) { return std::max(1, rows / 16); }
+
+void checkSource(Size srcSize, int srcType, const char* caller)
+{
+    if (srcType != CV_8UC1 && srcType != CV_8UC3 && srcType != CV_8UC4)
+        CV_Error(Error::StsUnsupportedFormat,
+                 cv::format("%s: source images must be CV_8UC1, CV_8UC3 or CV_8UC4, got %s",
+                            caller, typeToString(srcType).c_str()));
+    // Table offsets are 32-bit: rows and columns below 32768, the image below 2 GiB.
+    if (srcSize.width < 1 || srcSize.height < 1 || srcSize.width > 32767 ||
+        srcSize.height > 32767 ||
+        static_cast<double>(srcSize.width) * CV_MAT_CN(srcType) * srcSize.height >= 2147483647.0)
+        CV_Error(Error::StsBadSize, cv::format("%s: the source size must have sides in [1, 32767] "
+                                               "and fewer than 2^31 bytes, got %dx%d",
+                                               caller, srcSize.width, srcSize.height));
+}
+
+detail::SourceLayout layoutOf(Size size, int type, size_t step)
+{
+    detail::SourceLayout L;
+    L.width = size.width;
+    L.height = size.height;
+    L.channels = CV_MAT_CN(type);
+    L.step = static_cast<int>(step);
+    L.lastWholeX = size.width - (L.channels == 3 ? 3 : 2);
+    return L;
+}
+
+/// The source of apply() as a Mat of the expected size and type.
+Mat readSource(InputArray src, Size srcSize, int srcType)
+{
+    const Mat s = src.getMat();
+    if (s.size() != srcSize || s.type() != srcType)
+        CV_Error(Error::StsBadArg,
+                 cv::format("Unwarper::apply: expected a %dx%d %s image, got %dx%d %s",
+                            srcSize.width, srcSize.height, typeToString(srcType).c_str(),
+                            s.cols, s.rows, typeToString(s.type()).c_str()));
+    if (static_cast<double>(s.step[0]) * s.rows >= 2147483647.0)
+        CV_Error(Error::StsBadSize, "Unwarper::apply: the source's rows span 2 GiB or more");
+    return s;
+}
+
+/// cv::convertMaps' integer form of a coordinate: 1/32 pixels, rounded to nearest.
+inline int toFixedPoint(double coordinate)
+{
+    return cv::saturate_cast<int>(coordinate * INTER_TAB_SIZE);
+}
+
+/// The table entry of integer coordinates and a fraction index (the CV_16SC2 maps).
+inline int entryOffset(int x0, int y0, const detail::SourceLayout& L)
+{
+    if (x0 >= 0 && x0 <= L.lastWholeX && y0 >= 0 && y0 <= L.height - 2)
+        return y0 * L.step + x0 * L.channels;
+    if (x0 >= -1 && x0 <= L.width - 1 && y0 >= -1 && y0 <= L.height - 1)
+        return detail::kPartialBase - ((y0 + 1) * (L.width + 1) + x0 + 1);
+    return detail::kOutside;
+}
+
+/// Applies a table: per output row, paddedLength(width) offsets and fraction indices.
+class TableUnwarper CV_FINAL : public Unwarper
+{
+public:
+    TableUnwarper(InputArray map1, InputArray map2, Size srcSize, int srcType)
+        : srcSize_(srcSize), srcType_(srcType)
+    {
+        checkSource(srcSize, srcType, "Unwarper::create");
+        const Mat m1 = map1.getMat(), m2 = map2.getMat();
+        if (m1.empty())
+            CV_Error(Error::StsBadArg, "Unwarper::create: map1 is empty");
+        if (m1.dims != 2 || m1.cols > 32767 || m1.rows > 32767)
+            CV_Error(Error::StsBadSize, "Unwarper::create: maps must be 2D with sides below 32768");
+        dstSize_ = m1.size();
+        const int t1 = m1.type();
+        const bool floatPair = t1 == CV_32FC1, floatXY = t1 == CV_32FC2, fixed = t1 == CV_16SC2;
+        if (!floatPair && !floatXY && !fixed)
+            CV_Error(Error::StsUnsupportedFormat,
+                     cv::format("Unwarper::create: map1 must be CV_32FC1, CV_32FC2 or CV_16SC2, "
+                                "got %s", typeToString(t1).c_str()));
+        if (floatPair && (m2.type() != CV_32FC1 || m2.size() != m1.size()))
+            CV_Error(Error::StsBadArg, "Unwarper::create: a CV_32FC1 map1 needs a CV_32FC1 map2 "
+                                       "of the same size");
+        if (floatXY && !m2.empty())
+            CV_Error(Error::StsBadArg, "Unwarper::create: a CV_32FC2 map1 takes an empty map2");
+        if (fixed && !m2.empty() &&
+            ((m2.type() != CV_16UC1 && m2.type() != CV_16SC1) || m2.size() != m1.size()))
+            CV_Error(Error::StsBadArg, "Unwarper::create: a CV_16SC2 map1 takes an empty map2 or "
+                                       "a CV_16UC1 one of the same size");
+
+        // Offsets for continuous sources; apply() copies the others.
+        const detail::SourceLayout L = layoutOf(srcSize, srcType, srcSize.width * CV_MAT_CN(srcType));
+        rowLength_ = paddedLength(dstSize_.width);
+        offsets_.assign(static_cast<size_t>(rowLength_) * dstSize_.height, detail::kOutside);
+        fractions_.assign(offsets_.size(), 0);
+        parallel_for_(Range(0, dstSize_.height), [&](const Range& rows) {
+            std::vector<float> x(rowLength_, -1.f), y(rowLength_, -1.f);
+            for (int r = rows.start; r < rows.end; ++r)
+            {
+                int* ofs = &offsets_[static_cast<size_t>(r) * rowLength_];
+                uint16_t* fr = &fractions_[static_cast<size_t>(r) * rowLength_];
+                if (fixed)
+                {
+                    const short* xy = m1.ptr<short>(r);
+                    const ushort* f = m2.empty() ? nullptr : m2.ptr<ushort>(r);
+                    for (int u = 0; u < dstSize_.width; ++u)
+                    {
+                        ofs[u] = entryOffset(xy[2 * u], xy[2 * u + 1], L);
+                        fr[u] = f ? static_cast<uint16_t>(f[u] & (INTER_TAB_SIZE2 - 1)) : 0;
+                    }
+                    continue;
+                }
+                if (floatPair)
+                {
+                    std::copy_n(m1.ptr<float>(r), dstSize_.width, x.begin());
+                    std::copy_n(m2.ptr<float>(r), dstSize_.width, y.begin());
+                }
+                else
+                {
+                    const float* xy = m1.ptr<float>(r);
+                    for (int u = 0; u < dstSize_.width; ++u)
+                        x[u] = xy[2 * u], y[u] = xy[2 * u + 1];
+                }
+                detail::encodeRow(x.data(), y.data(), dstSize_.width, L, ofs, fr);
+            }
+        }, stripesFor(dstSize_.height));
+    }
+
+    void apply(InputArray src, OutputArray dst) const CV_OVERRIDE
+    {
+        Mat s = readSource(src, srcSize_, srcType_);
+        if (!s.isContinuous())
+            s = s.clone();
+        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
+        dst.create(dstSize_, srcType_);
+        Mat d = dst.getMat();
+        parallel_for_(Range(0, dstSize_.height), [&](const Range& rows) {
+            for (int r = rows.start; r < rows.end; ++r)
+            {
+                const size_t at = static_cast<size_t>(r) * rowLength_;
+                detail::remapRow8u(s.data, L, &offsets_[at], &fractions_[at], dstSize_.width,
+                                   d.ptr(r));
+            }
+        }, stripesFor(dstSize_.height));
+    }
+
+    void setRotation(InputArray) CV_OVERRIDE
+    {
+        CV_Error(Error::StsNotImplemented, "Unwarper::setRotation: an Unwarper made from maps has "
+                                           "no camera to turn; make it with createView");
+    }
+
+    Size dstSize() const CV_OVERRIDE { return dstSize_; }
+    Size srcSize() const CV_OVERRIDE { return srcSize_; }
+    int srcType() const CV_OVERRIDE { return srcType_; }
+
+private:
+    Size dstSize_, srcSize_;
+    int srcType_;
+    int rowLength_ = 0;
+    std::vector<int> offsets_;
+    std::vector<uint16_t> fractions_;
+};
+
+/// A view whose rows are projected, encoded and interpolated on the fly: no table to read or
+/// to rebuild when the view turns.
+class ViewUnwarper CV_FINAL : public Unwarper
+{
+public:
+    ViewUnwarper(InputArray K, InputArray D, double xi, int view, InputArray newK, Size size,
+                 Size srcSize, int srcType, double fieldOfView)
+        : camera_(K, D, xi, newK, size, view, fieldOfView, "Unwarper::createView"),
+          srcSize_(srcSize), srcType_(srcType)
+    {
+        checkSource(srcSize, srcType, "Unwarper::createView");
+    }
+
+    void apply(InputArray src, OutputArray dst) const CV_OVERRIDE
+    {
+        const Mat s = readSource(src, srcSize_, srcType_);
+        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
+        const Size size = camera_.size();
+        dst.create(size, srcType_);
+        Mat d = dst.getMat();
+        const detail::ViewGeometry& g = camera_.geometry();
+        parallel_for_(Range(0, size.height), [&](const Range& rows) {
+            const int n = paddedLength(size.width);
+            std::vector<float> coordinates(2 * n, -1.f);
+            std::vector<int> offsets(n);
+            std::vector<uint16_t> fractions(n);
+            for (int r = rows.start; r < rows.end; ++r)
+            {
+                detail::projectViewRow32(g, r, coordinates.data(), coordinates.data() + n);
+                detail::encodeRow(coordinates.data(), coordinates.data() + n, size.width, L,
+                                  offsets.data(), fractions.data());
+                detail::remapRow8u(s.data, L, offsets.data(), fractions.data(), size.width,
+                                   d.ptr(r));
+            }
+        }, stripesFor(size.height));
+    }
+
+    void setRotation(InputArray R) CV_OVERRIDE
+    {
+        camera_.setRotation(detail::readRotation(R, "Unwarper::setRotation"));
+    }
+
+    Size dstSize() const CV_OVERRIDE { return camera_.size(); }
+    Size srcSize() const CV_OVERRIDE { return srcSize_; }
+    int srcType() const CV_OVERRIDE { return srcType_; }
+
+private:
+    detail::ViewCamera camera_;
+    Size srcSize_;
+    int srcType_;
+};
+
+}  // namespace
+
+void initUnwarpMaps(InputArray K, InputArray D, double xi, InputArray R, InputArray newK,
+                    Size size, int m1type, OutputArray map1, OutputArray map2, int view,
+                    double fieldOfView)
+{
+    const char* caller = "initUnwarpMaps";
+    if (m1type != CV_32FC1 && m1type != CV_32FC2 && m1type != CV_16SC2)
+        CV_Error(Error::StsUnsupportedFormat,
+                 cv::format("%s: m1type must be CV_32FC1, CV_32FC2 or CV_16SC2, got %s", caller,
+                            typeToString(m1type).c_str()));
+    detail::ViewCamera camera(K, D, xi, newK, size, view, fieldOfView, caller);
+    camera.setRotation(detail::readRotation(R, caller));
+
+    map1.create(size, m1type);
+    if (m1type == CV_32FC2)
+        map2.release();
+    else
+        map2.create(size, m1type == CV_32FC1 ? CV_32FC1 : CV_16UC1);
+    Mat m1 = map1.getMat(), m2 = m1type == CV_32FC2 ? Mat() : map2.getMat();
+    const detail::ViewGeometry& g = camera.geometry();
+    parallel_for_(Range(0, size.height), [&](const Range& rows) {
+        const int n = paddedLength(size.width);
+        AutoBuffer<double> coordinates(2 * n);
+        const double* x = coordinates.data();
+        const double* y = coordinates.data() + n;
+        for (int r = rows.start; r < rows.end; ++r)
+        {
+            detail::projectViewRow64(g, r, coordinates.data(), coordinates.data() + n);
+            if (m1type == CV_32FC1)
+            {
+                float* mx = m1.ptr<float>(r);
+                float* my = m2.ptr<float>(r);
+                for (int u = 0; u < size.width; ++u)
+                    mx[u] = static_cast<float>(x[u]), my[u] = static_cast<float>(y[u]);
+            }
+            else if (m1type == CV_32FC2)
+            {
+                float* mxy = m1.ptr<float>(r);
+                for (int u = 0; u < size.width; ++u)
+                    mxy[2 * u] = static_cast<float>(x[u]), mxy[2 * u + 1] = static_cast<float>(y[u]);
+            }
+            else
+            {
+                short* mxy = m1.ptr<short>(r);
+                ushort* mf = m2.ptr<ushort>(r);
+                for (int u = 0; u < size.width; ++u)
+                {
+                    const int iu = toFixedPoint(x[u]), iv = toFixedPoint(y[u]);
+                    mxy[2 * u] = saturate_cast<short>(iu >> INTER_BITS);
+                    mxy[2 * u + 1] = saturate_cast<short>(iv >> INTER_BITS);
+                    mf[u] = static_cast<ushort>((iv & (INTER_TAB_SIZE - 1)) * INTER_TAB_SIZE +
+                                                (iu & (INTER_TAB_SIZE - 1)));
+                }
+            }
+        }
+    }, stripesFor(size.height));
+}
+
+Matx33d perspectiveViewMatrix(Size size, double horizontalFov)
+{
+    if (size.width < 1 || size.height < 1)
+        CV_Error(Error::StsBadSize, cv::format("perspectiveViewMatrix: the size must be positive, "
+                                               "got %dx%d", size.width, size.height));
+    if (!(horizontalFov > 0 && horizontalFov < 180))
+        CV_Error(Error::StsOutOfRange, cv::format("perspectiveViewMatrix: horizontalFov must be "
+                                                  "in (0, 180) degrees, got %g", horizontalFov));
+    const double f = 0.5 * size.width / std::tan(horizontalFov * CV_PI / 360);
+    return Matx33d(f, 0, 0.5 * (size.width - 1), 0, f, 0.5 * (size.height - 1), 0, 0, 1);
+}
+
+Matx33d panoramaViewMatrix(Size size, double minElevation, double maxElevation)
+{
+    if (size.width < 1 || size.height < 2)
+        CV_Error(Error::StsBadSize, cv::format("panoramaViewMatrix: the size must be at least 1x2, "
+                                               "got %dx%d", size.width, size.height));
+    if (!(minElevation > -90 && maxElevation < 90 && minElevation < maxElevation))
+        CV_Error(Error::StsOutOfRange,
+                 cv::format("panoramaViewMatrix: need -90 < minElevation < maxElevation < 90 "
+                            "degrees, got %g and %g", minElevation, maxElevation));
+    const double tanMax = std::tan(maxElevation * CV_PI / 180);
+    const double tanMin = std::tan(minElevation * CV_PI / 180);
+    // Row v looks at q = (v - cy) / fy = -tan(elevation): elevation is positive towards -z.
+    const double fy = (size.height - 1) / (tanMax - tanMin);
+    return Matx33d(size.width / (2 * CV_PI), 0, 0.5 * size.width, 0, fy, fy * tanMax, 0, 0, 1);
+}
+
+Matx33d viewRotation(double yaw, double pitch, double roll)
+{
+    auto rz = [](double degrees) {
+        const double c = std::cos(degrees * CV_PI / 180), s = std::sin(degrees * CV_PI / 180);
+        return Matx33d(c, -s, 0, s, c, 0, 0, 0, 1);
+    };
+    const double c = std::cos(pitch * CV_PI / 180), s = std::sin(pitch * CV_PI / 180);
+    const Matx33d rx(1, 0, 0, 0, c, -s, 0, s, c);
+    return (rz(yaw) * rx * rz(roll)).t();
+}
+
+Unwarper::~Unwarper() {}
+
+Ptr<Unwarper> Unwarper::create(InputArray map1, InputArray map2, Size srcSize, int srcType)
+{
+    return makePtr<TableUnwarper>(map1, map2, srcSize, srcType);
+}
+
+Ptr<Unwarper> Unwarper::createView(InputArray K, InputArray D, double xi, int view,
+                                   InputArray newK, Size size, Size srcSize, int srcType,
+                                   double fieldOfView)
+{
+    return makePtr<ViewUnwarper>(K, D, xi, view, newK, size, srcSize, srcType, fieldOfView);
+}
+
+}  // namespace omnipara
+}  // namespace cv

@@ -1,0 +1,70 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_UNWARP_KERNELS_HPP
+#define OPENCV_OMNIPARA_UNWARP_KERNELS_HPP
+
+// Plain data shared by the unwarping code and its SIMD row kernels (unwarp_kernels.simd.hpp).
+// No OpenCV types here: the kernels are compiled once per instruction set, and nothing inline
+// that the other files use may be compiled with instructions that the CPU may lack.
+
+#include <cstdint>
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+/// A view of the camera as the projection kernels take it (see unwarp.hpp for the formulas).
+struct ViewGeometry
+{
+    int view = 1;   ///< UnwarpViews
+    int width = 0;  ///< of the view
+
+    // The camera: K, the distortion (k1, k2, p1, p2) and xi of the unified model.
+    double fx = 1, fy = 1, s = 0, cx = 0, cy = 0;
+    double k1 = 0, k2 = 0, p1 = 0, p2 = 0;
+    bool distorted = false;
+    double xi = 1;
+    /// A ray whose angle to +z exceeds half the field of view, z < rho cosHalfFov, maps outside.
+    double cosHalfFov = -1;
+
+    /// Row-major newK^-1: VIEW_PERSPECTIVE's ray is newK^-1 (u, v, 1); the other views' angles
+    /// (p, q) are its first two rows.
+    double newKInv[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    /// Row-major R^T: it takes the view's ray from the view frame to the camera frame.
+    double Rt[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+
+    /// VIEW_CYLINDRICAL and VIEW_LONGLAT take the cosine and sine of p = a u + (b v + c), and of
+    /// q likewise, by the angle-addition formulas from these tables of cos(a u), sin(a u) for
+    /// each column u (padded to a whole number of vectors), so that rows need no trigonometric
+    /// function per pixel.
+    const double *cosPu = nullptr, *sinPu = nullptr, *cosQu = nullptr, *sinQu = nullptr;
+    const float *cosPuF = nullptr, *sinPuF = nullptr, *cosQuF = nullptr, *sinQuF = nullptr;
+};
+
+/// The source image as the remap kernels address it.
+struct SourceLayout
+{
+    int width = 0, height = 0, channels = 1;
+    int step = 0;  ///< bytes from one row to the next
+    /// The last column x0 whose neighbourhood the kernels load whole: they read 2 bytes
+    /// (1 channel) or 8 bytes (3 or 4: two bytes past the right neighbour for 3) from x0.
+    int lastWholeX = -1;
+};
+
+/// A remap table entry's offset: >= 0, the byte offset of the top-left neighbour, whose
+/// 2x2 neighbourhood lies inside the source (and can be loaded whole); kOutside, no neighbour
+/// inside; otherwise some neighbours are inside and the entry is
+/// kPartialBase - ((y0 + 1) (width + 1) + x0 + 1), see partialCode.
+const int kOutside = -1;
+const int kPartialBase = -2;
+
+/// Every kernel works on rows padded to a multiple of this many elements.
+const int kRowPadding = 64;
+
+inline int paddedLength(int n) { return (n + kRowPadding - 1) / kRowPadding * kRowPadding; }
+
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_UNWARP_KERNELS_HPP

@@ -1,0 +1,435 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+
+// The row kernels of the unwarping, in OpenCV's universal intrinsics, compiled once per
+// instruction set (see simd_dispatch.hpp): the projection of a row of view pixels to source
+// coordinates, their encoding as remap table entries, and the bilinear interpolation of 8-bit
+// images from such entries. No include guard: the dispatcher includes this file once per
+// mode with CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY.
+
+#include <cmath>
+#include <cstring>
+
+#include "opencv2/core/hal/intrin.hpp"
+#include "simd_dispatch.hpp"
+#include "unwarp_kernels.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
+
+/// Source coordinates (x, y) of the view pixels (u, row), u < g.width; (-1, -1) where the ray
+/// does not project or leaves the field of view. x and y hold paddedLength(g.width) values.
+void projectViewRow64(const ViewGeometry& g, int row, double* x, double* y);
+/// The same in single precision, for the views computed on the fly.
+void projectViewRow32(const ViewGeometry& g, int row, float* x, float* y);
+
+/// The remap table entries (offset, fraction index fy * 32 + fx) of the coordinates: cv::remap's
+/// rounding to 1/32 pixel. All arrays hold paddedLength(n) values.
+void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
+               uint16_t* fractions);
+
+/// Bilinear interpolation of an 8-bit image with src.channels channels (1, 3 or 4) at n table
+/// entries, zero outside: dst receives n pixels.
+void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
+                const uint16_t* fractions, int n, uint8_t* dst);
+
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+
+namespace {
+
+template <typename T> struct Wide;
+template <> struct Wide<float>
+{
+    using V = v_float32;
+    static V all(double x) { return vx_setall_f32(static_cast<float>(x)); }
+};
+template <> struct Wide<double>
+{
+    using V = v_float64;
+    static V all(double x) { return vx_setall_f64(x); }
+};
+
+template <typename T>
+inline void trigTables(const ViewGeometry& g, const T*& cosPu, const T*& sinPu, const T*& cosQu,
+                       const T*& sinQu);
+template <>
+inline void trigTables<double>(const ViewGeometry& g, const double*& cosPu, const double*& sinPu,
+                               const double*& cosQu, const double*& sinQu)
+{
+    cosPu = g.cosPu, sinPu = g.sinPu, cosQu = g.cosQu, sinQu = g.sinQu;
+}
+template <>
+inline void trigTables<float>(const ViewGeometry& g, const float*& cosPu, const float*& sinPu,
+                              const float*& cosQu, const float*& sinQu)
+{
+    cosPu = g.cosPuF, sinPu = g.sinPuF, cosQu = g.cosQuF, sinQu = g.sinQuF;
+}
+
+// sqrt(d) and 1 / n: in single precision directly; in double from single-precision estimates
+// refined by one Newton step each (relative error about 1e-14), since the double-precision
+// square root and division are the slowest instructions of the projection.
+inline v_float32 squareRoot(const v_float32& d) { return v_sqrt(d); }
+inline v_float32 reciprocal(const v_float32& n) { return vx_setall_f32(1.f) / n; }
+inline v_float64 squareRoot(const v_float64& d)
+{
+    const v_float64 y = v_cvt_f64(v_invsqrt(v_cvt_f32(d)));
+    return d * y * v_fma(vx_setall_f64(-0.5) * d, y * y, vx_setall_f64(1.5));
+}
+inline v_float64 reciprocal(const v_float64& n)
+{
+    const v_float64 r = v_cvt_f64(vx_setall_f32(1.f) / v_cvt_f32(n));
+    return r * v_fma(vx_setall_f64(-1.) * n, r, vx_setall_f64(2.));
+}
+
+/// The unified projection of cv::omnidir of the camera-frame rays (X, Y, Z), see unwarp.hpp.
+template <typename T>
+inline void projectRays(const ViewGeometry& g, const typename Wide<T>::V& X,
+                        const typename Wide<T>::V& Y, const typename Wide<T>::V& Z, T* xOut,
+                        T* yOut)
+{
+    using W = Wide<T>;
+    using V = typename W::V;
+    const V zero = W::all(0), xi = W::all(g.xi), xi2 = W::all(g.xi * g.xi);
+    const V r2 = v_fma(X, X, Y * Y);
+    const V rho = squareRoot(v_fma(Z, Z, r2));
+    // z + xi rho cancels for rays behind the mirror's horizon; there it equals
+    // (xi^2 (x^2 + y^2) + (xi^2 - 1) z^2) / (xi rho - z), which does not. The denominator is
+    // kept as a fraction num / den so that a single reciprocal serves both cases.
+    const V behind = Z < zero;
+    const V num = v_select(behind, v_fma(xi2, r2, (xi2 - W::all(1)) * Z * Z), v_fma(xi, rho, Z));
+    const V den = v_select(behind, v_fma(xi, rho, zero) - Z, W::all(1));
+    const V tiny = W::all(sizeof(T) == 4 ? 1e-6 : 1e-12);
+    // rho > 0 also drops rays beyond the single-precision range of the estimates (absurd
+    // intrinsics), whose rho comes out 0 or NaN.
+    const V valid = (rho > zero) & (Z >= rho * W::all(g.cosHalfFov)) & (num > rho * tiny * den);
+    const V inv = den * reciprocal(v_select(valid, num, W::all(1)));
+    V mx = X * inv, my = Y * inv;
+    if (g.distorted)
+    {
+        const V m2 = v_fma(mx, mx, my * my);
+        const V radial = v_fma(v_fma(W::all(g.k2), m2, W::all(g.k1)), m2, W::all(1));
+        const V two = W::all(2), mxy = mx * my;
+        const V xd = v_fma(mx, radial, v_fma(two * W::all(g.p1), mxy,
+                                             W::all(g.p2) * v_fma(two * mx, mx, m2)));
+        const V yd = v_fma(my, radial, v_fma(two * W::all(g.p2), mxy,
+                                             W::all(g.p1) * v_fma(two * my, my, m2)));
+        mx = xd, my = yd;
+    }
+    const V minusOne = W::all(-1);
+    v_store(xOut, v_select(valid, v_fma(W::all(g.fx), mx, v_fma(W::all(g.s), my, W::all(g.cx))),
+                           minusOne));
+    v_store(yOut, v_select(valid, v_fma(W::all(g.fy), my, W::all(g.cy)), minusOne));
+}
+
+template <typename T>
+void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
+{
+    using W = Wide<T>;
+    using V = typename W::V;
+    const int lanes = V::nlanes;
+    T iota[V::nlanes];
+    for (int k = 0; k < lanes; ++k)
+        iota[k] = static_cast<T>(k);
+    const V laneOffsets = vx_load(iota);
+    const double* Ki = g.newKInv;
+    const double* Rt = g.Rt;
+    const double v = row;
+
+    // Every view's quantities are affine in u along a row: value = at0 + u * perU.
+    if (g.view == 1)  // VIEW_PERSPECTIVE: the ray R^T newK^-1 (u, v, 1)
+    {
+        double at0[3], perU[3];
+        for (int i = 0; i < 3; ++i)
+        {
+            at0[i] = perU[i] = 0;
+            for (int k = 0; k < 3; ++k)
+            {
+                at0[i] += Rt[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
+                perU[i] += Rt[3 * i + k] * Ki[3 * k];
+            }
+        }
+        for (int u = 0; u < g.width; u += lanes)
+        {
+            const V vu = laneOffsets + W::all(u);
+            projectRays<T>(g, v_fma(vu, W::all(perU[0]), W::all(at0[0])),
+                           v_fma(vu, W::all(perU[1]), W::all(at0[1])),
+                           v_fma(vu, W::all(perU[2]), W::all(at0[2])), xOut + u, yOut + u);
+        }
+        return;
+    }
+
+    // The other views: the angles p = Ki[0] u + (Ki[1] v + Ki[2]), q = Ki[3] u + (...).
+    const double pRow = Ki[1] * v + Ki[2], qRow = Ki[4] * v + Ki[5];
+    const V cosPRow = W::all(std::cos(pRow)), sinPRow = W::all(std::sin(pRow));
+    const V cosQRow = W::all(std::cos(qRow)), sinQRow = W::all(std::sin(qRow));
+    const T *cosPu, *sinPu, *cosQu, *sinQu;
+    trigTables<T>(g, cosPu, sinPu, cosQu, sinQu);
+    V R[9];
+    for (int k = 0; k < 9; ++k)
+        R[k] = W::all(Rt[k]);
+    for (int u = 0; u < g.width; u += lanes)
+    {
+        const V vu = laneOffsets + W::all(u);
+        V a, b, c;  // the ray in the view frame
+        if (g.view == 2 || g.view == 3)  // VIEW_CYLINDRICAL, VIEW_LONGLAT
+        {
+            const V cu = vx_load(cosPu + u), su = vx_load(sinPu + u);
+            const V cosP = cu * cosPRow - su * sinPRow, sinP = v_fma(su, cosPRow, cu * sinPRow);
+            if (g.view == 2)
+            {
+                a = cosP, b = sinP, c = v_fma(vu, W::all(Ki[3]), W::all(qRow));
+            }
+            else
+            {
+                const V cq = vx_load(cosQu + u), sq = vx_load(sinQu + u);
+                const V cosQ = cq * cosQRow - sq * sinQRow, sinQ = v_fma(sq, cosQRow, cq * sinQRow);
+                a = W::all(0) - cosP, b = W::all(0) - sinP * cosQ, c = sinP * sinQ;
+            }
+        }
+        else  // VIEW_STEREOGRAPHIC: the unit ray (4p, s - 4, 4q) / (s + 4), s = p^2 + q^2
+        {
+            const V p = v_fma(vu, W::all(Ki[0]), W::all(pRow));
+            const V q = v_fma(vu, W::all(Ki[3]), W::all(qRow));
+            const V four = W::all(4);
+            a = four * p, b = v_fma(p, p, q * q) - four, c = four * q;
+        }
+        projectRays<T>(g, v_fma(R[0], a, v_fma(R[1], b, R[2] * c)),
+                       v_fma(R[3], a, v_fma(R[4], b, R[5] * c)),
+                       v_fma(R[6], a, v_fma(R[7], b, R[8] * c)), xOut + u, yOut + u);
+    }
+}
+
+/// (32 - f, f) repeated: the weights of a pair of neighbours at the fraction f / 32.
+struct PairWeights
+{
+    alignas(16) short w[32][8];
+    constexpr PairWeights() : w{}
+    {
+        for (int f = 0; f < 32; ++f)
+            for (int k = 0; k < 8; ++k)
+                w[f][k] = static_cast<short>(k % 2 ? f : 32 - f);
+    }
+};
+constexpr PairWeights kPairWeights{};
+
+inline uint32_t load32(const uint8_t* p)
+{
+    uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+}
+inline uint64_t load64(const uint8_t* p)
+{
+    uint64_t v;
+    std::memcpy(&v, p, 8);
+    return v;
+}
+inline uint16_t load16(const uint8_t* p)
+{
+    uint16_t v;
+    std::memcpy(&v, p, 2);
+    return v;
+}
+
+/// One pixel of a table entry, scalar, for every kind of entry: cv::remap's bilinear weights
+/// (1024 in all, exactly 1/32 of its 15-bit ones) and its zero border.
+inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offset, int frac,
+                             uint8_t* dst)
+{
+    const int cn = L.channels;
+    if (offset == kOutside)
+    {
+        for (int c = 0; c < cn; ++c)
+            dst[c] = 0;
+        return;
+    }
+    const int fx = frac & 31, fy = frac >> 5;
+    const int w[4] = {(32 - fx) * (32 - fy), fx * (32 - fy), (32 - fx) * fy, fx * fy};
+    const uint8_t* p[4];
+    if (offset >= 0)
+    {
+        p[0] = src + offset, p[1] = p[0] + cn, p[2] = p[0] + L.step, p[3] = p[2] + cn;
+    }
+    else
+    {
+        const int code = kPartialBase - offset;
+        const int x0 = code % (L.width + 1) - 1, y0 = code / (L.width + 1) - 1;
+        for (int k = 0; k < 4; ++k)
+        {
+            const int x = x0 + (k & 1), y = y0 + (k >> 1);
+            const bool inside = x >= 0 && x < L.width && y >= 0 && y < L.height;
+            p[k] = inside ? src + static_cast<size_t>(y) * L.step + static_cast<size_t>(x) * cn
+                          : nullptr;
+        }
+    }
+    for (int c = 0; c < cn; ++c)
+    {
+        int sum = 512;
+        for (int k = 0; k < 4; ++k)
+            sum += p[k] ? w[k] * p[k][c] : 0;
+        dst[c] = static_cast<uint8_t>(sum >> 10);
+    }
+}
+
+/// The weighted sums, scaled by 1024, of the channels of one pixel whose offset is >= 0.
+/// Vertical pairs first: the two rows' bytes zipped put (top, bottom) of every channel and
+/// column side by side for a 16-bit dot product; then the columns, cn lanes apart, are paired.
+template <int cn>
+inline v_int32x4 bilinearSum(const uint8_t* p, int step, const short* wy, const short* wx)
+{
+    const v_uint8x16 top = v_reinterpret_as_u8(v_uint64x2(load64(p), 0));
+    const v_uint8x16 bottom = v_reinterpret_as_u8(v_uint64x2(load64(p + step), 0));
+    v_uint8x16 pairs, unused;
+    v_zip(top, bottom, pairs, unused);
+    v_uint16x8 lo, hi;
+    v_expand(pairs, lo, hi);
+    const v_int16x8 weightsY = v_load(wy);
+    // Columns x0 and x0 + 1: lanes 0..cn-1 and cn..2cn-1 of (left, right).
+    const v_int32x4 left = v_dotprod(v_reinterpret_as_s16(lo), weightsY);
+    const v_int32x4 right = v_extract<cn>(left, v_dotprod(v_reinterpret_as_s16(hi), weightsY));
+    v_int32x4 z0, z1;
+    v_zip(left, right, z0, z1);
+    return v_dotprod(v_pack(z0, z1), v_load(wx));
+}
+
+template <int cn>
+void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint16_t* fr,
+                   int n, uint8_t* dst)
+{
+    const v_int32x4 half = v_setall_s32(512);
+    int i = 0;
+    // Groups of four pixels; a group with an entry that is not whole inside goes scalar. The
+    // last group stores 16 bytes only if the row has room for them (3 channels: 12 are used).
+    for (; i + 4 <= n && (cn == 4 || i + 6 <= n); i += 4)
+    {
+        if ((ofs[i] | ofs[i + 1] | ofs[i + 2] | ofs[i + 3]) < 0)
+        {
+            for (int k = 0; k < 4; ++k)
+                remapPixelScalar(src, L, ofs[i + k], fr[i + k], dst + (i + k) * cn);
+            continue;
+        }
+        v_int32x4 sums[4];
+        for (int k = 0; k < 4; ++k)
+        {
+            const int f = fr[i + k];
+            sums[k] = (bilinearSum<cn>(src + ofs[i + k], L.step, kPairWeights.w[f >> 5],
+                                       kPairWeights.w[f & 31]) + half) >> 10;
+        }
+        const v_int32x4 &s0 = sums[0], &s1 = sums[1], &s2 = sums[2], &s3 = sums[3];
+        v_uint8x16 out = v_pack_u(v_pack(s0, s1), v_pack(s2, s3));
+        if (cn == 3)
+            out = v_pack_triplets(out);
+        v_store(dst + i * cn, out);
+    }
+    for (; i < n; ++i)
+        remapPixelScalar(src, L, ofs[i], fr[i], dst + i * cn);
+}
+
+void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint16_t* fr,
+                  int n, uint8_t* dst)
+{
+    const v_uint16x8 mask5 = v_setall_u16(31), thirtyTwo = v_setall_u16(32);
+    const v_uint16x8 lowByte = v_setall_u16(0xff);
+    const v_int32x4 half = v_setall_s32(512);
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+    {
+        int any = 0;
+        for (int k = 0; k < 8; ++k)
+            any |= ofs[i + k];
+        if (any < 0)
+        {
+            for (int k = 0; k < 8; ++k)
+                remapPixelScalar(src, L, ofs[i + k], fr[i + k], dst + i + k);
+            continue;
+        }
+        uint16_t top[8], bottom[8];
+        for (int k = 0; k < 8; ++k)
+        {
+            top[k] = load16(src + ofs[i + k]);
+            bottom[k] = load16(src + ofs[i + k] + L.step);
+        }
+        const v_uint16x8 f = v_load(fr + i);
+        const v_uint16x8 fx = f & mask5, fy = f >> 5;
+        const v_uint16x8 ax = thirtyTwo - fx, ay = thirtyTwo - fy;
+        // Little-endian pairs: the left neighbour in the low byte. Sums below 8161 fit 16 bits.
+        const v_uint16x8 t = v_load(top), b = v_load(bottom);
+        const v_uint16x8 ht = v_mul_wrap(t & lowByte, ax) + v_mul_wrap(t >> 8, fx);
+        const v_uint16x8 hb = v_mul_wrap(b & lowByte, ax) + v_mul_wrap(b >> 8, fx);
+        v_uint16x8 h0, h1, w0, w1;
+        v_zip(ht, hb, h0, h1);
+        v_zip(ay, fy, w0, w1);
+        const v_int32x4 s0 = (v_dotprod(v_reinterpret_as_s16(h0), v_reinterpret_as_s16(w0)) + half) >> 10;
+        const v_int32x4 s1 = (v_dotprod(v_reinterpret_as_s16(h1), v_reinterpret_as_s16(w1)) + half) >> 10;
+        const v_int16x8 s = v_pack(s0, s1);
+        v_pack_u_store(dst + i, s);
+    }
+    for (; i < n; ++i)
+        remapPixelScalar(src, L, ofs[i], fr[i], dst + i);
+}
+
+}  // namespace
+
+void projectViewRow64(const ViewGeometry& g, int row, double* x, double* y)
+{
+    projectViewRow<double>(g, row, x, y);
+}
+
+void projectViewRow32(const ViewGeometry& g, int row, float* x, float* y)
+{
+    projectViewRow<float>(g, row, x, y);
+}
+
+void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int* offsets,
+               uint16_t* fractions)
+{
+    using V = v_float32;
+    using VI = v_int32;
+    const int lanes = V::nlanes;
+    // Coordinates far outside are clamped first so that rounding them cannot overflow.
+    const V scale = vx_setall_f32(32.f), lo = vx_setall_f32(-1e6f), hi = vx_setall_f32(1e6f);
+    const VI mask5 = vx_setall_s32(31), minusOne = vx_setall_s32(-1), zero = vx_setall_s32(0);
+    const VI lastX = vx_setall_s32(L.width - 1), lastY = vx_setall_s32(L.height - 1);
+    const VI lastFastX = vx_setall_s32(L.lastWholeX);
+    const VI lastFastY = vx_setall_s32(L.height - 2);
+    const VI step = vx_setall_s32(L.step), cn = vx_setall_s32(L.channels);
+    const VI stride = vx_setall_s32(L.width + 1), partialBase = vx_setall_s32(kPartialBase);
+    for (int i = 0; i < n; i += 2 * lanes)
+    {
+        VI code[2], frac[2];
+        for (int h = 0; h < 2; ++h)
+        {
+            const VI ix = v_round(v_min(v_max(vx_load(x + i + h * lanes) * scale, lo), hi));
+            const VI iy = v_round(v_min(v_max(vx_load(y + i + h * lanes) * scale, lo), hi));
+            const VI x0 = ix >> 5, y0 = iy >> 5;
+            frac[h] = ((iy & mask5) << 5) | (ix & mask5);
+            const VI whole = (x0 >= zero) & (x0 <= lastFastX) & (y0 >= zero) & (y0 <= lastFastY);
+            const VI some = (x0 >= minusOne) & (x0 <= lastX) & (y0 >= minusOne) & (y0 <= lastY);
+            const VI partial = partialBase - (((y0 - minusOne) * stride) + (x0 - minusOne));
+            code[h] = v_select(whole, y0 * step + x0 * cn, v_select(some, partial, minusOne));
+        }
+        v_store(offsets + i, code[0]);
+        v_store(offsets + i + lanes, code[1]);
+        v_store(fractions + i, v_pack(v_reinterpret_as_u32(frac[0]), v_reinterpret_as_u32(frac[1])));
+    }
+}
+
+void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
+                const uint16_t* fractions, int n, uint8_t* dst)
+{
+    switch (layout.channels)
+    {
+    case 1: remapRowGray(src, layout, offsets, fractions, n, dst); break;
+    case 3: remapRowColor<3>(src, layout, offsets, fractions, n, dst); break;
+    default: remapRowColor<4>(src, layout, offsets, fractions, n, dst); break;
+    }
+}
+
+#endif  // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+
+CV_CPU_OPTIMIZATION_NAMESPACE_END
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv

@@ -1,0 +1,187 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#include "precomp.hpp"
+
+#include <cmath>
+
+#include "unwarp_view.hpp"
+
+#include "unwarp_kernels.simd.hpp"
+#include "unwarp_kernels.simd_declarations.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+namespace {
+
+/// A 3x3 single-channel CV_32F / CV_64F matrix of finite values, as double.
+Matx33d readMatrix3x3(InputArray A, const char* caller, const char* name)
+{
+    const Mat m = A.getMat();
+    if (m.rows != 3 || m.cols != 3 || m.channels() != 1 ||
+        (m.depth() != CV_32F && m.depth() != CV_64F))
+        CV_Error(Error::StsBadArg, cv::format("%s: %s must be 3x3 single-channel CV_32F or "
+                                              "CV_64F, got %dx%d with %d channels",
+                                              caller, name, m.rows, m.cols, m.channels()));
+    Matx33d out;
+    m.convertTo(out, CV_64F);
+    if (!cv::checkRange(out, true))
+        CV_Error(Error::StsBadArg, cv::format("%s: %s contains NaN or Inf", caller, name));
+    return out;
+}
+
+/// Rodrigues' formula: the rotation by |r| about r.
+Matx33d rotationFromVector(const Vec3d& r)
+{
+    const double theta = cv::norm(r);
+    if (theta < 1e-300)
+        return Matx33d::eye();
+    const Vec3d k = r / theta;
+    const Matx33d cross(0, -k[2], k[1], k[2], 0, -k[0], -k[1], k[0], 0);
+    return Matx33d::eye() * std::cos(theta) + (1 - std::cos(theta)) * (Matx33d(k * k.t())) +
+           std::sin(theta) * cross;
+}
+
+}  // namespace
+
+ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, Size size,
+                       int view, double fieldOfView, const char* caller)
+    : size_(size)
+{
+    ViewGeometry& g = geometry_;
+    if (view < 1 || view > 4)
+        CV_Error(Error::StsBadArg, cv::format("%s: unknown view %d (VIEW_PERSPECTIVE, "
+                                              "VIEW_CYLINDRICAL, VIEW_LONGLAT or "
+                                              "VIEW_STEREOGRAPHIC)", caller, view));
+    g.view = view;
+    if (size.width < 1 || size.height < 1 || size.width > 32767 || size.height > 32767 ||
+        static_cast<double>(size.width) * size.height > (1 << 28))
+        CV_Error(Error::StsBadSize, cv::format("%s: the view's size must have sides in "
+                                               "[1, 32767] and at most 2^28 pixels, got %dx%d",
+                                               caller, size.width, size.height));
+    g.width = size.width;
+
+    const Matx33d k = readMatrix3x3(K, caller, "camera matrix K");
+    if (k(1, 0) != 0 || k(2, 0) != 0 || k(2, 1) != 0 || k(2, 2) != 1 || k(0, 0) == 0 ||
+        k(1, 1) == 0)
+        CV_Error(Error::StsBadArg, cv::format("%s: camera matrix K must be upper triangular "
+                                              "with nonzero K(0,0), K(1,1) and K(2,2) = 1",
+                                              caller));
+    g.fx = k(0, 0), g.s = k(0, 1), g.cx = k(0, 2), g.fy = k(1, 1), g.cy = k(1, 2);
+
+    const Mat d = D.getMat();
+    if (!d.empty())
+    {
+        if (d.total() * d.channels() != 4 || (d.depth() != CV_32F && d.depth() != CV_64F))
+            CV_Error(Error::StsBadArg, cv::format("%s: distortion D must hold 4 values "
+                                                  "(k1, k2, p1, p2), CV_32F or CV_64F, or be "
+                                                  "empty; got %d values",
+                                                  caller, static_cast<int>(d.total() * d.channels())));
+        Vec4d coeffs;
+        d.reshape(1, 4).convertTo(coeffs, CV_64F);
+        if (!cv::checkRange(coeffs, true))
+            CV_Error(Error::StsBadArg, cv::format("%s: distortion D contains NaN or Inf", caller));
+        g.k1 = coeffs[0], g.k2 = coeffs[1], g.p1 = coeffs[2], g.p2 = coeffs[3];
+        g.distorted = coeffs != Vec4d::all(0);
+    }
+    if (!(xi >= 0) || !std::isfinite(xi))
+        CV_Error(Error::StsOutOfRange, cv::format("%s: xi must be finite and >= 0, got %g",
+                                                  caller, xi));
+    g.xi = xi;
+    if (!(fieldOfView > 0 && fieldOfView <= 360))
+        CV_Error(Error::StsOutOfRange, cv::format("%s: fieldOfView must be in (0, 360] "
+                                                  "degrees, got %g", caller, fieldOfView));
+    g.cosHalfFov = fieldOfView == 360 ? -1 : std::cos(fieldOfView * CV_PI / 360);
+
+    const Matx33d nk = readMatrix3x3(newK, caller, "newK");
+    if (view != 1 && (nk(2, 0) != 0 || nk(2, 1) != 0 || nk(2, 2) != 1))
+        CV_Error(Error::StsBadArg, cv::format("%s: newK of a cylindrical, longlat or "
+                                              "stereographic view must have last row (0, 0, 1)",
+                                              caller));
+    const double scale = cv::norm(nk, NORM_INF);
+    if (!(std::abs(cv::determinant(nk)) > 1e-12 * scale * scale * scale))
+        CV_Error(Error::StsBadArg, cv::format("%s: newK must be invertible", caller));
+    const Matx33d ki = nk.inv();
+    for (int i = 0; i < 9; ++i)
+        g.newKInv[i] = ki.val[i];
+
+    if (view == 2 || view == 3)
+    {
+        // cos and sin of the column terms a u of p and q (newK^-1's first column).
+        const int n = paddedLength(size.width);
+        tables_.resize(4 * static_cast<size_t>(n));
+        tablesF_.resize(tables_.size());
+        for (int u = 0; u < n; ++u)
+        {
+            const double pu = ki(0, 0) * u, qu = ki(1, 0) * u;
+            const double t[4] = {std::cos(pu), std::sin(pu), std::cos(qu), std::sin(qu)};
+            for (int j = 0; j < 4; ++j)
+            {
+                tables_[j * n + u] = t[j];
+                tablesF_[j * n + u] = static_cast<float>(t[j]);
+            }
+        }
+        g.cosPu = &tables_[0], g.sinPu = &tables_[n], g.cosQu = &tables_[2 * n];
+        g.sinQu = &tables_[3 * n];
+        g.cosPuF = &tablesF_[0], g.sinPuF = &tablesF_[n], g.cosQuF = &tablesF_[2 * n];
+        g.sinQuF = &tablesF_[3 * n];
+    }
+}
+
+void ViewCamera::setRotation(const Matx33d& R)
+{
+    const Matx33d Rt = R.t();
+    for (int i = 0; i < 9; ++i)
+        geometry_.Rt[i] = Rt.val[i];
+}
+
+Matx33d readRotation(InputArray R, const char* caller)
+{
+    if (R.empty())
+        return Matx33d::eye();
+    const Mat m = R.getMat();
+    if (m.depth() != CV_32F && m.depth() != CV_64F)
+        CV_Error(Error::StsBadArg, cv::format("%s: R must be CV_32F or CV_64F", caller));
+    Matx33d out;
+    if (m.total() * m.channels() == 3)
+    {
+        Vec3d rvec;
+        m.reshape(1, 3).convertTo(rvec, CV_64F);
+        if (!cv::checkRange(rvec, true))
+            CV_Error(Error::StsBadArg, cv::format("%s: R contains NaN or Inf", caller));
+        return rotationFromVector(rvec);
+    }
+    out = readMatrix3x3(R, caller, "R (3x3 or a 3-vector)");
+    if (cv::norm(out * out.t() - Matx33d::eye(), NORM_INF) > 1e-6 || cv::determinant(out) < 0)
+        CV_Error(Error::StsBadArg, cv::format("%s: R must be a rotation (orthonormal, "
+                                              "determinant +1)", caller));
+    return out;
+}
+
+void projectViewRow64(const ViewGeometry& g, int row, double* x, double* y)
+{
+    CV_CPU_DISPATCH(projectViewRow64, (g, row, x, y), CV_CPU_DISPATCH_MODES_ALL);
+}
+
+void projectViewRow32(const ViewGeometry& g, int row, float* x, float* y)
+{
+    CV_CPU_DISPATCH(projectViewRow32, (g, row, x, y), CV_CPU_DISPATCH_MODES_ALL);
+}
+
+void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
+               uint16_t* fractions)
+{
+    CV_CPU_DISPATCH(encodeRow, (x, y, n, src, offsets, fractions), CV_CPU_DISPATCH_MODES_ALL);
+}
+
+void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
+                const uint16_t* fractions, int n, uint8_t* dst)
+{
+    CV_CPU_DISPATCH(remapRow8u, (src, layout, offsets, fractions, n, dst),
+                    CV_CPU_DISPATCH_MODES_ALL);
+}
+
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv

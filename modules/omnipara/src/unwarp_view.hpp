@@ -1,0 +1,58 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_UNWARP_VIEW_HPP
+#define OPENCV_OMNIPARA_UNWARP_VIEW_HPP
+
+// A view of the camera, checked and ready for the row kernels, and the dispatch of the kernels
+// to the widest instruction set that the CPU has.
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "unwarp_kernels.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+/// Owns a ViewGeometry and its trigonometric tables. Not copyable: the geometry points into
+/// the tables.
+class ViewCamera
+{
+public:
+    /// Checks and reads the arguments of initUnwarpMaps; `caller` names the function in the
+    /// messages. The rotation is the identity until setRotation.
+    ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, Size size, int view,
+               double fieldOfView, const char* caller);
+    ViewCamera(const ViewCamera&) = delete;
+    ViewCamera& operator=(const ViewCamera&) = delete;
+
+    void setRotation(const Matx33d& R);
+    const ViewGeometry& geometry() const { return geometry_; }
+    Size size() const { return size_; }
+
+private:
+    ViewGeometry geometry_;
+    Size size_;
+    std::vector<double> tables_;
+    std::vector<float> tablesF_;
+};
+
+/// Reads R as initUnwarpMaps takes it: 3x3 or a Rodrigues 3-vector, CV_32F or CV_64F, or empty
+/// for the identity. Throws unless it is a rotation (orthonormal to 1e-6, determinant +1).
+Matx33d readRotation(InputArray R, const char* caller);
+
+// The kernels of unwarp_kernels.simd.hpp, in the widest instruction set that the CPU has.
+void projectViewRow64(const ViewGeometry& g, int row, double* x, double* y);
+void projectViewRow32(const ViewGeometry& g, int row, float* x, float* y);
+void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
+               uint16_t* fractions);
+void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
+                const uint16_t* fractions, int n, uint8_t* dst);
+
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_UNWARP_VIEW_HPP
