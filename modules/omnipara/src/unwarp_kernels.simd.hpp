@@ -201,18 +201,41 @@ void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
     }
 }
 
-/// (32 - f, f) repeated: the weights of a pair of neighbours at the fraction f / 32.
+/// (32 - f, f) repeated, as 16-bit and as 8-bit pairs: the weights of two neighbours at the
+/// fraction f / 32.
 struct PairWeights
 {
     alignas(16) short w[32][8];
-    constexpr PairWeights() : w{}
+    alignas(16) signed char w8[32][16];
+    constexpr PairWeights() : w{}, w8{}
     {
         for (int f = 0; f < 32; ++f)
+        {
             for (int k = 0; k < 8; ++k)
                 w[f][k] = static_cast<short>(k % 2 ? f : 32 - f);
+            for (int k = 0; k < 16; ++k)
+                w8[f][k] = static_cast<signed char>(k % 2 ? f : 32 - f);
+        }
     }
 };
 constexpr PairWeights kPairWeights{};
+
+/// The 16-bit sums a[2k] w[2k] + a[2k+1] w[2k+1] of unsigned bytes a and small weights w
+/// (no sum here exceeds 8160).
+inline v_int16x8 dotprodBytes(const v_uint8x16& a, const short* w, const signed char* w8)
+{
+#if CV_SSSE3
+    (void)w;
+    return v_int16x8(_mm_maddubs_epi16(a.val, _mm_load_si128(reinterpret_cast<const __m128i*>(w8))));
+#else
+    (void)w8;
+    v_uint16x8 lo, hi;
+    v_expand(a, lo, hi);
+    const v_int16x8 weights = v_load(w);
+    return v_pack(v_dotprod(v_reinterpret_as_s16(lo), weights),
+                  v_dotprod(v_reinterpret_as_s16(hi), weights));
+#endif
+}
 
 inline uint32_t load32(const uint8_t* p)
 {
@@ -275,23 +298,27 @@ inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offs
 
 /// The weighted sums, scaled by 1024, of the channels of one pixel whose offset is >= 0.
 /// Vertical pairs first: the two rows' bytes zipped put (top, bottom) of every channel and
-/// column side by side for a 16-bit dot product; then the columns, cn lanes apart, are paired.
+/// column side by side for a dot product; then the columns x0 and x0 + 1 of each channel, cn
+/// lanes apart, are paired for the second.
 template <int cn>
-inline v_int32x4 bilinearSum(const uint8_t* p, int step, const short* wy, const short* wx)
+inline v_int32x4 bilinearSum(const uint8_t* p, int step, int frac)
 {
     const v_uint8x16 top = v_reinterpret_as_u8(v_uint64x2(load64(p), 0));
     const v_uint8x16 bottom = v_reinterpret_as_u8(v_uint64x2(load64(p + step), 0));
     v_uint8x16 pairs, unused;
     v_zip(top, bottom, pairs, unused);
-    v_uint16x8 lo, hi;
-    v_expand(pairs, lo, hi);
-    const v_int16x8 weightsY = v_load(wy);
-    // Columns x0 and x0 + 1: lanes 0..cn-1 and cn..2cn-1 of (left, right).
-    const v_int32x4 left = v_dotprod(v_reinterpret_as_s16(lo), weightsY);
-    const v_int32x4 right = v_extract<cn>(left, v_dotprod(v_reinterpret_as_s16(hi), weightsY));
-    v_int32x4 z0, z1;
-    v_zip(left, right, z0, z1);
-    return v_dotprod(v_pack(z0, z1), v_load(wx));
+    const int fy = frac >> 5, fx = frac & 31;
+    // Lanes: c0 .. c(cn-1) of column x0, then of column x0 + 1.
+    const v_int16x8 columns = dotprodBytes(pairs, kPairWeights.w[fy], kPairWeights.w8[fy]);
+    v_int16x8 sides;
+    if (cn == 4)
+        sides = v_interleave_quads(columns);
+    else
+    {
+        v_int16x8 upper;
+        v_zip(columns, v_rotate_right<3>(columns), sides, upper);
+    }
+    return v_dotprod(sides, v_load(kPairWeights.w[fx]));
 }
 
 template <int cn>
@@ -312,11 +339,7 @@ void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, co
         }
         v_int32x4 sums[4];
         for (int k = 0; k < 4; ++k)
-        {
-            const int f = fr[i + k];
-            sums[k] = (bilinearSum<cn>(src + ofs[i + k], L.step, kPairWeights.w[f >> 5],
-                                       kPairWeights.w[f & 31]) + half) >> 10;
-        }
+            sums[k] = (bilinearSum<cn>(src + ofs[i + k], L.step, fr[i + k]) + half) >> 10;
         const v_int32x4 &s0 = sums[0], &s1 = sums[1], &s2 = sums[2], &s3 = sums[3];
         v_uint8x16 out = v_pack_u(v_pack(s0, s1), v_pack(s2, s3));
         if (cn == 3)

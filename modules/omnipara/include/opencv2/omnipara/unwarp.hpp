@@ -61,7 +61,7 @@ mirror seen through an orthographic lens.
 or CV_64F; empty for the identity. See viewRotation.
 @param newK Intrinsics of the view, 3x3 CV_32F or CV_64F, invertible, with last row (0, 0, 1)
 for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix and panoramaViewMatrix.
-@param size Size of the view, each side in [1, 32767].
+@param size Size of the view: each side in [1, 32767], at most 2^28 pixels in all.
 @param m1type CV_32FC1 (map1 holds \f$u_s\f$, map2 \f$v_s\f$), CV_32FC2 (map1 holds both,
 map2 is released) or CV_16SC2 (map1 holds the integer parts and map2, CV_16UC1, the index of
 the 1/32-pixel fractions, as cv::convertMaps makes them).
@@ -154,8 +154,10 @@ public:
 
     /** @brief An Unwarper of a view of the camera, aimed by setRotation (identity at first).
 
-    The camera and view parameters are those of initUnwarpMaps; apply() gives what remapping
-    with initUnwarpMaps' CV_32FC1 maps gives.
+    The camera and view parameters are those of initUnwarpMaps. apply() computes the source
+    coordinates in single precision, where initUnwarpMaps uses double: it gives what remapping
+    with initUnwarpMaps' maps gives except where the rounding moves a coordinate across a
+    1/32-pixel step, a change of at most 1/32 pixel in position.
      */
     CV_WRAP static Ptr<Unwarper> createView(InputArray K, InputArray D, double xi, int view,
                                             InputArray newK, Size size, Size srcSize,
