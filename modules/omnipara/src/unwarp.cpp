@@ -50,10 +50,11 @@ detail::SourceLayout layoutOf(Size size, int type, size_t step)
     return L;
 }
 
-/// The source of apply() as a Mat of the expected size and type.
-Mat readSource(InputArray src, Size srcSize, int srcType)
+/// The source of apply() as a Mat of the expected size and type, and the output allocated; a
+/// source that shares memory with the output is copied first.
+Mat readSource(InputArray src, Size srcSize, int srcType, OutputArray dst, Size dstSize, Mat& d)
 {
-    const Mat s = src.getMat();
+    Mat s = src.getMat();
     if (s.size() != srcSize || s.type() != srcType)
         CV_Error(Error::StsBadArg,
                  cv::format("Unwarper::apply: expected a %dx%d %s image, got %dx%d %s",
@@ -61,6 +62,12 @@ Mat readSource(InputArray src, Size srcSize, int srcType)
                             s.cols, s.rows, typeToString(s.type()).c_str()));
     if (static_cast<double>(s.step[0]) * s.rows >= 2147483647.0)
         CV_Error(Error::StsBadSize, "Unwarper::apply: the source's rows span 2 GiB or more");
+    const uchar* begin = s.datastart;
+    const uchar* end = s.dataend;
+    dst.create(dstSize, srcType);
+    d = dst.getMat();
+    if (d.datastart < end && begin < d.dataend)
+        s = s.clone();
     return s;
 }
 
@@ -150,20 +157,30 @@ public:
 
     void apply(InputArray src, OutputArray dst) const CV_OVERRIDE
     {
-        Mat s = readSource(src, srcSize_, srcType_);
+        Mat d;
+        Mat s = readSource(src, srcSize_, srcType_, dst, dstSize_, d);
         if (!s.isContinuous())
             s = s.clone();
         const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
-        dst.create(dstSize_, srcType_);
-        Mat d = dst.getMat();
-        parallel_for_(Range(0, dstSize_.height), [&](const Range& rows) {
-            for (int r = rows.start; r < rows.end; ++r)
+        // Tiles of kTileRows x kTileColumns output pixels: neighbouring output rows read
+        // neighbouring source pixels, which a tile keeps in the first-level cache.
+        const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
+        parallel_for_(Range(0, tiles), [&](const Range& range) {
+            for (int tile = range.start; tile < range.end; ++tile)
             {
-                const size_t at = static_cast<size_t>(r) * rowLength_;
-                detail::remapRow8u(s.data, L, &offsets_[at], &fractions_[at], dstSize_.width,
-                                   d.ptr(r));
+                const int rowEnd = std::min(dstSize_.height, (tile + 1) * kTileRows);
+                for (int u = 0; u < dstSize_.width; u += kTileColumns)
+                {
+                    const int n = std::min(kTileColumns, dstSize_.width - u);
+                    for (int r = tile * kTileRows; r < rowEnd; ++r)
+                    {
+                        const size_t at = static_cast<size_t>(r) * rowLength_ + u;
+                        detail::remapRow8u(s.data, L, &offsets_[at], &fractions_[at], n,
+                                           d.ptr(r) + static_cast<size_t>(u) * L.channels);
+                    }
+                }
             }
-        }, stripesFor(dstSize_.height));
+        });
     }
 
     void setRotation(InputArray) CV_OVERRIDE
@@ -177,6 +194,8 @@ public:
     int srcType() const CV_OVERRIDE { return srcType_; }
 
 private:
+    static const int kTileRows = 16, kTileColumns = 256;
+
     Size dstSize_, srcSize_;
     int srcType_;
     int rowLength_ = 0;
@@ -199,11 +218,10 @@ public:
 
     void apply(InputArray src, OutputArray dst) const CV_OVERRIDE
     {
-        const Mat s = readSource(src, srcSize_, srcType_);
-        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
         const Size size = camera_.size();
-        dst.create(size, srcType_);
-        Mat d = dst.getMat();
+        Mat d;
+        const Mat s = readSource(src, srcSize_, srcType_, dst, size, d);
+        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
         const detail::ViewGeometry& g = camera_.geometry();
         parallel_for_(Range(0, size.height), [&](const Range& rows) {
             const int n = paddedLength(size.width);

@@ -30,8 +30,10 @@ struct ViewGeometry
     /// Row-major newK^-1: VIEW_PERSPECTIVE's ray is newK^-1 (u, v, 1); the other views' angles
     /// (p, q) are its first two rows.
     double newKInv[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    /// Row-major R^T: it takes the view's ray from the view frame to the camera frame.
-    double Rt[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    /// Row-major R^-1: it takes the view's ray from the view frame to the camera frame. (R^T
+    /// for an exact rotation; the inverse, as cv::omnidir takes it, for one rounded to single
+    /// precision, where the two differ enough to move pixels near the mirror's back.)
+    double Rinv[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
 
     /// VIEW_CYLINDRICAL and VIEW_LONGLAT take the cosine and sine of p = a u + (b v + c), and of
     /// q likewise, by the angle-addition formulas from these tables of cos(a u), sin(a u) for

@@ -134,11 +134,11 @@ void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
         iota[k] = static_cast<T>(k);
     const V laneOffsets = vx_load(iota);
     const double* Ki = g.newKInv;
-    const double* Rt = g.Rt;
+    const double* Rinv = g.Rinv;
     const double v = row;
 
     // Every view's quantities are affine in u along a row: value = at0 + u * perU.
-    if (g.view == 1)  // VIEW_PERSPECTIVE: the ray R^T newK^-1 (u, v, 1)
+    if (g.view == 1)  // VIEW_PERSPECTIVE: the ray R^-1 newK^-1 (u, v, 1)
     {
         double at0[3], perU[3];
         for (int i = 0; i < 3; ++i)
@@ -146,8 +146,8 @@ void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
             at0[i] = perU[i] = 0;
             for (int k = 0; k < 3; ++k)
             {
-                at0[i] += Rt[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
-                perU[i] += Rt[3 * i + k] * Ki[3 * k];
+                at0[i] += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
+                perU[i] += Rinv[3 * i + k] * Ki[3 * k];
             }
         }
         for (int u = 0; u < g.width; u += lanes)
@@ -168,7 +168,7 @@ void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
     trigTables<T>(g, cosPu, sinPu, cosQu, sinQu);
     V R[9];
     for (int k = 0; k < 9; ++k)
-        R[k] = W::all(Rt[k]);
+        R[k] = W::all(Rinv[k]);
     for (int u = 0; u < g.width; u += lanes)
     {
         const V vu = laneOffsets + W::all(u);

@@ -55,10 +55,9 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
                                               "VIEW_CYLINDRICAL, VIEW_LONGLAT or "
                                               "VIEW_STEREOGRAPHIC)", caller, view));
     g.view = view;
-    if (size.width < 1 || size.height < 1 || size.width > 32767 || size.height > 32767 ||
-        static_cast<double>(size.width) * size.height > (1 << 28))
+    if (size.width < 1 || size.height < 1 || size.width > 32767 || size.height > 32767)
         CV_Error(Error::StsBadSize, cv::format("%s: the view's size must have sides in "
-                                               "[1, 32767] and at most 2^28 pixels, got %dx%d",
+                                               "[1, 32767], got %dx%d",
                                                caller, size.width, size.height));
     g.width = size.width;
 
@@ -131,9 +130,9 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
 
 void ViewCamera::setRotation(const Matx33d& R)
 {
-    const Matx33d Rt = R.t();
+    const Matx33d Rinv = R.inv();
     for (int i = 0; i < 9; ++i)
-        geometry_.Rt[i] = Rt.val[i];
+        geometry_.Rinv[i] = Rinv.val[i];
 }
 
 Matx33d readRotation(InputArray R, const char* caller)

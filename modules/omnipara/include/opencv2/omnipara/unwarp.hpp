@@ -35,8 +35,10 @@ enum UnwarpViews {
 /** @brief Computes the maps from a view of the camera to the camera's image, for cv::remap
 or Unwarper::create, with the semantics of `cv::omnidir::initUndistortRectifyMap`.
 
-A view pixel \f$(u, v)\f$ looks along the ray \f$X = R^T X_v\f$ in the camera frame, where
-\f$X_v\f$ is the ray of the view (UnwarpViews) and R rotates the camera frame into the view's.
+A view pixel \f$(u, v)\f$ looks along the ray \f$X = R^{-1} X_v\f$ in the camera frame, where
+\f$X_v\f$ is the ray of the view (UnwarpViews) and R rotates the camera frame into the view's
+(the inverse, not the transpose, as `cv::omnidir` takes it: they differ for an R rounded to
+single precision).
 \f$X\f$ projects with the unified model of `cv::omnidir`,
 \f[
 m = \frac{1}{z + \xi \|X\|}\begin{pmatrix} x \\ y \end{pmatrix},\quad
@@ -61,7 +63,7 @@ mirror seen through an orthographic lens.
 or CV_64F; empty for the identity. See viewRotation.
 @param newK Intrinsics of the view, 3x3 CV_32F or CV_64F, invertible, with last row (0, 0, 1)
 for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix and panoramaViewMatrix.
-@param size Size of the view: each side in [1, 32767], at most 2^28 pixels in all.
+@param size Size of the view, each side in [1, 32767] (the range of CV_16SC2 maps).
 @param m1type CV_32FC1 (map1 holds \f$u_s\f$, map2 \f$v_s\f$), CV_32FC2 (map1 holds both,
 map2 is released) or CV_16SC2 (map1 holds the integer parts and map2, CV_16UC1, the index of
 the 1/32-pixel fractions, as cv::convertMaps makes them).
@@ -167,7 +169,8 @@ public:
 
     @param src Image of the size and type given to create (a view into a larger image is
     fine).
-    @param dst Output image of the map's size and the source's type.
+    @param dst Output image of the map's size and the source's type. It may be src itself
+    (then src is copied first).
      */
     CV_WRAP virtual void apply(InputArray src, OutputArray dst) const = 0;
 
