@@ -98,10 +98,11 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
         CV_Error(Error::StsBadArg, cv::format("%s: newK of a cylindrical, longlat or "
                                               "stereographic view must have last row (0, 0, 1)",
                                               caller));
-    const double scale = cv::norm(nk, NORM_INF);
-    if (!(std::abs(cv::determinant(nk)) > 1e-12 * scale * scale * scale))
+    // Invertible: an inverse that is finite and inverts (a determinant threshold would depend
+    // on the scale of the entries, which differ by orders of magnitude here).
+    const Matx33d ki = nk.inv(DECOMP_LU);
+    if (!cv::checkRange(ki, true) || cv::norm(nk * ki - Matx33d::eye(), NORM_INF) > 1e-9)
         CV_Error(Error::StsBadArg, cv::format("%s: newK must be invertible", caller));
-    const Matx33d ki = nk.inv();
     for (int i = 0; i < 9; ++i)
         g.newKInv[i] = ki.val[i];
 

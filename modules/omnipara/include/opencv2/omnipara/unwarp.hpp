@@ -60,7 +60,8 @@ or empty for none.
 @param xi The mirror parameter \f$\xi\f$ of the unified model (>= 0): 1 for a parabolic
 mirror seen through an orthographic lens.
 @param R Rotation from the camera frame to the view's: 3x3 or a 3-vector (Rodrigues), CV_32F
-or CV_64F; empty for the identity. See viewRotation.
+or CV_64F; empty for the identity. See viewRotation. A 3x3 matrix that is not a rotation
+(orthonormal within 1e-6, determinant +1) throws.
 @param newK Intrinsics of the view, 3x3 CV_32F or CV_64F, invertible, with last row (0, 0, 1)
 for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix and panoramaViewMatrix.
 @param size Size of the view, each side in [1, 32767] (the range of CV_16SC2 maps).
@@ -111,9 +112,12 @@ CV_EXPORTS_W Matx33d panoramaViewMatrix(Size size, double minElevation, double m
 With all three 0 the view looks along the mirror axis \f$+z\f$ (the direction imaged at the
 mirror center), its \f$x\f$ and \f$y\f$ axes along the source image's. The view's axes in
 the camera frame are the columns of \f$R^T = R_z(\mathrm{yaw})\, R_x(\mathrm{pitch})\,
-R_z(\mathrm{roll})\f$, right-handed rotations: pitch tilts the optical axis away from the
-mirror axis towards the view's \f$-y\f$ (up in the view), yaw then turns it about the mirror
-axis (from \f$+x\f$ towards \f$+y\f$), and roll turns the view about its own optical axis first.
+R_z(\mathrm{roll})\f$, right-handed rotations about the camera's axes. Read from the right:
+roll turns the view about its optical axis (still the mirror axis), pitch then tilts that axis
+about the camera's \f$x\f$ axis towards \f$-y\f$ (with roll 0, up in the view), and yaw last
+turns the whole view about the mirror axis, from \f$+x\f$ towards \f$+y\f$. The optical axis
+is \f$R^T (0, 0, 1)^T = (\sin\mathrm{yaw} \sin\mathrm{pitch}, -\cos\mathrm{yaw}
+\sin\mathrm{pitch}, \cos\mathrm{pitch})\f$.
 
 @param yaw Degrees.
 @param pitch Degrees.
@@ -145,8 +149,9 @@ public:
     /** @brief An Unwarper from maps.
 
     @param map1 CV_32FC1 x coordinates with map2 CV_32FC1 y coordinates; CV_32FC2 (x, y) with
-    map2 empty; or CV_16SC2 integer coordinates with map2 CV_16UC1 fraction indices (or
-    empty, for nearest positions), as cv::remap takes them. At most 32767 columns and rows.
+    map2 empty; or CV_16SC2 integer coordinates with map2 CV_16UC1 fraction indices, as
+    cv::remap takes them. A CV_16SC2 map1 with an empty map2 samples the integer positions
+    themselves (what cv::remap does with INTER_NEAREST). At most 32767 columns and rows.
     @param map2 See map1.
     @param srcSize Size of the source images that apply() will take.
     @param srcType Their type: CV_8UC1, CV_8UC3 or CV_8UC4.
