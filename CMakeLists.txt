@@ -18,7 +18,7 @@ option(OMNIPARA_BUILD_SAMPLES "Build the sample programs into bin/" ON)
 option(OMNIPARA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMNIPARA_BUILD_PERF "Build the Google Benchmark programs into bin/" ON)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(modules/omnipara)
@@ -31,6 +31,10 @@ if(OMNIPARA_BUILD_PERF)
   find_package(benchmark REQUIRED)
   add_executable(omnipara_perf modules/omnipara/perf/perf_calibration.cpp)
   target_link_libraries(omnipara_perf PRIVATE opencv_omnipara opencv_core benchmark::benchmark)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc ccalib)
+  add_executable(omnipara_perf_unwarp samples/bench/perf_unwarp.cpp)
+  target_link_libraries(omnipara_perf_unwarp PRIVATE opencv_omnipara opencv_core opencv_imgproc
+                                                     opencv_ccalib benchmark::benchmark)
 endif()
 
 if(OMNIPARA_BUILD_TESTS)

@@ -5,6 +5,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core ccalib)
 file(GLOB omnipara_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(omnipara_tests ${omnipara_test_sources})
 target_link_libraries(omnipara_tests PRIVATE opencv_omnipara opencv_core opencv_ccalib
+                                             opencv_imgproc opencv_calib3d
                                              GTest::gtest GTest::gtest_main)
 target_compile_options(omnipara_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(omnipara_tests PRIVATE
@@ -12,3 +13,13 @@ target_compile_definitions(omnipara_tests PRIVATE
   OMNIPARA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(GoogleTest)
 gtest_discover_tests(omnipara_tests)
+
+# The unwarping kernels are compiled for several instruction sets and the widest that the CPU
+# has runs. Run their tests once more for each narrower one: OPENCV_CPU_DISABLE makes
+# cv::checkHardwareSupport deny the features it names.
+set(omnipara_unwarp_tests "UnwarpKernels.*:InitUnwarpMaps.*:Unwarper.*:UnwarperView.*")
+add_test(NAME UnwarpKernels.AVX2 COMMAND omnipara_tests --gtest_filter=${omnipara_unwarp_tests})
+set_tests_properties(UnwarpKernels.AVX2 PROPERTIES ENVIRONMENT "OPENCV_CPU_DISABLE=AVX512-SKX")
+add_test(NAME UnwarpKernels.Baseline COMMAND omnipara_tests --gtest_filter=${omnipara_unwarp_tests})
+set_tests_properties(UnwarpKernels.Baseline PROPERTIES
+                     ENVIRONMENT "OPENCV_CPU_DISABLE=AVX512-SKX,AVX2")
