@@ -4,3 +4,11 @@ foreach(sample omnipara_calibrate omnipara_simulate omnipara_experiments omnipar
   target_link_libraries(${sample} PRIVATE opencv_omnipara opencv_core opencv_imgproc opencv_imgcodecs)
   target_compile_options(${sample} PRIVATE -Wall -Wextra)
 endforeach()
+
+# The image-side tools: they read and write videos too.
+foreach(sample omnipara_unwarp omnipara_synth_video)
+  add_executable(${sample} ${sample}.cpp)
+  target_link_libraries(${sample} PRIVATE opencv_omnipara opencv_core opencv_imgproc opencv_imgcodecs
+                                          opencv_videoio)
+  target_compile_options(${sample} PRIVATE -Wall -Wextra)
+endforeach()

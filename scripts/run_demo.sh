@@ -7,3 +7,8 @@ bash scripts/install_deps.sh
 cmake -S . -B build -G Ninja
 cmake --build build
 build/bin/omnipara_calibrate --points=data/simulated_lines.yml --output=build/camera.yml
+# Unwarp the bundled paracatadioptric video into a perspective and a panorama video
+# (build/demo_0_perspective.avi, build/demo_1_panorama.avi).
+build/bin/omnipara_unwarp --camera=data/demo_video_camera.yml --input=data/demo_video.mp4 \
+    --view=perspective:pitch=60,fov=90,size=640x480 --view=panorama:elev=-60..20,size=1024x256 \
+    --output=build/demo.avi

@@ -1,0 +1,694 @@
+// omnipara_unwarp: unwarps the images or the video of a paracatadioptric camera into
+// perspective, panorama and longitude-latitude views.
+//
+//   omnipara_unwarp --camera=camera.yml --input=IMAGE|VIDEO|DEVICE --view=SPEC [--view=SPEC ...]
+//                   --output=PATH [--fov=360] [--save-maps=FILE.yml] [--save-ffmpeg-maps=PREFIX]
+//
+//   SPEC  perspective:yaw=0,pitch=0,roll=0,fov=90,size=640x480,yaw_rate=0
+//         panorama:elev=-60..20,size=2048x512,yaw=0,yaw_rate=0
+//         longlat:elev=-90..90,size=2048x1024,yaw=0,yaw_rate=0
+//
+// Angles are in degrees, with the conventions of viewRotation, panoramaViewMatrix (unwarp.hpp)
+// and README.md. A view with yaw_rate turns about the mirror axis by that many degrees per
+// second of the input: its Unwarper is made by Unwarper::createView and re-aimed with
+// setRotation before every frame. A view that does not turn remaps through a table made once
+// from initUnwarpMaps' maps (Unwarper::create), the same maps that --save-maps writes.
+//
+// With one view the output is PATH; with several, view i of kind K goes to PATH's stem + "_i_K"
+// + its extension (out.avi: out_0_perspective.avi, out_1_panorama.avi), and so do the files of
+// --save-maps and --save-ffmpeg-maps.
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/omnipara.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "sample_utils.hpp"
+
+namespace {
+
+namespace op = cv::omnipara;
+
+const char* const kKeys =
+        "{help h usage ?  |     | print this message }"
+        "{camera          |     | camera file (as omnipara_calibrate writes it) }"
+        "{input           |     | image, video file, image sequence (frame_%04d.png) or camera device index (0, 1, ...) }"
+        "{view            |     | a view, repeatable: perspective:yaw=0,pitch=0,roll=0,fov=90,size=640x480,yaw_rate=0 or panorama:elev=-60..20,size=2048x512,yaw=0,yaw_rate=0 or longlat:elev=-90..90,size=2048x1024,yaw=0,yaw_rate=0 (degrees, degrees per second) }"
+        "{output          |     | image (for an image input), video (.avi, .mkv: Motion JPEG; .mp4, .mov: H.264, else MPEG-4 part 2) or image sequence (frame_%04d.png); with several views PATH's stem + _INDEX_KIND }"
+        "{fov             | 360 | the camera's full field of view in degrees: rays further than half of it from the mirror axis are black }"
+        "{save-maps       |     | also write map_x and map_y (CV_32F, as cv::remap takes them) of each view to this cv::FileStorage file }"
+        "{save-ffmpeg-maps|     | also write PREFIX_xmap.pgm and PREFIX_ymap.pgm for ffmpeg's remap filter (nearest pixel) }";
+
+int gArgc = 0;
+char** gArgv = nullptr;
+volatile std::sig_atomic_t gInterrupted = 0;
+
+void onInterrupt(int) { gInterrupted = 1; }
+
+// ---------------------------------------------------------------------------------------------
+// View specifications
+
+enum class Kind { Perspective, Panorama, LongLat };
+
+struct ViewSpec
+{
+    std::string text;  ///< as given, for the messages
+    Kind kind = Kind::Perspective;
+    std::string kindName;
+    cv::Size size;
+    double yaw = 0, pitch = 0, roll = 0, fov = 90, yawRate = 0;
+    double minElevation = 0, maxElevation = 0;
+};
+
+[[noreturn]] void badView(const ViewSpec& spec, const std::string& what)
+{
+    throw std::runtime_error("--view '" + spec.text + "': " + what);
+}
+
+double parseNumber(const ViewSpec& spec, const std::string& key, const std::string& value)
+{
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(x))
+        badView(spec, "bad value '" + value + "' for " + key + " (expected a number)");
+    return x;
+}
+
+cv::Size parseSize(const ViewSpec& spec, const std::string& value)
+{
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    std::istringstream in(value);
+    if (!(in >> w >> x >> h) || x != 'x' || in.get(extra) || w < 1 || h < 1 || w > 32767 ||
+        h > 32767 || value.find_first_not_of("0123456789x") != std::string::npos)
+        badView(spec, "bad size '" + value + "' (expected WIDTHxHEIGHT, each in [1, 32767], "
+                      "e.g. 1280x720)");
+    return cv::Size(w, h);
+}
+
+void parseElevations(ViewSpec& spec, const std::string& value)
+{
+    const size_t dots = value.find("..");
+    if (dots == std::string::npos)
+        badView(spec, "bad elev '" + value + "' (expected MIN..MAX in degrees, e.g. -60..20)");
+    spec.minElevation = parseNumber(spec, "elev", value.substr(0, dots));
+    spec.maxElevation = parseNumber(spec, "elev", value.substr(dots + 2));
+}
+
+/// Parses "kind:key=value,key=value".
+ViewSpec parseViewSpec(const std::string& text)
+{
+    ViewSpec spec;
+    spec.text = text;
+    const size_t colon = text.find(':');
+    spec.kindName = text.substr(0, colon);
+    std::vector<std::string> keys = {"size", "yaw", "yaw_rate"};
+    if (spec.kindName == "perspective")
+    {
+        spec.kind = Kind::Perspective;
+        spec.size = cv::Size(640, 480);
+        keys.insert(keys.end(), {"pitch", "roll", "fov"});
+    }
+    else if (spec.kindName == "panorama")
+    {
+        spec.kind = Kind::Panorama;
+        spec.size = cv::Size(2048, 512);
+        spec.minElevation = -60;
+        spec.maxElevation = 20;
+        keys.push_back("elev");
+    }
+    else if (spec.kindName == "longlat")
+    {
+        spec.kind = Kind::LongLat;
+        spec.size = cv::Size(2048, 1024);
+        spec.minElevation = -90;
+        spec.maxElevation = 90;
+        keys.push_back("elev");
+    }
+    else
+        badView(spec, "unknown kind '" + spec.kindName + "' (known: perspective, panorama, longlat)");
+
+    std::vector<std::string> seen;
+    std::string rest = colon == std::string::npos ? std::string() : text.substr(colon + 1);
+    std::istringstream items(rest);
+    std::string item;
+    while (std::getline(items, item, ','))
+    {
+        const size_t eq = item.find('=');
+        const std::string key = item.substr(0, eq);
+        if (eq == std::string::npos || key.empty())
+            badView(spec, "bad item '" + item + "' (expected key=value)");
+        if (std::find(keys.begin(), keys.end(), key) == keys.end())
+        {
+            std::string known;
+            for (const std::string& k : keys)
+                known += (known.empty() ? "" : ", ") + k;
+            badView(spec, "unknown key '" + key + "' for a " + spec.kindName + " view (known: " +
+                          known + ")");
+        }
+        if (std::find(seen.begin(), seen.end(), key) != seen.end())
+            badView(spec, "key '" + key + "' given twice");
+        seen.push_back(key);
+        const std::string value = item.substr(eq + 1);
+        if (key == "size")
+            spec.size = parseSize(spec, value);
+        else if (key == "elev")
+            parseElevations(spec, value);
+        else
+        {
+            const double x = parseNumber(spec, key, value);
+            (key == "yaw" ? spec.yaw : key == "pitch" ? spec.pitch : key == "roll" ? spec.roll
+                           : key == "fov" ? spec.fov : spec.yawRate) = x;
+        }
+    }
+    if (spec.kind == Kind::Perspective && !(spec.fov > 0 && spec.fov < 180))
+        badView(spec, "fov must be in (0, 180) degrees");
+    if (spec.kind == Kind::Panorama &&
+        !(spec.minElevation > -90 && spec.minElevation < spec.maxElevation && spec.maxElevation < 90))
+        badView(spec, "a panorama needs -90 < MIN < MAX < 90 in elev=MIN..MAX");
+    if (spec.kind == Kind::LongLat &&
+        !(spec.minElevation >= -90 && spec.minElevation < spec.maxElevation && spec.maxElevation <= 90))
+        badView(spec, "a longlat view needs -90 <= MIN < MAX <= 90 in elev=MIN..MAX");
+    if (spec.kind == Kind::LongLat && spec.size.height < 2)
+        badView(spec, "a longlat view needs at least 2 rows");
+    return spec;
+}
+
+/// The --view arguments in their order (cv::CommandLineParser keeps only one of them).
+std::vector<ViewSpec> viewSpecs()
+{
+    std::vector<ViewSpec> specs;
+    for (int i = 1; i < gArgc; ++i)
+    {
+        std::string arg = gArgv[i];
+        arg.erase(0, arg.find_first_not_of('-'));
+        if (arg.compare(0, 4, "view") != 0 || (arg.size() > 4 && arg[4] != '='))
+            continue;
+        if (arg.size() <= 5)
+            throw std::runtime_error("--view needs a specification: --view=perspective:pitch=60 "
+                                     "(see --help)");
+        specs.push_back(parseViewSpec(arg.substr(5)));
+    }
+    if (specs.empty())
+        throw std::runtime_error("at least one --view is required (see --help)");
+    return specs;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The geometry of the views (README.md, "omnipara_unwarp")
+
+struct ViewGeometry
+{
+    int view;
+    cv::Matx33d newK;
+    cv::Matx33d R;
+};
+
+/// VIEW_LONGLAT's ray (-cos p, -sin p cos q, sin p sin q) has its pole on the view's x axis.
+/// With the view's axes x, y, z on the camera's +z, -x, -y (the columns of R^T) it becomes
+/// (sin p cos q, -sin p sin q, -cos p): p = 90 - elevation and q = -azimuth, in the conventions
+/// of panoramaViewMatrix (elevation positive away from +z, azimuth from +x towards +y).
+const cv::Matx33d kLongLatR(0, 0, 1,
+                            -1, 0, 0,
+                            0, -1, 0);
+
+/// newK of the longlat view: row v is the elevation maxElevation - v (max - min) / (h - 1),
+/// column u the azimuth (u - w/2) 2 pi / w as in panoramaViewMatrix. newK^-1 (u, v, 1) = (p, q, 1)
+/// with p = pi/2 - elevation(v), q = -azimuth(u): the axes are swapped.
+cv::Matx33d longLatViewMatrix(cv::Size size, double minElevation, double maxElevation)
+{
+    const double w = size.width, h = size.height;
+    const double radPerRow = (maxElevation - minElevation) * CV_PI / 180 / (h - 1);
+    const double p0 = CV_PI / 2 - maxElevation * CV_PI / 180;  // p of the top row
+    return cv::Matx33d(0, -w / (2 * CV_PI), w / 2,
+                       1 / radPerRow, 0, -p0 / radPerRow,
+                       0, 0, 1);
+}
+
+ViewGeometry viewGeometry(const ViewSpec& spec, double yaw)
+{
+    switch (spec.kind)
+    {
+    case Kind::Perspective:
+        return {op::VIEW_PERSPECTIVE, op::perspectiveViewMatrix(spec.size, spec.fov),
+                op::viewRotation(yaw, spec.pitch, spec.roll)};
+    case Kind::Panorama:
+        return {op::VIEW_CYLINDRICAL,
+                op::panoramaViewMatrix(spec.size, spec.minElevation, spec.maxElevation),
+                op::viewRotation(yaw, 0, 0)};
+    case Kind::LongLat:
+        // R^T = R_z(yaw) kLongLatR^T: the longlat view, then turned about the mirror axis.
+        return {op::VIEW_LONGLAT, longLatViewMatrix(spec.size, spec.minElevation, spec.maxElevation),
+                kLongLatR * op::viewRotation(yaw, 0, 0)};
+    }
+    CV_Error(cv::Error::StsInternal, "unknown view kind");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files
+
+/// PATH itself with one view; PATH's stem + "_index_kind" + its extension with several.
+std::string perViewPath(const std::string& path, size_t index, size_t count, const std::string& kind)
+{
+    if (count == 1)
+        return path;
+    const std::filesystem::path p(path);
+    const std::string tag = "_" + std::to_string(index) + "_" + kind;
+    return (p.parent_path() / (p.stem().string() + tag + p.extension().string())).string();
+}
+
+/// PREFIX (no extension to keep) with "_index_kind" appended with several views.
+std::string perViewPrefix(const std::string& prefix, size_t index, size_t count, const std::string& kind)
+{
+    return count == 1 ? prefix : prefix + "_" + std::to_string(index) + "_" + kind;
+}
+
+/// Throws a one-line message unless path can be created or overwritten.
+void checkWritable(const std::string& path)
+{
+    const std::filesystem::path p(path);
+    const std::string dir = p.parent_path().empty() ? "." : p.parent_path().string();
+    if (::access(dir.c_str(), W_OK) != 0 ||
+        (::access(path.c_str(), F_OK) == 0 && ::access(path.c_str(), W_OK) != 0))
+        throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+}
+
+bool isSequencePattern(const std::string& path)
+{
+    return path.find('%') != std::string::npos;
+}
+
+std::string lowerExtension(const std::string& path)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+/// The fourccs tried, in order, for a video extension: each opens here without FFmpeg's
+/// fallback to another tag (which prints on stderr). H.264 needs an encoder in FFmpeg
+/// (libx264 in Debian's); MPEG-4 part 2 and Motion JPEG are FFmpeg's own.
+std::vector<int> fourccsFor(const std::string& path)
+{
+    const std::string ext = lowerExtension(path);
+    if (ext == ".avi" || ext == ".mkv")
+        return {cv::VideoWriter::fourcc('M', 'J', 'P', 'G')};
+    if (ext == ".mp4" || ext == ".mov")
+        return {cv::VideoWriter::fourcc('a', 'v', 'c', '1'), cv::VideoWriter::fourcc('m', 'p', '4', 'v')};
+    return {};
+}
+
+std::string fourccName(int fourcc)
+{
+    std::string s(4, ' ');
+    for (int i = 0; i < 4; ++i)
+        s[i] = static_cast<char>((fourcc >> (8 * i)) & 255);
+    return s;
+}
+
+cv::VideoWriter openVideoWriter(const std::string& path, double fps, cv::Size size, bool color)
+{
+    cv::VideoWriter writer;
+    if (isSequencePattern(path))
+    {
+        if (!writer.open(path, cv::CAP_IMAGES, 0, fps, size, color))
+            throw std::runtime_error("cannot open the image sequence " + path + " for writing");
+        return writer;
+    }
+    const std::vector<int> fourccs = fourccsFor(path);
+    if (fourccs.empty())
+        throw std::runtime_error("unsupported video extension of " + path + " (known: .avi, "
+                                 ".mkv, .mp4, .mov, or an image sequence such as frame_%04d.png)");
+    std::string tried;
+    for (int fourcc : fourccs)
+    {
+        if (writer.open(path, fourcc, fps, size, color))
+            return writer;
+        tried += (tried.empty() ? "" : ", ") + fourccName(fourcc);
+    }
+    throw std::runtime_error("cannot open " + path + " for writing with codec " + tried +
+                             " (not in this OpenCV's video backends?)");
+}
+
+void saveMaps(const std::string& path, const cv::Mat& mapX, const cv::Mat& mapY)
+{
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    if (!fs.isOpened())
+        throw std::runtime_error("cannot write " + path);
+    fs << "map_x" << mapX << "map_y" << mapY;
+}
+
+/// ffmpeg's remap filter takes two 16-bit gray images of the output's size: the source column
+/// and row of each output pixel (nearest neighbour); a value beyond the source (x >= width or
+/// y >= height) gives the fill color, black by default. Outside pixels get 65535 in both.
+void saveFfmpegMaps(const std::string& prefix, const cv::Mat& mapX, const cv::Mat& mapY,
+                    cv::Size srcSize)
+{
+    cv::Mat xmap(mapX.size(), CV_16UC1), ymap(mapX.size(), CV_16UC1);
+    for (int v = 0; v < mapX.rows; ++v)
+        for (int u = 0; u < mapX.cols; ++u)
+        {
+            const int x = cvRound(mapX.at<float>(v, u)), y = cvRound(mapY.at<float>(v, u));
+            const bool inside = x >= 0 && y >= 0 && x < srcSize.width && y < srcSize.height;
+            xmap.at<ushort>(v, u) = static_cast<ushort>(inside ? x : 65535);
+            ymap.at<ushort>(v, u) = static_cast<ushort>(inside ? y : 65535);
+        }
+    const std::vector<int> binary = {cv::IMWRITE_PXM_BINARY, 1};
+    for (const auto& [name, map] : {std::make_pair(prefix + "_xmap.pgm", xmap),
+                                    std::make_pair(prefix + "_ymap.pgm", ymap)})
+    {
+        checkWritable(name);
+        if (!cv::imwrite(name, map, binary))
+            throw std::runtime_error("cannot write " + name);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Input
+
+struct Input
+{
+    std::string name;
+    bool still = false;
+    cv::VideoCapture capture;
+    cv::Mat first;      ///< the first frame, or the image
+    double fps = 25;    ///< of the input (25 when it does not say)
+    int frameCount = 0; ///< announced by the input, 0 when unknown
+};
+
+Input openInput(const std::string& name)
+{
+    Input in;
+    in.name = name;
+    const bool device = !name.empty() && name.find_first_not_of("0123456789") == std::string::npos;
+    if (device)
+    {
+        if (!in.capture.open(std::stoi(name)))
+            throw std::runtime_error("cannot open camera device " + name);
+    }
+    else
+    {
+        if (!isSequencePattern(name) && !std::filesystem::exists(name))
+            throw std::runtime_error("cannot read " + name + ": no such file");
+        if (!isSequencePattern(name) && cv::haveImageReader(name))
+        {
+            in.still = true;
+            in.first = cv::imread(name, cv::IMREAD_UNCHANGED);
+            if (in.first.empty())
+                throw std::runtime_error("cannot decode the image " + name);
+            if (in.first.depth() != CV_8U || in.first.channels() == 2)
+                throw std::runtime_error(name + ": only 8-bit gray, BGR or BGRA images are handled");
+            return in;
+        }
+        if (!in.capture.open(name))
+            throw std::runtime_error("cannot read " + name + " as an image or a video");
+    }
+    const double fps = in.capture.get(cv::CAP_PROP_FPS);
+    if (fps > 0 && std::isfinite(fps))
+        in.fps = fps;
+    const double count = in.capture.get(cv::CAP_PROP_FRAME_COUNT);
+    if (count > 0 && std::isfinite(count))
+        in.frameCount = static_cast<int>(count);
+    if (!in.capture.read(in.first) || in.first.empty())
+        throw std::runtime_error(name + ": no frame could be read");
+    return in;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Progress on a terminal
+
+class Progress
+{
+public:
+    /// Shows the first frame at once, then every quarter of a second.
+    explicit Progress(int total) : total_(total), start_(Clock::now()),
+                                   last_(start_ - std::chrono::seconds(1)),
+                                   enabled_(::isatty(STDERR_FILENO) != 0) {}
+    ~Progress() { finish(); }
+
+    /// Shows the last count and ends the line, before the summary or an error.
+    void finish()
+    {
+        if (!shown_)
+            return;
+        show(frame_);
+        std::fprintf(stderr, "\n");
+        shown_ = false;
+    }
+
+    void update(int frame)
+    {
+        frame_ = frame;
+        const Clock::time_point now = Clock::now();
+        if (enabled_ && now - last_ >= std::chrono::milliseconds(250))
+            show(frame);
+    }
+
+private:
+    void show(int frame)
+    {
+        const Clock::time_point now = Clock::now();
+        last_ = now;
+        shown_ = true;
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        const double fps = elapsed > 0 ? frame / elapsed : 0;
+        if (total_ > 0)
+        {
+            const int width = 30, done = std::min(width, width * frame / total_);
+            const int eta = fps > 0 ? static_cast<int>(std::max(0, total_ - frame) / fps) : 0;
+            std::fprintf(stderr, "\r[%s%s] frame %d/%d  %.1f fps  ETA %d:%02d ",
+                         std::string(done, '#').c_str(), std::string(width - done, '.').c_str(),
+                         frame, total_, fps, eta / 60, eta % 60);
+        }
+        else
+            std::fprintf(stderr, "\rframe %d  %.1f fps ", frame, fps);
+        std::fflush(stderr);
+    }
+
+    using Clock = std::chrono::steady_clock;
+    int total_, frame_ = 0;
+    Clock::time_point start_, last_;
+    bool enabled_, shown_ = false;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+/// The camera's xi and distortion: this version handles xi = 1 without distortion only.
+void checkPlainParacatadioptric(const std::string& cameraPath)
+{
+    cv::FileStorage fs(cameraPath, cv::FileStorage::READ);
+    if (!fs["xi"].empty() && static_cast<double>(fs["xi"]) != 1.0)
+        throw std::runtime_error(cameraPath + ": xi other than 1 is not handled yet");
+    cv::Mat D;
+    if (!fs["distortion_coefficients"].empty())
+        fs["distortion_coefficients"] >> D;
+    if (!D.empty() && cv::countNonZero(D.reshape(1) != 0) > 0)
+        throw std::runtime_error(cameraPath + ": distortion coefficients are not handled yet");
+}
+
+struct View
+{
+    ViewSpec spec;
+    std::string output;
+    cv::Ptr<op::Unwarper> unwarper;
+    cv::VideoWriter writer;
+    cv::Mat frame;
+};
+
+int run(const cv::CommandLineParser& parser)
+{
+    std::signal(SIGINT, onInterrupt);
+    const std::string cameraPath = parser.get<std::string>("camera");
+    const std::string inputName = parser.get<std::string>("input");
+    const std::string outputPath = parser.get<std::string>("output");
+    const std::string mapsPath = parser.get<std::string>("save-maps");
+    const std::string ffmpegPrefix = parser.get<std::string>("save-ffmpeg-maps");
+    const double cameraFov = parser.get<double>("fov");
+    if (!parser.check())
+        throw std::runtime_error("malformed option value (see --help)");
+    if (cameraPath.empty())
+        throw std::runtime_error("--camera is required (see --help)");
+    if (outputPath.empty() && mapsPath.empty() && ffmpegPrefix.empty())
+        throw std::runtime_error("--output (or --save-maps, --save-ffmpeg-maps) is required (see --help)");
+    if (!outputPath.empty() && inputName.empty())
+        throw std::runtime_error("--input is required with --output (see --help)");
+    if (!(cameraFov > 0 && cameraFov <= 360))
+        throw std::runtime_error("--fov must be in (0, 360] degrees");
+    std::vector<View> views;
+    for (const ViewSpec& spec : viewSpecs())
+        views.push_back({spec, "", nullptr, cv::VideoWriter(), cv::Mat()});
+
+    cv::Mat K;
+    cv::Size cameraSize;
+    op::readCameraFile(cameraPath, K, cameraSize);
+    checkPlainParacatadioptric(cameraPath);
+
+    Input input;
+    cv::Size srcSize = cameraSize;
+    if (!inputName.empty())
+    {
+        input = openInput(inputName);
+        if (!cameraSize.empty() && input.first.size() != cameraSize)
+            throw std::runtime_error(inputName + " is " + std::to_string(input.first.cols) + "x" +
+                                     std::to_string(input.first.rows) + " but the camera file is for " +
+                                     std::to_string(cameraSize.width) + "x" +
+                                     std::to_string(cameraSize.height) + " images");
+        srcSize = input.first.size();
+    }
+    if (!ffmpegPrefix.empty() && srcSize.empty())
+        throw std::runtime_error("--save-ffmpeg-maps needs the image size: from --input or the "
+                                 "camera file's image_width and image_height");
+
+    // Check every output before writing any.
+    const size_t n = views.size();
+    if (!outputPath.empty())
+    {
+        const bool imageOutput = !isSequencePattern(outputPath) && cv::haveImageWriter(outputPath);
+        if (input.still && !imageOutput)
+            throw std::runtime_error("an image input needs an image output (.png, .jpg, ...), not " +
+                                     outputPath);
+        if (!input.still && imageOutput)
+            throw std::runtime_error("a video input needs a video output (.avi, .mkv, .mp4, .mov) or "
+                                     "an image sequence (frame_%04d.png), not " + outputPath);
+        if (!input.still && !isSequencePattern(outputPath) && fourccsFor(outputPath).empty())
+            throw std::runtime_error("unsupported video extension of " + outputPath + " (known: "
+                                     ".avi, .mkv, .mp4, .mov, or an image sequence such as "
+                                     "frame_%04d.png)");
+        for (size_t i = 0; i < n; ++i)
+        {
+            views[i].output = perViewPath(outputPath, i, n, views[i].spec.kindName);
+            checkWritable(views[i].output);
+        }
+    }
+
+    // Maps at time 0, for --save-* and the views that do not turn.
+    const int srcType = input.first.empty() ? CV_8UC3 : input.first.type();
+    for (size_t i = 0; i < n; ++i)
+    {
+        View& view = views[i];
+        const ViewGeometry g = viewGeometry(view.spec, view.spec.yaw);
+        cv::Mat mapX, mapY;
+        op::initUnwarpMaps(K, cv::noArray(), 1.0, g.R, g.newK, view.spec.size, CV_32FC1, mapX,
+                           mapY, g.view, cameraFov);
+        if (!mapsPath.empty())
+        {
+            const std::string path = perViewPath(mapsPath, i, n, view.spec.kindName);
+            checkWritable(path);
+            saveMaps(path, mapX, mapY);
+        }
+        if (!ffmpegPrefix.empty())
+            saveFfmpegMaps(perViewPrefix(ffmpegPrefix, i, n, view.spec.kindName), mapX, mapY, srcSize);
+        if (outputPath.empty())
+            continue;
+        if (view.spec.yawRate == 0)
+            view.unwarper = op::Unwarper::create(mapX, mapY, srcSize, srcType);
+        else
+            view.unwarper = op::Unwarper::createView(K, cv::noArray(), 1.0, g.view, g.newK,
+                                                     view.spec.size, srcSize, srcType, cameraFov);
+    }
+    if (outputPath.empty())
+    {
+        std::printf("maps of %zu view%s written\n", n, n == 1 ? "" : "s");
+        return 0;
+    }
+
+    if (input.still)
+    {
+        for (View& view : views)
+        {
+            view.unwarper->apply(input.first, view.frame);
+            if (!cv::imwrite(view.output, view.frame))
+                throw std::runtime_error("cannot write " + view.output);
+            std::printf("%s\n", view.output.c_str());
+        }
+        return 0;
+    }
+
+    const bool color = input.first.channels() != 1;
+    for (View& view : views)
+        view.writer = openVideoWriter(view.output, input.fps, view.spec.size, color);
+
+    // index: the input frame's position (skipped frames included), which sets its time.
+    int index = 0, written = 0, skipped = 0;
+    const int kMaxRetries = 8;
+    Progress progress(input.frameCount);
+    cv::Mat frame = input.first;
+    bool ended = false;
+    while (!ended && !gInterrupted)
+    {
+        if (frame.size() != srcSize || frame.type() != srcType)
+            throw std::runtime_error(inputName + ": frame " + std::to_string(index) +
+                                     " changes the size or type of the frames");
+        const double t = index / input.fps;
+        for (View& view : views)
+        {
+            if (view.spec.yawRate != 0)
+                view.unwarper->setRotation(viewGeometry(view.spec, view.spec.yaw + view.spec.yawRate * t).R);
+            view.unwarper->apply(frame, view.frame);
+            view.writer.write(view.frame);
+        }
+        ++written;
+        progress.update(written);
+
+        // A read that fails is a frame that did not decode if a later one does, else the end.
+        int failures = 0;
+        while (!(input.capture.read(frame) && !frame.empty()))
+            if (++failures > kMaxRetries || gInterrupted)
+            {
+                ended = true;
+                break;
+            }
+        if (!ended)
+        {
+            skipped += failures;
+            index += failures + 1;
+        }
+    }
+    for (View& view : views)
+        view.writer.release();
+    progress.finish();
+
+    std::string outputs;
+    for (const View& view : views)
+        outputs += (outputs.empty() ? "" : ", ") + view.output;
+    if (gInterrupted)
+    {
+        std::fprintf(stderr, "omnipara_unwarp: interrupted after %d frames; %s closed\n", written,
+                     outputs.c_str());
+        return 130;
+    }
+    std::printf("%d frames written to %s", written, outputs.c_str());
+    if (skipped > 0)
+        std::printf("; skipped %d frame%s that failed to decode", skipped, skipped == 1 ? "" : "s");
+    if (input.frameCount > 0 && written + skipped < input.frameCount)
+        std::printf("; the input ended after %d of the %d frames it announces", written + skipped,
+                    input.frameCount);
+    std::printf("\n");
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    // FFmpeg's own log lines would break the one-line errors (OPENCV_FFMPEG_LOGLEVEL set by
+    // the user wins).
+    setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+    gArgc = argc;
+    gArgv = argv;
+    return omnipara_samples::runMain(argc, argv, "omnipara_unwarp", kKeys, run);
+}
