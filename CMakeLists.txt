@@ -17,11 +17,15 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(OMNIPARA_BUILD_SAMPLES "Build the sample programs into bin/" ON)
 option(OMNIPARA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMNIPARA_BUILD_PERF "Build the Google Benchmark programs into bin/" ON)
+option(OMNIPARA_BUILD_RENDERER "Build the Embree/OpenImageIO renderer, omnipara_render and its tests" ON)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(modules/omnipara)
+if(OMNIPARA_BUILD_RENDERER)
+  add_subdirectory(renderer)
+endif()
 
 if(OMNIPARA_BUILD_SAMPLES)
   add_subdirectory(samples)

@@ -4,3 +4,9 @@ foreach(sample omnipara_calibrate omnipara_simulate omnipara_experiments omnipar
   target_link_libraries(${sample} PRIVATE opencv_omnipara opencv_core opencv_imgproc opencv_imgcodecs)
   target_compile_options(${sample} PRIVATE -Wall -Wextra)
 endforeach()
+
+if(OMNIPARA_BUILD_RENDERER)
+  add_executable(omnipara_render omnipara_render.cpp)
+  target_link_libraries(omnipara_render PRIVATE omnipara_renderer opencv_core opencv_imgproc)
+  target_compile_options(omnipara_render PRIVATE -Wall -Wextra)
+endif()

@@ -7,6 +7,8 @@ packages=(
   libeigen3-dev          # Eigen 3.4
   libgtest-dev           # GoogleTest
   libbenchmark-dev       # Google Benchmark, for build/bin/omnipara_perf
+  libembree-dev          # Embree 3.13, the renderer's ray tracing (renderer/)
+  libopenimageio-dev     # OpenImageIO 2.4, the renderer's image files
   cmake ninja-build g++
 )
 missing=()

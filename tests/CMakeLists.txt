@@ -3,10 +3,17 @@ find_package(GTest REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core ccalib)
 
 file(GLOB omnipara_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(NOT OMNIPARA_BUILD_RENDERER)
+  list(FILTER omnipara_test_sources EXCLUDE REGEX "test_renderer[.]cpp$")
+endif()
 add_executable(omnipara_tests ${omnipara_test_sources})
 target_link_libraries(omnipara_tests PRIVATE opencv_omnipara opencv_core opencv_ccalib
                                              GTest::gtest GTest::gtest_main)
 target_compile_options(omnipara_tests PRIVATE -Wall -Wextra)
+if(OMNIPARA_BUILD_RENDERER)
+  find_package(OpenCV 4 REQUIRED COMPONENTS imgproc videoio)
+  target_link_libraries(omnipara_tests PRIVATE omnipara_renderer opencv_imgproc opencv_videoio)
+endif()
 target_compile_definitions(omnipara_tests PRIVATE
   OMNIPARA_SAMPLES_DIR="$<TARGET_FILE_DIR:omnipara_calibrate>"
   OMNIPARA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,0 +1,121 @@
+// The ground-truth files, written with cv::FileStorage (YAML, JSON or XML by the extension;
+// a .gz suffix compresses). The file opens with the camera in the keys of the camera file
+// that cv::omnipara::writeCameraFile writes (test_renderer.cpp checks that they agree), with
+// the device's true distortion coefficients, so that cv::omnipara::readCameraFile and
+// cv::omnidir users read it as it is.
+#include <opencv2/omnipara.hpp>
+
+#include "device_math.hpp"
+#include "omnipara/renderer.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace render {
+
+namespace {
+
+FileStorage openForWriting(const std::string& path)
+{
+    FileStorage fs;
+    try
+    {
+        fs.open(path, FileStorage::WRITE);
+    }
+    catch (const cv::Exception& e)
+    {
+        CV_Error(Error::StsError, "cannot write ground truth " + path + ": " + e.err);
+    }
+    if (!fs.isOpened())
+        CV_Error(Error::StsError, "cannot open ground-truth file for writing: " + path);
+    return fs;
+}
+
+void writeCamera(FileStorage& fs, const Device& device)
+{
+    device.validate();
+    fs << "camera_model" << "paracatadioptric";
+    fs << "image_width" << device.imageSize.width << "image_height" << device.imageSize.height;
+    fs << "camera_matrix" << Mat(device.cameraMatrix());
+    fs << "f" << device.f << "cx" << device.center.x << "cy" << device.center.y;
+    fs << "aspect_ratio" << device.aspect << "skew" << device.skew;
+    fs << "xi" << 1.0;
+    fs << "distortion_coefficients" << Mat(Matx14d(device.distortion.val));
+    fs << "device" << "{";
+    fs << "central" << (device.isCentral() ? 1 : 0);
+    fs << "fov_degrees" << device.fov;
+    fs << "lens_disc_angle_degrees" << device.lensDiscAngle;
+    fs << "mirror_focal_m" << device.mirrorFocal;
+    fs << "mirror_tilt_degrees" << device.mirrorTilt;
+    fs << "mirror_shift_m" << Mat(device.mirrorShift).t();
+    fs << "lens_distance_m" << device.lensDistance << "}";
+}
+
+void writePose(FileStorage& fs, const Pose& pose)
+{
+    fs << "{" << "R" << Mat(pose.R) << "t" << Mat(pose.t).t() << "}";
+}
+
+Mat asFloat(const Mat& m)
+{
+    Mat out;
+    m.convertTo(out, CV_32F);
+    return out;
+}
+
+}  // namespace
+
+void writeGroundTruth(const std::string& path, const Device& device, const Pose& pose,
+                      const GroundTruth& truth,
+                      const std::vector<std::pair<std::string, std::string>>& notes)
+{
+    FileStorage fs = openForWriting(path);
+    writeCamera(fs, device);
+    fs << "pose_world_from_camera";
+    writePose(fs, pose);
+    fs << "notes" << "{";
+    for (const auto& note : notes)
+        fs << note.first << note.second;
+    fs << "}";
+
+    // Straight edges: camera-frame endpoints, the plane normal, the line image's pixel conic
+    // (eq. 5, the ideal device) and the visible points through the device (CV_32F pixels).
+    fs << "edges" << "[";
+    for (const GroundTruth::EdgeImage& e : truth.edges)
+    {
+        fs << "{" << "object" << e.edge.object;
+        fs << "p0" << Mat(e.edge.a).t() << "p1" << Mat(e.edge.b).t();
+        fs << "normal" << Mat(e.normal).t() << "conic" << Mat(e.conic);
+        fs << "points" << asFloat(e.points) << "}";
+    }
+    fs << "]";
+
+    fs << "corners" << truth.corners << "corner_pixels" << truth.cornerPixels
+       << "corner_visible" << truth.cornerVisible;
+    fs << "rim" << "{" << "conic" << Mat(truth.rimConic)
+       << "radius_normalised" << std::tan(device.fov * CV_PI / 720)
+       << "points" << asFloat(truth.rimPoints) << "}";
+    fs << "lens_disc" << "{" << "conic" << Mat(truth.lensDiscConic)
+       << "radius_normalised" << std::tan(device.lensDiscAngle * CV_PI / 360) << "}";
+    // Planes n . X = d in the camera frame.
+    fs << "planes" << "[";
+    for (const Plane& plane : truth.planes)
+        fs << "{" << "name" << plane.name << "normal" << Mat(plane.normal).t()
+           << "distance" << plane.normal.dot(plane.point) << "}";
+    fs << "]";
+}
+
+void writeVideoGroundTruth(const std::string& path, const Device& device,
+                           const std::vector<Pose>& poses, double fps)
+{
+    FileStorage fs = openForWriting(path);
+    writeCamera(fs, device);
+    fs << "fps" << fps << "frame_count" << static_cast<int>(poses.size());
+    fs << "poses_world_from_camera" << "[";
+    for (const Pose& pose : poses)
+        writePose(fs, pose);
+    fs << "]";
+}
+
+}  // namespace render
+}  // namespace omnipara
+}  // namespace cv
