@@ -222,6 +222,30 @@ TEST(RenderDevice, CentralRaysAreTheModelsBackprojection)
     EXPECT_GT(mirror, 1000);
 }
 
+TEST(RenderDevice, ClosedFormOfTheIdealDeviceIsTheGeneralIntersection)
+{
+    // A tilt too small to matter sends the ideal device down the general path (quadratic
+    // intersection, reflection about the normal, disc plane).
+    r::Device ideal = smallDevice(200, 60), general = ideal;
+    ideal.fov = general.fov = 250;
+    general.mirrorTilt = 1e-12;
+    ASSERT_FALSE(general.isCentral());
+    int compared = 0;
+    for (double y = 0.25; y < 200; y += 3.7)
+        for (double x = 0.5; x < 200; x += 3.3)
+        {
+            const r::DeviceRay a = r::traceDevice(ideal, cv::Point2d(x, y)),
+                               b = r::traceDevice(general, cv::Point2d(x, y));
+            ASSERT_EQ(a.kind, b.kind) << x << ", " << y;
+            if (a.kind == r::DeviceRay::OUTSIDE_RIM)
+                continue;
+            EXPECT_LT(cv::norm(a.direction - b.direction), 1e-12);
+            EXPECT_LT(cv::norm(a.origin - b.origin), 1e-14);
+            ++compared;
+        }
+    EXPECT_GT(compared, 1500);
+}
+
 TEST(RenderDevice, RimAndLensDiscAreWhereTheModelPutsThem)
 {
     r::Device device = smallDevice(300, 50);

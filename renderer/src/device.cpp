@@ -120,22 +120,44 @@ double lensDiscHeight(const Device& device)
     return 20 * device.mirrorFocal;
 }
 
-}  // namespace detail
 
-DeviceRay traceDevice(const Device& device, Point2d pixel)
+DeviceGeometry::DeviceGeometry(const Device& d)
+    : device(d), f0(d.mirrorFocal), alpha(std::sqrt(d.aspect)),
+      R(mirrorRotation(d)), rim2(rimRadius(d) * rimRadius(d)), discHeight(lensDiscHeight(d)),
+      disc2(std::pow(lensDiscHeight(d) * std::tan(d.lensDiscAngle * CV_PI / 180), 2)),
+      discCos(d.lensDiscAngle > 0 ? std::cos(d.lensDiscAngle * CV_PI / 180) : 2),
+      distorted(d.distortion != Vec4d(0, 0, 0, 0)), central(d.isCentral())
 {
-    const double f0 = device.mirrorFocal, alpha = std::sqrt(device.aspect);
+}
+
+DeviceRay DeviceGeometry::trace(Point2d pixel) const
+{
     DeviceRay ray;
     // Normalised (distorted) point, the inverse of eq. 2.
     const double myd = (pixel.y - device.center.y) * alpha / (2 * device.f);
     const double mxd = (pixel.x - device.center.x - 2 * device.f * device.skew * myd) /
                        (2 * device.f * alpha);
-    Vec2d m;
-    if (!detail::undistort(device.distortion, Vec2d(mxd, myd), m))
+    Vec2d m(mxd, myd);
+    if (distorted && !undistort(device.distortion, Vec2d(mxd, myd), m))
         return ray;
 
+    if (central)
+    {
+        // The ideal device in closed form: the lens ray x = 2 f0 m meets the mirror at
+        // P = (2 f0 m, f0 (1 - |m|^2)), and the reflected ray leaves along P / |P| (through the
+        // focus), the inverse stereographic projection of m. The general path below gives the
+        // same ray (test_renderer.cpp compares them); this one costs one division.
+        const double m2 = m.dot(m);
+        if (4 * f0 * f0 * m2 > rim2)
+            return ray;
+        ray.origin = Vec3d(2 * f0 * m[0], 2 * f0 * m[1], f0 * (1 - m2));
+        ray.direction = Vec3d(2 * m[0], 2 * m[1], 1 - m2) * (1 / (1 + m2));
+        ray.kind = ray.direction[2] >= discCos ? DeviceRay::LENS_DISC : DeviceRay::MIRROR;
+        return ray;
+    }
+
     // The lens ray: m scaled by 2 f0 is where it crosses the plane z = 0 (for the ideal
-    // device, where it meets the mirror: P = (2 f0 m, f0 (1 - |m|^2))).
+    // device, where it meets the mirror).
     Vec3d o, d;
     if (device.lensDistance == 0)
     {
@@ -149,7 +171,6 @@ DeviceRay traceDevice(const Device& device, Point2d pixel)
     }
 
     // Into the mirror's frame, where the mirror is z = f0 - (x^2 + y^2) / (4 f0).
-    const Matx33d R = detail::mirrorRotation(device);
     const Vec3d om = R.t() * (o - device.mirrorShift), dm = R.t() * d;
 
     // F(o + t d) = a t^2 + b t + c with F(p) = p_z - f0 + (p_x^2 + p_y^2) / (4 f0).
@@ -171,8 +192,7 @@ DeviceRay traceDevice(const Device& device, Point2d pixel)
     if (!(t > 0))
         return ray;
     const Vec3d h = om + t * dm;
-    const double rim = detail::rimRadius(device);
-    if (h[0] * h[0] + h[1] * h[1] > rim * rim)
+    if (h[0] * h[0] + h[1] * h[1] > rim2)
         return ray;
 
     // Reflection about the surface normal, the gradient of F.
@@ -184,16 +204,21 @@ DeviceRay traceDevice(const Device& device, Point2d pixel)
 
     // The camera's own lens: a black disc of angular radius lensDiscAngle (seen from the
     // focus) in the plane z = H.
-    if (device.lensDiscAngle > 0 && ray.direction[2] > 0)
+    if (disc2 > 0 && ray.direction[2] > 0)
     {
-        const double H = detail::lensDiscHeight(device);
-        const double s = (H - ray.origin[2]) / ray.direction[2];
+        const double s = (discHeight - ray.origin[2]) / ray.direction[2];
         const Vec3d p = ray.origin + s * ray.direction;
-        const double radius = H * std::tan(device.lensDiscAngle * CV_PI / 180);
-        if (p[0] * p[0] + p[1] * p[1] <= radius * radius)
+        if (p[0] * p[0] + p[1] * p[1] <= disc2)
             ray.kind = DeviceRay::LENS_DISC;
     }
     return ray;
+}
+
+}  // namespace detail
+
+DeviceRay traceDevice(const Device& device, Point2d pixel)
+{
+    return detail::DeviceGeometry(device).trace(pixel);
 }
 
 namespace {

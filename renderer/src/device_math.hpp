@@ -20,6 +20,21 @@ double rimRadius(const Device& device);
 /// Height of the camera's own lens (the black disc) above the focus, meters.
 double lensDiscHeight(const Device& device);
 
+/// The device with what every ray needs computed once: the renderer's per-sample path.
+struct DeviceGeometry
+{
+    explicit DeviceGeometry(const Device& device);
+    /// traceDevice.
+    DeviceRay trace(Point2d pixel) const;
+
+    Device device;
+    double f0, alpha;
+    Matx33d R;  ///< mirrorRotation
+    double rim2, discHeight, disc2;  ///< squared rim radius, lens disc height and squared radius
+    double discCos;  ///< cosine of lensDiscAngle (2 without a disc)
+    bool distorted, central;
+};
+
 }  // namespace detail
 }  // namespace render
 }  // namespace omnipara

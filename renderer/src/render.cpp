@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "device_math.hpp"
 #include "renderer_impl.hpp"
 
 namespace cv {
@@ -36,12 +37,12 @@ inline double wrap(double x, double period)
 }
 
 /// The albedo (or radiance, for lights) of a face at the world point p.
-Vec3f albedoAt(const Face& face, const Vec3d& p)
+Vec3f albedoAt(const Face& face, const Vec3f& point)
 {
     const Material& m = face.material;
     if (m.type == Material::PLAIN || m.type == Material::EMISSIVE)
         return m.albedo;
-    const Vec3d q = p - face.origin;
+    const Vec3d q = Vec3d(point) - face.origin;
     const double u = q.dot(face.u), v = q.dot(face.v);
     if (m.type == Material::CHECKER)
     {
@@ -85,50 +86,54 @@ Mat Renderer::render(const Device& device, const Pose& pose, const RenderOptions
     const int spp = n * n;
     const float inf = std::numeric_limits<float>::infinity();
 
+    const detail::DeviceGeometry geometry(device);
+    const Matx33f R(pose.R);
+    const Vec3f t(pose.t);
+
     parallel_for_(Range(0, image.rows), [&](const Range& rows) {
         std::vector<detail::TraceRay> rays(spp);
         std::vector<detail::TraceHit> hits(spp);
-        std::vector<DeviceRay> deviceRays(spp);
         for (int y = rows.start; y < rows.end; ++y)
         {
             Vec3f* out = image.ptr<Vec3f>(y);
             for (int x = 0; x < image.cols; ++x)
             {
                 // Pixel (x, y) covers [x - 1/2, x + 1/2] x [y - 1/2, y + 1/2]: one jittered
-                // sample in each of its n x n strata.
+                // sample in each of its n x n strata. The samples that leave the device into
+                // the scene are traced together.
                 const uint64_t key = mix(mix(mix(options.seed) + y) + x);
-                for (int s = 0; s < spp; ++s)
-                {
-                    const double sx = (s % n + jitter(2 * (key + s))) / n - 0.5;
-                    const double sy = (s / n + jitter(2 * (key + s) + 1)) / n - 0.5;
-                    deviceRays[s] = traceDevice(device, Point2d(x + sx, y + sy));
-                    rays[s] = detail::toWorld(pose, deviceRays[s].origin, deviceRays[s].direction,
-                                              deviceRays[s].kind == DeviceRay::MIRROR ? inf : -1.0f);
-                }
-                tracer.intersect(rays.data(), hits.data(), spp);
                 Vec3f sum(0, 0, 0);
+                int traced = 0;
                 for (int s = 0; s < spp; ++s)
                 {
-                    if (deviceRays[s].kind == DeviceRay::OUTSIDE_RIM)
+                    const double sx = (s % n + jitter(key + 2 * s)) / n - 0.5;
+                    const double sy = (s / n + jitter(key + 2 * s + 1)) / n - 0.5;
+                    const DeviceRay ray = geometry.trace(Point2d(x + sx, y + sy));
+                    if (ray.kind == DeviceRay::OUTSIDE_RIM)
                         sum += options.housing;
-                    else if (deviceRays[s].kind == DeviceRay::LENS_DISC)
-                        // The lens is 20 f0 from the focus; no scene lies nearer.
-                        sum += options.lens;
-                    else if (!hits[s].hit)
+                    else if (ray.kind == DeviceRay::LENS_DISC)
+                        sum += options.lens;  // the lens is 20 f0 from the focus; no scene is nearer
+                    else
+                        rays[traced++] = {R * Vec3f(ray.origin) + t, R * Vec3f(ray.direction), inf};
+                }
+                if (traced > 0)
+                    tracer.intersect(rays.data(), hits.data(), traced);
+                for (int s = 0; s < traced; ++s)
+                {
+                    if (!hits[s].hit)
+                    {
                         sum += scene.background;
+                        continue;
+                    }
+                    const Face& face = scene.faces[scene.triangleFace[hits[s].triangle]];
+                    const Vec3f albedo = albedoAt(face, rays[s].origin + hits[s].t * rays[s].direction);
+                    if (face.material.type == Material::EMISSIVE)
+                        sum += albedo;
                     else
                     {
-                        const Face& face = scene.faces[scene.triangleFace[hits[s].triangle]];
-                        const Vec3d p = Vec3d(rays[s].origin) + double(hits[s].t) * Vec3d(rays[s].direction);
-                        const Vec3f albedo = albedoAt(face, p);
-                        if (face.material.type == Material::EMISSIVE)
-                            sum += albedo;
-                        else
-                        {
-                            // Ambient light and a light at the eye: faces seen obliquely darken.
-                            const float cosine = std::abs(hits[s].normal.dot(rays[s].direction));
-                            sum += albedo * (0.55f + 0.45f * cosine);
-                        }
+                        // Ambient light and a light at the eye: faces seen obliquely darken.
+                        const float cosine = std::abs(hits[s].normal.dot(rays[s].direction));
+                        sum += albedo * (0.55f + 0.45f * cosine);
                     }
                 }
                 out[x] = sum * (1.0f / spp);
