@@ -156,19 +156,23 @@ EdgeFit fitBarEdges(const r::Scene& scene, const r::Device& device, const r::Pos
         curves.push_back(omnidirCurve(a, b, device));
         idealCurves.push_back(omnidirCurve(a, b, ideal));
     }
+    // Probes come no nearer than 4 px to the image of another edge (bars cross): a band of
+    // 9 px around each curve, and their count at each pixel.
+    std::vector<cv::Mat> bands;
+    cv::Mat count = cv::Mat::zeros(device.imageSize, CV_8U);
+    for (const std::vector<cv::Point2d>& curve : curves)
+    {
+        std::vector<cv::Point> polyline;
+        for (const cv::Point2d& q : curve)
+            if (std::abs(q.x) < 1e5 && std::abs(q.y) < 1e5)
+                polyline.push_back(cv::Point(cvRound(q.x), cvRound(q.y)));
+        bands.push_back(cv::Mat::zeros(device.imageSize, CV_8U));
+        cv::polylines(bands.back(), polyline, false, cv::Scalar(1), 9);
+        count += bands.back();
+    }
     for (size_t k = 0; k < curves.size(); ++k)
     {
-        // Probes come no nearer than 4 px to the image of another edge (bars cross).
-        cv::Mat others = cv::Mat::zeros(device.imageSize, CV_8U);
-        for (size_t j = 0; j < curves.size(); ++j)
-            if (j != k)
-            {
-                std::vector<cv::Point> polyline;
-                for (const cv::Point2d& q : curves[j])
-                    if (std::abs(q.x) < 1e5 && std::abs(q.y) < 1e5)
-                        polyline.push_back(cv::Point(cvRound(q.x), cvRound(q.y)));
-                cv::polylines(others, polyline, false, cv::Scalar(255), 9);
-            }
+        const cv::Mat others = count - bands[k];
         const std::vector<cv::Point2d>& curve = curves[k];
         for (size_t i = 20; i + 20 < curve.size(); i += 20)
         {
@@ -183,7 +187,12 @@ EdgeFit fitBarEdges(const r::Scene& scene, const r::Device& device, const r::Pos
             if (!locateEdge(image, p, cv::Point2d(-t.y, t.x) / cv::norm(t), edge))
                 continue;
             ++fit.located;
-            const double d = distanceToPolyline(edge, curve), dIdeal = distanceToPolyline(edge, idealCurves[k]);
+            // The curve near the probe (3 px covers fewer than 60 of its samples).
+            const size_t from = i - 20, to = std::min(i + 21, curve.size());
+            const double d = distanceToPolyline(edge, {curve.begin() + from, curve.begin() + to});
+            const size_t wideFrom = i > 200 ? i - 200 : 0, wideTo = std::min(i + 201, curve.size());
+            const double dIdeal = distanceToPolyline(edge, {idealCurves[k].begin() + wideFrom,
+                                                            idealCurves[k].begin() + wideTo});
             sum += d * d;
             sumIdeal += dIdeal * dIdeal;
         }
@@ -686,6 +695,62 @@ TEST(OmniparaRender, BadOptionsEndWithOneLine)
         const std::string size = args.find("--size") == std::string::npos ? " --size=16x16" : "";
         EXPECT_NE(runRender(args + size, err), 0) << args;
         EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+    }
+}
+
+}  // namespace
+
+namespace {
+
+/// The device and pose of a bundled ground-truth file (data/render/).
+void readBundledSetup(const cv::FileStorage& fs, r::Device& device, r::Pose& pose)
+{
+    device.imageSize = cv::Size(static_cast<int>(fs["image_width"]), static_cast<int>(fs["image_height"]));
+    device.f = fs["f"];
+    device.center = cv::Point2d(fs["cx"], fs["cy"]);
+    device.aspect = fs["aspect_ratio"];
+    device.skew = fs["skew"];
+    device.fov = fs["device"]["fov_degrees"];
+    device.lensDiscAngle = fs["device"]["lens_disc_angle_degrees"];
+    cv::Mat R, t, k;
+    fs["pose_world_from_camera"]["R"] >> R;
+    fs["pose_world_from_camera"]["t"] >> t;
+    fs["distortion_coefficients"] >> k;
+    pose.R = cv::Matx33d(R);
+    pose.t = cv::Vec3d(t.reshape(1, 3));
+    device.distortion = cv::Vec4d(k.reshape(1, 4));
+}
+
+TEST(RenderBundledData, RendersAreWhatTheRendererMakes)
+{
+    // data/render/ is made by scripts/make_render_data.sh; a change of the renderer that moves
+    // pixels shows here until the data is made again.
+    for (const std::string name : {"ceiling", "grid"})
+    {
+        const std::string base = std::string(OMNIPARA_DATA_DIR) + "/render/" + name;
+        cv::FileStorage fs(base + ".yml.gz", cv::FileStorage::READ);
+        ASSERT_TRUE(fs.isOpened()) << base;
+        r::Device device;
+        r::Pose pose;
+        readBundledSetup(fs, device, pose);
+        r::RenderOptions options;
+        options.samplesPerPixel = std::stoi(fs["notes"]["samples_per_pixel"].string());
+        const r::Renderer renderer(r::makeScene(fs["notes"]["scene"].string()));
+        const cv::Mat rendered = renderer.render(device, pose, options);
+        const cv::Mat bundled = r::readImage(base + ".png");
+        ASSERT_EQ(bundled.size(), rendered.size());
+        cv::Mat clamped = cv::max(cv::min(rendered, 1.0), 0.0);
+        EXPECT_LE(cv::norm(bundled, clamped, cv::NORM_INF), 0.5 / 255 + 1e-6) << name;
+        // Its edge points are in the image, on their line images.
+        const cv::FileNode edges = fs["edges"];
+        ASSERT_GT(edges.size(), 10u);
+        for (const cv::FileNode& e : edges)
+        {
+            cv::Mat points, normal;
+            e["points"] >> points;
+            e["normal"] >> normal;
+            EXPECT_LT(op::lineImageDistances(points, cv::Vec3d(normal.reshape(1, 3)), device.cameraMatrix()), 1e-3);
+        }
     }
 }
 

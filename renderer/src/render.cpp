@@ -86,7 +86,11 @@ Mat Renderer::render(const Device& device, const Pose& pose, const RenderOptions
     const int spp = n * n;
     const float inf = std::numeric_limits<float>::infinity();
 
+    if (!(options.ringWidth >= 1))
+        CV_Error(Error::StsBadArg, "Renderer::render: ringWidth must be at least 1");
     const detail::DeviceGeometry geometry(device);
+    const Matx33d Kinv = device.cameraMatrix().inv();
+    const double ring = std::pow(options.ringWidth * std::tan(device.fov * CV_PI / 720), 2);
     const Matx33f R(pose.R);
     const Vec3f t(pose.t);
 
@@ -110,7 +114,10 @@ Mat Renderer::render(const Device& device, const Pose& pose, const RenderOptions
                     const double sy = (s / n + jitter(key + 2 * s + 1)) / n - 0.5;
                     const DeviceRay ray = geometry.trace(Point2d(x + sx, y + sy));
                     if (ray.kind == DeviceRay::OUTSIDE_RIM)
-                        sum += options.housing;
+                    {
+                        const Vec3d m = Kinv * Vec3d(x + sx, y + sy, 1);
+                        sum += m[0] * m[0] + m[1] * m[1] < ring ? options.ring : options.housing;
+                    }
                     else if (ray.kind == DeviceRay::LENS_DISC)
                         sum += options.lens;  // the lens is 20 f0 from the focus; no scene is nearer
                     else

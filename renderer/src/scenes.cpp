@@ -203,7 +203,9 @@ Scene corridorScene()
     scene.addBox(at + Vec3d(-0.1, -0.1, 1.52), at + Vec3d(0.1, 0.1, 1.76), skin, "person");
     scene.planes.push_back({"floor", Vec3d(0, 0, 1), Vec3d(0, 0, 0)});
     scene.planes.push_back({"ceiling", Vec3d(0, 0, -1), Vec3d(0, 0, h)});
-    scene.posePresets = {poseFromVector(Vec3d(0, 0, 0), Vec3d(0, 0, 1.0)),
+    // Preset 0 as in the real pictures: the axis down to the floor, the lens disc on the tiles.
+    scene.posePresets = {poseFromVector(Vec3d(180, 0, 0), Vec3d(0, 0, 1.3)),
+                         poseFromVector(Vec3d(0, 0, 0), Vec3d(0, 0, 1.0)),
                          poseFromVector(Vec3d(0, 0, 30), Vec3d(-2.0, -0.5, 1.2)),
                          poseFromVector(Vec3d(8, 0, 0), Vec3d(3.0, 0.2, 0.9))};
     return scene;

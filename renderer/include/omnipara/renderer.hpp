@@ -157,7 +157,11 @@ struct RenderOptions
 {
     int samplesPerPixel = 16;  ///< a square n x n: stratified (jittered) area samples per pixel
     unsigned seed = 0;         ///< of the jitter
-    Vec3f housing = Vec3f(0.03f, 0.03f, 0.03f);  ///< radiance outside the mirror's rim
+    /// Outside the mirror's rim: its black mount, out to ringWidth times the rim's radius (on
+    /// the normalised plane), then the grey housing, as in the real pictures.
+    Vec3f ring = Vec3f(0.02f, 0.02f, 0.02f);
+    double ringWidth = 1.25;
+    Vec3f housing = Vec3f(0.1f, 0.1f, 0.1f);
     Vec3f lens = Vec3f(0.01f, 0.01f, 0.01f);     ///< radiance of the camera's own lens
 };
 

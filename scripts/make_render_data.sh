@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Regenerates the bundled renders in data/render/ with build/bin/omnipara_render (build first).
+# The ground truth is gzipped YAML (cv::FileStorage reads .yml.gz as it is), its edge points 4 px
+# apart to keep the files small.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+render=build/bin/omnipara_render
+out=data/render
+mkdir -p "$out"
+common="--size=256x256 --f=56 --spp=16 --spacing=4"
+$render --scene=ceiling $common --output=$out/ceiling.png --ground-truth=$out/ceiling.yml.gz
+$render --scene=room $common --fov=210 --f=44 --output=$out/room.png --ground-truth=$out/room.yml.gz
+$render --scene=grid --pose=1 $common --output=$out/grid.png --ground-truth=$out/grid.yml.gz
+$render --scene=checkerboard --pose=1 $common --output=$out/checkerboard.png \
+        --ground-truth=$out/checkerboard.yml.gz
+$render --scene=corridor --size=320x256 --f=40 --fov=210 --spp=16 --spacing=4 --gray \
+        --output=$out/corridor.png --ground-truth=$out/corridor.yml.gz
+# The corridor as a real device shows it: radial distortion, defocus, vignetting, shot and
+# read noise, JPEG.
+$render --scene=corridor --size=320x256 --f=40 --fov=210 --spp=16 --spacing=4 --gray \
+        --distortion=0.03,-0.01,0.001,0 --blur=0.8 --vignetting=0.3 --noise=600,3 --jpeg=85 \
+        --output=$out/corridor_degraded.jpg --ground-truth=$out/corridor_degraded.yml.gz
+# A short walk along the corridor.
+$render --scene=corridor --size=128x96 --f=16 --fov=210 --spp=4 --video=12 --fps=6 \
+        --output=$out/corridor_walk.avi --ground-truth=$out/corridor_walk.yml
