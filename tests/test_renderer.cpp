@@ -134,9 +134,26 @@ struct EdgeFit
     double rms = 0, rmsIdeal = 0;  ///< against the device's model, and against the undistorted one
 };
 
+/// The pixels of `count` points along a camera-frame segment through the device, by
+/// r::projectThroughDevice (the ground truth's projection); NaN where it does not project.
+std::vector<cv::Point2d> deviceCurve(const cv::Vec3d& a, const cv::Vec3d& b, const r::Device& device,
+                                     int count)
+{
+    std::vector<cv::Point2d> curve;
+    for (int i = 0; i < count; ++i)
+    {
+        cv::Point2d p(std::nan(""), std::nan(""));
+        r::projectThroughDevice(device, a + (b - a) * (static_cast<double>(i) / (count - 1)), p);
+        curve.push_back(p);
+    }
+    return curve;
+}
+
 /// Locates the bars' edges in a render and measures them against cv::omnidir's projection of
-/// the same 3D edges (the pose applied here, not by the renderer).
-EdgeFit fitBarEdges(const r::Scene& scene, const r::Device& device, const r::Pose& pose, int spp)
+/// the same 3D edges (the pose applied here, not by the renderer), or, for a non-central
+/// device, against the ground truth's projection (`curveSamples` points a bar).
+EdgeFit fitBarEdges(const r::Scene& scene, const r::Device& device, const r::Pose& pose, int spp,
+                    int curveSamples = 0)
 {
     const r::Renderer renderer(scene);
     r::RenderOptions options;
@@ -153,7 +170,7 @@ EdgeFit fitBarEdges(const r::Scene& scene, const r::Device& device, const r::Pos
         if (e.object != "bar" || cv::norm(e.b - e.a) < 1)
             continue;  // the long sides of the bars only
         const cv::Vec3d a = pose.R.t() * (e.a - pose.t), b = pose.R.t() * (e.b - pose.t);
-        curves.push_back(omnidirCurve(a, b, device));
+        curves.push_back(curveSamples > 0 ? deviceCurve(a, b, device, curveSamples) : omnidirCurve(a, b, device));
         idealCurves.push_back(omnidirCurve(a, b, ideal));
     }
     // Probes come no nearer than 4 px to the image of another edge (bars cross): a band of
@@ -164,7 +181,7 @@ EdgeFit fitBarEdges(const r::Scene& scene, const r::Device& device, const r::Pos
     {
         std::vector<cv::Point> polyline;
         for (const cv::Point2d& q : curve)
-            if (std::abs(q.x) < 1e5 && std::abs(q.y) < 1e5)
+            if (std::abs(q.x) < 1e5 && std::abs(q.y) < 1e5)  // false for NaN
                 polyline.push_back(cv::Point(cvRound(q.x), cvRound(q.y)));
         bands.push_back(cv::Mat::zeros(device.imageSize, CV_8U));
         cv::polylines(bands.back(), polyline, false, cv::Scalar(1), 9);
@@ -174,9 +191,12 @@ EdgeFit fitBarEdges(const r::Scene& scene, const r::Device& device, const r::Pos
     {
         const cv::Mat others = count - bands[k];
         const std::vector<cv::Point2d>& curve = curves[k];
-        for (size_t i = 20; i + 20 < curve.size(); i += 20)
+        const size_t stride = curve.size() / 200;
+        for (size_t i = 20; i + 20 < curve.size(); i += stride)
         {
             const cv::Point2d p = curve[i], t = curve[i + 1] - curve[i - 1];
+            if (!(std::abs(p.x) < 1e5 && std::abs(p.y) < 1e5 && std::abs(t.x) + std::abs(t.y) < 1e5))
+                continue;
             const double fromCenter = cv::norm(p - device.center);
             if (cv::norm(t) == 0 || fromCenter > 0.9 * rim || fromCenter < 0.35 * device.f ||
                 p.x < 5 || p.y < 5 || p.x > device.imageSize.width - 6 || p.y > device.imageSize.height - 6 ||
@@ -188,7 +208,8 @@ EdgeFit fitBarEdges(const r::Scene& scene, const r::Device& device, const r::Pos
                 continue;
             ++fit.located;
             // The curve near the probe (3 px covers fewer than 60 of its samples).
-            const size_t from = i - 20, to = std::min(i + 21, curve.size());
+            const size_t window = std::max<size_t>(2, 20 * curve.size() / 4000);
+            const size_t from = i - std::min(i, window), to = std::min(i + window + 1, curve.size());
             const double d = distanceToPolyline(edge, {curve.begin() + from, curve.begin() + to});
             const size_t wideFrom = i > 200 ? i - 200 : 0, wideTo = std::min(i + 201, curve.size());
             const double dIdeal = distanceToPolyline(edge, {idealCurves[k].begin() + wideFrom,
@@ -375,6 +396,24 @@ TEST(RenderGeometry, DistortedBarEdgesFollowTheDistortedModel)
     EXPECT_GT(fit.rmsIdeal, 0.5);  // the distortion is there
     std::printf("[ measured ] distorted bar edges: %d points, RMS %.4f px from cv::omnidir's "
                 "projection (%.2f px from the undistorted one)\n", fit.located, fit.rms, fit.rmsIdeal);
+}
+
+TEST(RenderGeometry, NonCentralDevicesImageEdgesWhereTheGroundTruthSays)
+{
+    // A tilted and shifted mirror seen through a perspective lens 30 cm away: the image is
+    // where r::projectThroughDevice (which writes the ground truth) puts the edges.
+    r::Device device = smallDevice(320, 80);
+    device.mirrorTilt = 2;
+    device.mirrorShift = cv::Vec3d(0.002, -0.001, 0.0005);
+    device.lensDistance = 0.3;
+    const EdgeFit fit = fitBarEdges(wideBarCeiling(), device,
+                                    r::poseFromVector(cv::Vec3d(12, -7, 20), cv::Vec3d(0.13, 0.31, 1.0)),
+                                    16, 1000);
+    ASSERT_GT(fit.located, 100);
+    EXPECT_LT(fit.rms, 0.1);
+    EXPECT_GT(fit.rmsIdeal, 0.5);  // not the central device's image
+    std::printf("[ measured ] non-central device: %d points, RMS %.4f px from the ground truth's "
+                "projection (%.2f px from the central device's)\n", fit.located, fit.rms, fit.rmsIdeal);
 }
 
 TEST(RenderGeometry, RimIsThePredictedCircle)
