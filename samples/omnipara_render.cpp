@@ -196,6 +196,8 @@ int run(const cv::CommandLineParser& parser)
         throw std::runtime_error("--video takes a number of frames");
     if (frames > 0 && gray)
         throw std::runtime_error("--gray applies to images, not to videos");
+    if (frames > 0 && parser.get<std::string>("pose") != "0")
+        throw std::runtime_error("--pose does not apply to --video: the scene's path sets the poses");
     const r::Renderer renderer(scene);
 
     const auto start = std::chrono::steady_clock::now();

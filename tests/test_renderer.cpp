@@ -722,13 +722,29 @@ TEST(OmniparaRender, WritesAnImageAndItsGroundTruth)
     std::remove(truth.c_str());
 }
 
+TEST(OmniparaRender, WritesAVideoAndItsPoses)
+{
+    const std::string video = uniquePath("walk.avi"), truth = uniquePath("walk.yml");
+    std::string err;
+    ASSERT_EQ(runRender("--scene=room --size=48x48 --f=11 --spp=1 --video=2 --output=" + video +
+                        " --ground-truth=" + truth, err), 0) << err;
+    cv::FileStorage fs(truth, cv::FileStorage::READ);
+    EXPECT_EQ(static_cast<int>(fs["frame_count"]), 2);
+    EXPECT_EQ(static_cast<int>(fs["poses_world_from_camera"].size()), 2);
+    cv::VideoCapture capture(video);
+    EXPECT_TRUE(capture.isOpened());
+    std::remove(video.c_str());
+    std::remove(truth.c_str());
+}
+
 TEST(OmniparaRender, BadOptionsEndWithOneLine)
 {
     const std::string out = " --output=" + uniquePath("x.png");
     for (const std::string& args : {std::string("--scen=room") + out, std::string("--spp=3") + out,
                                     std::string("--size=10") + out, std::string("--pose=9") + out,
                                     std::string("--jpeg=80") + out, std::string("--scene=garden") + out,
-                                    std::string("--distortion=0.1,0") + out, std::string("--fov=300") + out})
+                                    std::string("--distortion=0.1,0") + out, std::string("--fov=300") + out,
+                                    std::string("--video=2 --pose=1 --output=") + uniquePath("x.avi")})
     {
         std::string err;
         const std::string size = args.find("--size") == std::string::npos ? " --size=16x16" : "";

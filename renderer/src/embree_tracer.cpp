@@ -77,7 +77,9 @@ Tracer::~Tracer() = default;
 
 void Tracer::intersect(const TraceRay* rays, TraceHit* hits, int n) const
 {
-    std::vector<RTCRayHit> batch(n);
+    // One buffer a thread, kept between calls (the renderer calls once a pixel).
+    thread_local std::vector<RTCRayHit> batch;
+    batch.resize(n);
     for (int i = 0; i < n; ++i)
     {
         RTCRayHit& r = batch[i];
