@@ -126,7 +126,8 @@ DeviceGeometry::DeviceGeometry(const Device& d)
       R(mirrorRotation(d)), rim2(rimRadius(d) * rimRadius(d)), discHeight(lensDiscHeight(d)),
       disc2(std::pow(lensDiscHeight(d) * std::tan(d.lensDiscAngle * CV_PI / 180), 2)),
       discCos(d.lensDiscAngle > 0 ? std::cos(d.lensDiscAngle * CV_PI / 180) : 2),
-      distorted(d.distortion != Vec4d(0, 0, 0, 0)), central(d.isCentral())
+      distorted(d.distortion != Vec4d(0, 0, 0, 0)), central(d.isCentral()),
+      xScale(1 / (2 * d.f * alpha)), yScale(alpha / (2 * d.f)), skewScale(2 * d.f * d.skew)
 {
 }
 
@@ -134,9 +135,8 @@ DeviceRay DeviceGeometry::trace(Point2d pixel) const
 {
     DeviceRay ray;
     // Normalised (distorted) point, the inverse of eq. 2.
-    const double myd = (pixel.y - device.center.y) * alpha / (2 * device.f);
-    const double mxd = (pixel.x - device.center.x - 2 * device.f * device.skew * myd) /
-                       (2 * device.f * alpha);
+    const double myd = (pixel.y - device.center.y) * yScale;
+    const double mxd = (pixel.x - device.center.x - skewScale * myd) * xScale;
     Vec2d m(mxd, myd);
     if (distorted && !undistort(device.distortion, Vec2d(mxd, myd), m))
         return ray;

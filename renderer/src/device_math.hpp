@@ -33,6 +33,7 @@ struct DeviceGeometry
     double rim2, discHeight, disc2;  ///< squared rim radius, lens disc height and squared radius
     double discCos;  ///< cosine of lensDiscAngle (2 without a disc)
     bool distorted, central;
+    double xScale, yScale, skewScale;  ///< of the inverse of eq. 2
 };
 
 }  // namespace detail
