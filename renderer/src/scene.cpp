@@ -47,7 +47,8 @@ void addTileEdges(Scene& scene, const Vec3d& p, const Vec3d& s, const Vec3d& t,
 void Scene::addQuad(const Vec3d& p, const Vec3d& s, const Vec3d& t, const Material& material,
                     const std::string& object, bool withEdges)
 {
-    CV_Assert(std::abs(s.dot(t)) < 1e-9 * norm(s) * norm(t));
+    if (!(norm(s) > 0 && norm(t) > 0 && std::abs(s.dot(t)) < 1e-9 * norm(s) * norm(t)))
+        CV_Error(Error::StsBadArg, "Scene::addQuad: the sides s and t must be non-zero and perpendicular");
     const int first = static_cast<int>(vertices.size());
     for (const Vec3d& q : {p, Vec3d(p + s), Vec3d(p + s + t), Vec3d(p + t)})
         vertices.push_back(Vec3f(q));

@@ -178,7 +178,12 @@ Scene corridorScene()
                   "floor");
     scene.addQuad(Vec3d(x0, y0, h), (x1 - x0) * X, (y1 - y0) * Y, tiles(0.85f, 0.5f, 0.6, 0.015),
                   "ceiling");
-    addWalls(scene, x0, x1, y0, y1, h, plain(0.72f, 0.7f, 0.64f));
+    // Walls of 1.2 m panels with thin joints, and dark baseboards along them.
+    Material panels = tiles(0.72f, 0.5f, 1.2, 0.006);
+    panels.albedo = Vec3f(0.72f, 0.7f, 0.64f);
+    addWalls(scene, x0, x1, y0, y1, h, panels);
+    scene.addBox(Vec3d(x0, y0, 0), Vec3d(x1, y0 + 0.015, 0.1), plain(0.2f), "baseboard");
+    scene.addBox(Vec3d(x0, y1 - 0.015, 0), Vec3d(x1, y1, 0.1), plain(0.2f), "baseboard");
     // Ceiling lights along the middle.
     for (double x = -10.5; x < 11; x += 3)
         scene.addQuad(Vec3d(x, -0.15, h - 0.005), 1.2 * X, 0.3 * Y, light(), "light");
