@@ -17,11 +17,15 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(OMNIPARA_BUILD_SAMPLES "Build the sample programs into bin/" ON)
 option(OMNIPARA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMNIPARA_BUILD_PERF "Build the Google Benchmark programs into bin/" ON)
+option(OMNIPARA_BUILD_RENDERER "Build the Embree/OpenImageIO renderer, omnipara_render and its tests" ON)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(modules/omnipara)
+if(OMNIPARA_BUILD_RENDERER)
+  add_subdirectory(renderer)
+endif()
 
 if(OMNIPARA_BUILD_SAMPLES)
   add_subdirectory(samples)
@@ -35,6 +39,10 @@ if(OMNIPARA_BUILD_PERF)
   add_executable(omnipara_perf_unwarp samples/bench/perf_unwarp.cpp)
   target_link_libraries(omnipara_perf_unwarp PRIVATE opencv_omnipara opencv_core opencv_imgproc
                                                      opencv_ccalib benchmark::benchmark)
+  if(OMNIPARA_BUILD_RENDERER)
+    add_executable(omnipara_perf_render samples/bench/perf_render.cpp)
+    target_link_libraries(omnipara_perf_render PRIVATE omnipara_renderer benchmark::benchmark)
+  endif()
 endif()
 
 if(OMNIPARA_BUILD_TESTS)
