@@ -21,6 +21,11 @@ using detail::paddedLength;
 
 namespace {
 
+/// The output is unwarped in tiles of kTileRows x kTileColumns pixels (kTileColumns a multiple
+/// of kRowPadding): neighbouring output rows read neighbouring source pixels, which a tile keeps
+/// in the first-level cache.
+const int kTileRows = 16, kTileColumns = 256;
+
 /// Rows of work per stripe of parallel_for_: enough to pay for the buffers of a stripe.
 double stripesFor(int rows) { return std::max(1, rows / 16); }
 
@@ -162,8 +167,6 @@ public:
         if (!s.isContinuous())
             s = s.clone();
         const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
-        // Tiles of kTileRows x kTileColumns output pixels: neighbouring output rows read
-        // neighbouring source pixels, which a tile keeps in the first-level cache.
         const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             for (int tile = range.start; tile < range.end; ++tile)
@@ -194,8 +197,6 @@ public:
     int srcType() const CV_OVERRIDE { return srcType_; }
 
 private:
-    static const int kTileRows = 16, kTileColumns = 256;
-
     Size dstSize_, srcSize_;
     int srcType_;
     int rowLength_ = 0;
@@ -223,20 +224,31 @@ public:
         const Mat s = readSource(src, srcSize_, srcType_, dst, size, d);
         const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
         const detail::ViewGeometry& g = camera_.geometry();
-        parallel_for_(Range(0, size.height), [&](const Range& rows) {
-            const int n = paddedLength(size.width);
+        // Tiles, as TableUnwarper's, each row of a tile projected, encoded and interpolated.
+        const int tiles = (size.height + kTileRows - 1) / kTileRows;
+        parallel_for_(Range(0, tiles), [&](const Range& range) {
+            const int n = paddedLength(kTileColumns);
             std::vector<float> coordinates(2 * n, -1.f);
             std::vector<int> offsets(n);
             std::vector<uint16_t> fractions(n);
-            for (int r = rows.start; r < rows.end; ++r)
+            for (int tile = range.start; tile < range.end; ++tile)
             {
-                detail::projectViewRow32(g, r, coordinates.data(), coordinates.data() + n);
-                detail::encodeRow(coordinates.data(), coordinates.data() + n, size.width, L,
-                                  offsets.data(), fractions.data());
-                detail::remapRow8u(s.data, L, offsets.data(), fractions.data(), size.width,
-                                   d.ptr(r));
+                const int rowEnd = std::min(size.height, (tile + 1) * kTileRows);
+                for (int u = 0; u < size.width; u += kTileColumns)
+                {
+                    const int count = std::min(kTileColumns, size.width - u);
+                    for (int r = tile * kTileRows; r < rowEnd; ++r)
+                    {
+                        detail::projectViewRow32(g, r, u, count, coordinates.data(),
+                                                 coordinates.data() + n);
+                        detail::encodeRow(coordinates.data(), coordinates.data() + n, count, L,
+                                          offsets.data(), fractions.data());
+                        detail::remapRow8u(s.data, L, offsets.data(), fractions.data(), count,
+                                           d.ptr(r) + static_cast<size_t>(u) * L.channels);
+                    }
+                }
             }
-        }, stripesFor(size.height));
+        });
     }
 
     void setRotation(InputArray R) CV_OVERRIDE
@@ -282,7 +294,7 @@ void initUnwarpMaps(InputArray K, InputArray D, double xi, InputArray R, InputAr
         const double* y = coordinates.data() + n;
         for (int r = rows.start; r < rows.end; ++r)
         {
-            detail::projectViewRow64(g, r, coordinates.data(), coordinates.data() + n);
+            detail::projectViewRow64(g, r, 0, size.width, coordinates.data(), coordinates.data() + n);
             if (m1type == CV_32FC1)
             {
                 float* mx = m1.ptr<float>(r);

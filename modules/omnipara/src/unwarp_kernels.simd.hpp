@@ -19,11 +19,12 @@ namespace omnipara {
 namespace detail {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-/// Source coordinates (x, y) of the view pixels (u, row), u < g.width; (-1, -1) where the ray
-/// does not project or leaves the field of view. x and y hold paddedLength(g.width) values.
-void projectViewRow64(const ViewGeometry& g, int row, double* x, double* y);
+/// Source coordinates (x[k], y[k]) of the view pixels (u0 + k, row), k < n; (-1, -1) where the
+/// ray does not project or leaves the field of view. u0 is a multiple of kRowPadding, and x and
+/// y hold paddedLength(n) values.
+void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y);
 /// The same in single precision, for the views computed on the fly.
-void projectViewRow32(const ViewGeometry& g, int row, float* x, float* y);
+void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
 
 /// The remap table entries (offset, fraction index fy * 32 + fx) of the coordinates: cv::remap's
 /// rounding to 1/32 pixel. All arrays hold paddedLength(n) values.
@@ -83,48 +84,59 @@ inline v_float64 reciprocal(const v_float64& n)
     return r * v_fma(vx_setall_f64(-1.) * n, r, vx_setall_f64(2.));
 }
 
-/// The unified projection of cv::omnidir of the camera-frame rays (X, Y, Z), see unwarp.hpp.
+/// The camera's constants, broadcast once per row: the stores of the projected rows could
+/// alias a ViewGeometry, so the compiler would otherwise load and broadcast them per vector.
 template <typename T>
-inline void projectRays(const ViewGeometry& g, const typename Wide<T>::V& X,
-                        const typename Wide<T>::V& Y, const typename Wide<T>::V& Z, T* xOut,
-                        T* yOut)
+struct CameraConstants
 {
     using W = Wide<T>;
     using V = typename W::V;
-    const V zero = W::all(0), xi = W::all(g.xi), xi2 = W::all(g.xi * g.xi);
+    V zero, one, two, minusOne, xi, xi2, cosHalfFov, tiny, fx, fy, s, cx, cy, k1, k2, p1, p2;
+    bool distorted;
+
+    explicit CameraConstants(const ViewGeometry& g)
+        : zero(W::all(0)), one(W::all(1)), two(W::all(2)), minusOne(W::all(-1)), xi(W::all(g.xi)),
+          xi2(W::all(g.xi * g.xi)), cosHalfFov(W::all(g.cosHalfFov)),
+          tiny(W::all(sizeof(T) == 4 ? 1e-6 : 1e-12)), fx(W::all(g.fx)), fy(W::all(g.fy)),
+          s(W::all(g.s)), cx(W::all(g.cx)), cy(W::all(g.cy)), k1(W::all(g.k1)), k2(W::all(g.k2)),
+          p1(W::all(g.p1)), p2(W::all(g.p2)), distorted(g.distorted)
+    {
+    }
+};
+
+/// The unified projection of cv::omnidir of the camera-frame rays (X, Y, Z), see unwarp.hpp.
+template <typename T, typename V>
+inline void projectRays(const CameraConstants<T>& c, const V& X, const V& Y, const V& Z, T* xOut,
+                        T* yOut)
+{
     const V r2 = v_fma(X, X, Y * Y);
     const V rho = squareRoot(v_fma(Z, Z, r2));
     // z + xi rho cancels for rays behind the mirror's horizon; there it equals
     // (xi^2 (x^2 + y^2) + (xi^2 - 1) z^2) / (xi rho - z), which does not. The denominator is
     // kept as a fraction num / den so that a single reciprocal serves both cases.
-    const V behind = Z < zero;
-    const V num = v_select(behind, v_fma(xi2, r2, (xi2 - W::all(1)) * Z * Z), v_fma(xi, rho, Z));
-    const V den = v_select(behind, v_fma(xi, rho, zero) - Z, W::all(1));
-    const V tiny = W::all(sizeof(T) == 4 ? 1e-6 : 1e-12);
+    const V behind = Z < c.zero;
+    const V num = v_select(behind, v_fma(c.xi2, r2, (c.xi2 - c.one) * Z * Z), v_fma(c.xi, rho, Z));
+    const V den = v_select(behind, c.xi * rho - Z, c.one);
     // rho > 0 also drops rays beyond the single-precision range of the estimates (absurd
     // intrinsics), whose rho comes out 0 or NaN.
-    const V valid = (rho > zero) & (Z >= rho * W::all(g.cosHalfFov)) & (num > rho * tiny * den);
-    const V inv = den * reciprocal(v_select(valid, num, W::all(1)));
+    const V valid = (rho > c.zero) & (Z >= rho * c.cosHalfFov) & (num > rho * c.tiny * den);
+    const V inv = den * reciprocal(v_select(valid, num, c.one));
     V mx = X * inv, my = Y * inv;
-    if (g.distorted)
+    if (c.distorted)
     {
         const V m2 = v_fma(mx, mx, my * my);
-        const V radial = v_fma(v_fma(W::all(g.k2), m2, W::all(g.k1)), m2, W::all(1));
-        const V two = W::all(2), mxy = mx * my;
-        const V xd = v_fma(mx, radial, v_fma(two * W::all(g.p1), mxy,
-                                             W::all(g.p2) * v_fma(two * mx, mx, m2)));
-        const V yd = v_fma(my, radial, v_fma(two * W::all(g.p2), mxy,
-                                             W::all(g.p1) * v_fma(two * my, my, m2)));
+        const V radial = v_fma(v_fma(c.k2, m2, c.k1), m2, c.one);
+        const V mxy = mx * my;
+        const V xd = v_fma(mx, radial, v_fma(c.two * c.p1, mxy, c.p2 * v_fma(c.two * mx, mx, m2)));
+        const V yd = v_fma(my, radial, v_fma(c.two * c.p2, mxy, c.p1 * v_fma(c.two * my, my, m2)));
         mx = xd, my = yd;
     }
-    const V minusOne = W::all(-1);
-    v_store(xOut, v_select(valid, v_fma(W::all(g.fx), mx, v_fma(W::all(g.s), my, W::all(g.cx))),
-                           minusOne));
-    v_store(yOut, v_select(valid, v_fma(W::all(g.fy), my, W::all(g.cy)), minusOne));
+    v_store(xOut, v_select(valid, v_fma(c.fx, mx, v_fma(c.s, my, c.cx)), c.minusOne));
+    v_store(yOut, v_select(valid, v_fma(c.fy, my, c.cy), c.minusOne));
 }
 
 template <typename T>
-void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
+void projectViewRow(const ViewGeometry& g, int row, int u0, int n, T* xOut, T* yOut)
 {
     using W = Wide<T>;
     using V = typename W::V;
@@ -136,26 +148,27 @@ void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
     const double* Ki = g.newKInv;
     const double* Rinv = g.Rinv;
     const double v = row;
+    const CameraConstants<T> camera(g);
 
     // Every view's quantities are affine in u along a row: value = at0 + u * perU.
     if (g.view == 1)  // VIEW_PERSPECTIVE: the ray R^-1 newK^-1 (u, v, 1)
     {
-        double at0[3], perU[3];
+        V at0[3], perU[3];
         for (int i = 0; i < 3; ++i)
         {
-            at0[i] = perU[i] = 0;
+            double a = 0, b = 0;
             for (int k = 0; k < 3; ++k)
             {
-                at0[i] += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
-                perU[i] += Rinv[3 * i + k] * Ki[3 * k];
+                a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
+                b += Rinv[3 * i + k] * Ki[3 * k];
             }
+            at0[i] = W::all(a), perU[i] = W::all(b);
         }
-        for (int u = 0; u < g.width; u += lanes)
+        for (int k = 0; k < n; k += lanes)
         {
-            const V vu = laneOffsets + W::all(u);
-            projectRays<T>(g, v_fma(vu, W::all(perU[0]), W::all(at0[0])),
-                           v_fma(vu, W::all(perU[1]), W::all(at0[1])),
-                           v_fma(vu, W::all(perU[2]), W::all(at0[2])), xOut + u, yOut + u);
+            const V vu = laneOffsets + W::all(u0 + k);
+            projectRays(camera, v_fma(vu, perU[0], at0[0]), v_fma(vu, perU[1], at0[1]),
+                        v_fma(vu, perU[2], at0[2]), xOut + k, yOut + k);
         }
         return;
     }
@@ -169,8 +182,11 @@ void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
     V R[9];
     for (int k = 0; k < 9; ++k)
         R[k] = W::all(Rinv[k]);
-    for (int u = 0; u < g.width; u += lanes)
+    const V pPerU = W::all(Ki[0]), qPerU = W::all(Ki[3]), pAt0 = W::all(pRow), qAt0 = W::all(qRow);
+    const V four = W::all(4);
+    for (int k = 0; k < n; k += lanes)
     {
+        const int u = u0 + k;
         const V vu = laneOffsets + W::all(u);
         V a, b, c;  // the ray in the view frame
         if (g.view == 2 || g.view == 3)  // VIEW_CYLINDRICAL, VIEW_LONGLAT
@@ -179,25 +195,24 @@ void projectViewRow(const ViewGeometry& g, int row, T* xOut, T* yOut)
             const V cosP = cu * cosPRow - su * sinPRow, sinP = v_fma(su, cosPRow, cu * sinPRow);
             if (g.view == 2)
             {
-                a = cosP, b = sinP, c = v_fma(vu, W::all(Ki[3]), W::all(qRow));
+                a = cosP, b = sinP, c = v_fma(vu, qPerU, qAt0);
             }
             else
             {
                 const V cq = vx_load(cosQu + u), sq = vx_load(sinQu + u);
                 const V cosQ = cq * cosQRow - sq * sinQRow, sinQ = v_fma(sq, cosQRow, cq * sinQRow);
-                a = W::all(0) - cosP, b = W::all(0) - sinP * cosQ, c = sinP * sinQ;
+                a = camera.zero - cosP, b = camera.zero - sinP * cosQ, c = sinP * sinQ;
             }
         }
         else  // VIEW_STEREOGRAPHIC: the unit ray (4p, s - 4, 4q) / (s + 4), s = p^2 + q^2
         {
-            const V p = v_fma(vu, W::all(Ki[0]), W::all(pRow));
-            const V q = v_fma(vu, W::all(Ki[3]), W::all(qRow));
-            const V four = W::all(4);
+            const V p = v_fma(vu, pPerU, pAt0);
+            const V q = v_fma(vu, qPerU, qAt0);
             a = four * p, b = v_fma(p, p, q * q) - four, c = four * q;
         }
-        projectRays<T>(g, v_fma(R[0], a, v_fma(R[1], b, R[2] * c)),
-                       v_fma(R[3], a, v_fma(R[4], b, R[5] * c)),
-                       v_fma(R[6], a, v_fma(R[7], b, R[8] * c)), xOut + u, yOut + u);
+        projectRays(camera, v_fma(R[0], a, v_fma(R[1], b, R[2] * c)),
+                    v_fma(R[3], a, v_fma(R[4], b, R[5] * c)),
+                    v_fma(R[6], a, v_fma(R[7], b, R[8] * c)), xOut + k, yOut + k);
     }
 }
 
@@ -395,14 +410,14 @@ void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, con
 
 }  // namespace
 
-void projectViewRow64(const ViewGeometry& g, int row, double* x, double* y)
+void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y)
 {
-    projectViewRow<double>(g, row, x, y);
+    projectViewRow<double>(g, row, u0, n, x, y);
 }
 
-void projectViewRow32(const ViewGeometry& g, int row, float* x, float* y)
+void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
-    projectViewRow<float>(g, row, x, y);
+    projectViewRow<float>(g, row, u0, n, x, y);
 }
 
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int* offsets,

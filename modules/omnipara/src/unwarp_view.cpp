@@ -159,14 +159,14 @@ Matx33d readRotation(InputArray R, const char* caller)
     return out;
 }
 
-void projectViewRow64(const ViewGeometry& g, int row, double* x, double* y)
+void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y)
 {
-    CV_CPU_DISPATCH(projectViewRow64, (g, row, x, y), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(projectViewRow64, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
 }
 
-void projectViewRow32(const ViewGeometry& g, int row, float* x, float* y)
+void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
-    CV_CPU_DISPATCH(projectViewRow32, (g, row, x, y), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(projectViewRow32, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,

@@ -44,8 +44,8 @@ private:
 Matx33d readRotation(InputArray R, const char* caller);
 
 // The kernels of unwarp_kernels.simd.hpp, in the widest instruction set that the CPU has.
-void projectViewRow64(const ViewGeometry& g, int row, double* x, double* y);
-void projectViewRow32(const ViewGeometry& g, int row, float* x, float* y);
+void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y);
+void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
                uint16_t* fractions);
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
