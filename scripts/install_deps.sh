@@ -9,6 +9,7 @@ packages=(
   libbenchmark-dev       # Google Benchmark, for build/bin/omnipara_perf
   libembree-dev          # Embree 3.13, the renderer's ray tracing (renderer/)
   libopenimageio-dev     # OpenImageIO 2.4, the renderer's image files
+  ffmpeg                 # ffmpeg's remap filter, which a test feeds the maps of omnipara_unwarp
   cmake ninja-build g++
 )
 missing=()
