@@ -180,14 +180,16 @@ TEST(Refinement, ReportsNaNDeviationsWithoutRedundantMeasurements)
         EXPECT_TRUE(std::isnan(sd.at<double>(k))) << k;
 }
 
-TEST(Refinement, RefusesDeviationsWithoutRefinement)
+TEST(Refinement, LeavesDeviationsEmptyWithoutRefinement)
 {
+    // The closed form has no deviations to give: a requested output is released, not refused
+    // (OpenCV's Python bindings request every output).
     const Scene s = simulate(3);
     cv::Matx33d K;
-    cv::Mat sd;
-    EXPECT_THROW(op::calibrateParacatadioptric(s.noisy, K, kKnownAspect | op::CALIB_CLOSED_FORM,
-                                               kCriteria, sd),
-                 cv::Exception);
+    cv::Mat sd = cv::Mat::ones(5, 1, CV_64F);
+    EXPECT_NO_THROW(op::calibrateParacatadioptric(s.noisy, K, kKnownAspect | op::CALIB_CLOSED_FORM,
+                                                  kCriteria, sd));
+    EXPECT_TRUE(sd.empty());
 }
 
 TEST(Refinement, HonoursTheIterationCount)

@@ -71,9 +71,11 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
         CV_Error(Error::StsBadFlag, cv::format("calibrateParacatadioptric: unknown flags 0x%x",
                                                flags & ~kKnownFlags));
     const bool refine = !(flags & CALIB_CLOSED_FORM);
+    // The deviations come from the refinement. Without it the output is left empty rather
+    // than refused: OpenCV's Python bindings pass a Mat for every output, so needed() is true
+    // there whether the caller asked or not.
     if (!refine && stdDeviations.needed())
-        CV_Error(Error::StsBadArg, "calibrateParacatadioptric: stdDeviations come from the "
-                                   "refinement, which CALIB_CLOSED_FORM turns off");
+        stdDeviations.release();
     if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
         CV_Error(Error::StsOutOfRange, "calibrateParacatadioptric: criteria.maxCount is negative");
 

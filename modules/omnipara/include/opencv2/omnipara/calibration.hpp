@@ -29,7 +29,7 @@ enum CalibrationFlags {
     calibrateParacatadioptric. */
     CALIB_PAPER_ALGEBRAIC = 1 << 3,
     /** @brief Stop after the closed form: no maximum-likelihood refinement (and so no
-    stdDeviations). With CALIB_PAPER_ALGEBRAIC this is the paper's algorithm alone. */
+    stdDeviations: that output is left empty). With CALIB_PAPER_ALGEBRAIC this is the paper's algorithm alone. */
     CALIB_CLOSED_FORM = 1 << 4,
     /** @brief Reject point sets that are not line images (arcs of other circles, the mirror
     rim): RANSAC over line images, then refinement with Huber's loss, with each set tested by
@@ -91,8 +91,8 @@ it), and stop when an undamped iteration lowers the cost by less than the fracti
 (EPS; 1e-12 without it). maxCount = 0 stops at the starting point of the refinement.
 @param stdDeviations Optional output, 5x1 CV_64F: the standard deviations of
 \f$(f, c_x, c_y, a, \beta)\f$ from the final Jacobian and the noise level estimated from the
-residuals (zero for fixed parameters, NaN when no measurement is redundant). Needs the
-refinement: requesting it with CALIB_CLOSED_FORM throws.
+residuals (zero for fixed parameters, NaN when no measurement is redundant). They come from
+the refinement: with CALIB_CLOSED_FORM the output is released (left empty).
 @param perLineErrors Optional output, n x 1 CV_64F: the RMS distance in pixels of each line
 image's points to its line image fitted with the estimated intrinsics (for rejected line
 images too).
@@ -110,7 +110,9 @@ image plane (no real focal length).
  */
 CV_EXPORTS_W double calibrateParacatadioptric(
         InputArrayOfArrays lineImagePoints, InputOutputArray K,
-        int flags = CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW,
+        // Qualified: OpenCV's Python bindings copy the default into code that sees both
+        // cv::CALIB_FIX_ASPECT_RATIO (calib3d) and this one.
+        int flags = omnipara::CALIB_FIX_ASPECT_RATIO | omnipara::CALIB_FIX_SKEW,
         TermCriteria criteria = TermCriteria(TermCriteria::COUNT + TermCriteria::EPS, 100, 1e-10),
         OutputArray stdDeviations = noArray(), OutputArray perLineErrors = noArray(),
         OutputArray inlierMask = noArray());
