@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <opencv2/omnipara.hpp>
 
@@ -27,20 +29,21 @@ std::string slurp(const std::string& path)
     return s.str();
 }
 
+/// A path in the temporary directory of this process alone: ctest -j runs the tests as
+/// parallel processes, and other builds on the machine share the directory.
+std::string tempPath(const std::string& name)
+{
+    return ::testing::TempDir() + "/omnipara_" + std::to_string(getpid()) + "_" + name;
+}
+
 /// Runs a sample from the build's bin/ with the given arguments.
 SampleRun runSample(const std::string& name, const std::string& args)
 {
-    const std::string dir = ::testing::TempDir();
-    const std::string out = dir + "/omnipara_stdout.txt", err = dir + "/omnipara_stderr.txt";
+    const std::string out = tempPath("stdout.txt"), err = tempPath("stderr.txt");
     const std::string command = std::string(OMNIPARA_SAMPLES_DIR) + "/" + name + " " + args +
                                 " >" + out + " 2>" + err + " </dev/null";
     const int status = std::system(command.c_str());
     return {status, slurp(out), slurp(err)};
-}
-
-std::string tempPath(const std::string& name)
-{
-    return ::testing::TempDir() + "/" + name;
 }
 
 void expectOneLineError(const SampleRun& run, const std::string& what)
