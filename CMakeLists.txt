@@ -29,7 +29,7 @@ endif()
 
 if(OMNIPARA_BUILD_PERF)
   find_package(benchmark REQUIRED)
-  add_executable(omnipara_perf modules/omnipara/perf/perf_calibration.cpp)
+  add_executable(omnipara_perf samples/bench/perf_calibration.cpp)
   target_link_libraries(omnipara_perf PRIVATE opencv_omnipara opencv_core benchmark::benchmark)
 endif()
 
