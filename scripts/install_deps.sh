@@ -7,6 +7,10 @@ packages=(
   libeigen3-dev          # Eigen 3.4
   libgtest-dev           # GoogleTest
   libbenchmark-dev       # Google Benchmark, for build/bin/omnipara_perf
+  ccache                 # compiler cache for the in-tree OpenCV build (scripts/build_python.sh)
+  python3-dev python3-numpy python3-pytest  # cv2.omnipara: built and tested for /usr/bin/python3
+  dpkg-dev               # apt-get source (scripts/build_python.sh)
+  pkgconf                # pkg-config, for the install test (scripts/test_install.sh)
   cmake ninja-build g++
 )
 missing=()
