@@ -8,6 +8,9 @@ if(DEFINED OPENCV_INITIAL_PASS)
   endif()
   ocv_add_dispatched_file(unwarp_kernels AVX2 AVX512_SKX)
   ocv_define_module(omnipara opencv_core opencv_imgproc WRAP python)
+  # src/ is C++17, as in the standalone build; OpenCV 4.6 compiles its modules as C++11. The
+  # public headers stay C++11, for the Python bindings and for users.
+  set_target_properties(${the_module} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
   return()
 endif()
 
