@@ -1,0 +1,456 @@
+#!/usr/bin/env python3
+# This file is part of the omnipara module. It is subject to the license terms in the
+# LICENSE file found in the top-level directory of this distribution.
+"""Tests of cv2.omnipara, the module as OpenCV's own Python bindings wrap it.
+
+Run with pytest against the cv2 of an in-tree OpenCV build (scripts/build_python.sh):
+
+    PYTHONPATH=<build>/python_loader /usr/bin/python3 -m pytest modules/omnipara/misc/python/test
+
+The classes are plain unittest.TestCase, so OpenCV's own runner (modules/python/test) loads
+them too. One class per public header; a new header gets a class of its own below, using the
+helpers at the top (simulated scenes, array layouts).
+"""
+import os
+import tempfile
+import unittest
+
+import numpy as np
+import cv2 as cv
+
+op = cv.omnipara
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), *[os.pardir] * 5))
+DATA_DIR = os.environ.get("OMNIPARA_DATA_DIR", os.path.join(REPO, "data"))
+
+KNOWN_ASPECT = op.CALIB_FIX_ASPECT_RATIO | op.CALIB_FIX_SKEW
+CRITERIA = (cv.TERM_CRITERIA_COUNT + cv.TERM_CRITERIA_EPS, 100, 1e-10)
+
+
+def simulate(seed=0, **fields):
+    """The paper's scene (SimulationParams' defaults) with the given fields changed."""
+    params = op.SimulationParams()
+    params.seed = seed
+    for name, value in fields.items():
+        setattr(params, name, value)
+    lines, K, normals, noise_free = op.simulateLineImages(params)
+    return lines, K, normals, noise_free
+
+
+def layouts(points):
+    """The same Nx2 or Nx3 points in the layouts a numpy user passes: contiguous, float32,
+    (N, 1, C) channels, views that are not contiguous (every other row, the first columns of
+    a wider array, rows with a negative stride) and Fortran order."""
+    doubled = np.repeat(points, 2, axis=0)
+    return {
+        "float64": np.ascontiguousarray(points, dtype=np.float64),
+        "float32": np.ascontiguousarray(points, dtype=np.float32),
+        "channels": np.ascontiguousarray(points).reshape(-1, 1, points.shape[1]),
+        "row_step": doubled[::2],
+        "column_view": np.hstack([points, np.zeros_like(points)])[:, :points.shape[1]],
+        "fortran": np.asfortranarray(points),
+        "negative_stride": np.flipud(np.flipud(points).copy()),
+    }
+
+
+def random_directions(n, seed=1):
+    rng = np.random.default_rng(seed)
+    d = rng.normal(size=(n, 3))
+    d[:, 2] = np.abs(d[:, 2]) + 0.1  # in front of the mirror, away from the excluded half axis
+    return d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def assert_raises_cv(test, fragment, function, *args, **kwargs):
+    """function raises cv2.error whose message contains fragment."""
+    with test.assertRaises(cv.error) as caught:
+        function(*args, **kwargs)
+    test.assertIn(fragment, str(caught.exception))
+
+
+class ModuleTest(unittest.TestCase):
+    def test_flags_keep_their_cpp_values(self):
+        # calibration.hpp: powers of two, in this order; next to calib3d's flags of the same
+        # names, which stay in cv2.
+        self.assertEqual([op.CALIB_USE_INTRINSIC_GUESS, op.CALIB_FIX_ASPECT_RATIO,
+                          op.CALIB_FIX_SKEW, op.CALIB_PAPER_ALGEBRAIC, op.CALIB_CLOSED_FORM,
+                          op.CALIB_ROBUST], [1, 2, 4, 8, 16, 32])
+        self.assertEqual([op.CIRCLE_FIT_ALGEBRAIC, op.CIRCLE_FIT_HYPER], [0, 1])
+        self.assertTrue(hasattr(cv, "CALIB_FIX_ASPECT_RATIO"))
+
+    def test_every_function_is_wrapped(self):
+        for name in ["composeCameraMatrix", "decomposeCameraMatrix", "projectPoints",
+                     "backprojectPoints", "writeCameraFile", "readCameraFile", "fitCircle",
+                     "fitLineImage", "lineImageConic", "lineImageNormal", "lineImageDistances",
+                     "calibrateParacatadioptric", "computeCramerRaoBound",
+                     "simulateLineImages", "initUnwarpMaps", "perspectiveViewMatrix",
+                     "panoramaViewMatrix", "viewRotation"]:
+            self.assertTrue(callable(getattr(op, name, None)), name)
+
+
+class CameraTest(unittest.TestCase):
+    K = op.composeCameraMatrix(120.0, (320.0, 240.0), 1.1, 0.02)
+
+    def test_compose_and_decompose_are_inverse(self):
+        K = np.asarray(self.K)
+        self.assertEqual(K.shape, (3, 3))
+        self.assertEqual(K.dtype, np.float64)
+        f, center, aspect, skew = op.decomposeCameraMatrix(K)
+        np.testing.assert_allclose([f, center[0], center[1], aspect, skew],
+                                   [120, 320, 240, 1.1, 0.02], rtol=1e-12)
+        # eqs. 1-2: K = [[2f alpha, 2f beta, cx], [0, 2f / alpha, cy], [0, 0, 1]]
+        alpha = np.sqrt(1.1)
+        np.testing.assert_allclose(K, [[240 * alpha, 240 * 0.02, 320], [0, 240 / alpha, 240],
+                                       [0, 0, 1]], rtol=1e-12)
+
+    def test_project_backproject_round_trip(self):
+        rays = random_directions(50)
+        pixels, jacobian, valid = op.projectPoints(rays, self.K)
+        self.assertEqual(pixels.shape, (50, 1, 2))
+        self.assertEqual(jacobian.shape, (100, 8))
+        self.assertTrue(np.all(valid == 255))
+        back = op.backprojectPoints(pixels, self.K)
+        self.assertEqual(back.shape, (50, 1, 3))
+        np.testing.assert_allclose(back.reshape(-1, 3), rays, atol=1e-12)
+
+    def test_the_mirror_axis_images_at_the_center_and_the_horizon_at_2f(self):
+        K = op.composeCameraMatrix(100.0, (10.0, 20.0))
+        pixels, _, _ = op.projectPoints(np.array([[0.0, 0, 1], [1, 0, 0], [0, 1, 0]]), K)
+        np.testing.assert_allclose(pixels.reshape(-1, 2), [[10, 20], [210, 20], [10, 220]],
+                                   atol=1e-12)
+
+    def test_a_point_behind_the_vertex_is_reported_not_raised(self):
+        pixels, _, valid = op.projectPoints(np.array([[0.0, 0, -1], [0, 0, 1]]), self.K)
+        self.assertEqual(valid.ravel().tolist(), [0, 255])
+        self.assertTrue(np.all(np.isnan(pixels[0])))
+
+    def test_every_layout_gives_the_same_pixels_and_keeps_the_depth(self):
+        rays = random_directions(20)
+        reference, _, _ = op.projectPoints(rays, self.K)
+        for name, points in layouts(rays).items():
+            with self.subTest(layout=name):
+                pixels, _, _ = op.projectPoints(points, self.K)
+                self.assertEqual(pixels.dtype, np.float32 if points.dtype == np.float32
+                                 else np.float64)
+                tolerance = 1e-3 if points.dtype == np.float32 else 1e-12
+                np.testing.assert_allclose(pixels.reshape(-1, 2), reference.reshape(-1, 2),
+                                           atol=tolerance)
+                back = op.backprojectPoints(pixels, self.K)
+                np.testing.assert_allclose(back.reshape(-1, 3), rays, atol=10 * tolerance)
+
+    def test_bad_camera_matrices_raise_with_their_reason(self):
+        rays = random_directions(3)
+        assert_raises_cv(self, "must be 3x3", op.projectPoints, rays, np.eye(2))
+        bad = np.array(self.K)
+        bad[2, 0] = 1
+        assert_raises_cv(self, "last row (0, 0, 1)", op.decomposeCameraMatrix, bad)
+        assert_raises_cv(self, "focal length must be positive", op.composeCameraMatrix,
+                         -1.0, (0.0, 0.0))
+        assert_raises_cv(self, "points must be CV_32F or CV_64F", op.projectPoints,
+                         rays.astype(np.int32), self.K)
+
+    def test_camera_file_round_trip(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "camera.yml")
+            deviations = np.array([0.5, 0.4, 0.3, 0.0, 0.0])
+            op.writeCameraFile(path, self.K, (640, 480), 0.25, deviations)
+            K, size = op.readCameraFile(path)
+            np.testing.assert_allclose(K, self.K, rtol=1e-12)
+            self.assertEqual(tuple(size), (640, 480))
+            fs = cv.FileStorage(path, cv.FILE_STORAGE_READ)
+            self.assertEqual(fs.getNode("camera_model").string(), "paracatadioptric")
+            self.assertEqual(fs.getNode("xi").real(), 1.0)
+            np.testing.assert_allclose(fs.getNode("std_deviations").mat().ravel(), deviations)
+            fs.release()
+
+    def test_a_missing_camera_file_raises(self):
+        assert_raises_cv(self, "cannot open camera file", op.readCameraFile,
+                         "/nonexistent/omnipara/camera.yml")
+
+
+class LineImageTest(unittest.TestCase):
+    K = op.composeCameraMatrix(120.0, (300.0, 250.0))
+
+    def test_fit_circle_on_an_arc_in_every_layout(self):
+        t = np.linspace(0.2, 1.6, 30)
+        arc = np.stack([50 + 80 * np.cos(t), -20 + 80 * np.sin(t)], axis=1)
+        for name, points in layouts(arc).items():
+            with self.subTest(layout=name):
+                A, D, E, F = op.fitCircle(points)
+                self.assertGreater(A, 0)
+                tolerance = 1e-3 if points.dtype == np.float32 else 1e-9
+                np.testing.assert_allclose([-D / (2 * A), -E / (2 * A), 1 / (2 * A)],
+                                           [50, -20, 80], atol=tolerance)
+                np.testing.assert_allclose(D * D + E * E - 4 * A * F, 1, rtol=1e-9)
+
+    def test_fit_circle_returns_a_straight_line_with_A_zero(self):
+        points = np.stack([np.linspace(0, 10, 8), 2 * np.linspace(0, 10, 8) + 1], axis=1)
+        A, D, E, F = op.fitCircle(points, op.CIRCLE_FIT_HYPER)
+        self.assertAlmostEqual(A, 0, places=12)
+        np.testing.assert_allclose(D * points[:, 0] + E * points[:, 1] + F, 0, atol=1e-9)
+
+    def test_conic_and_normal_are_inverse_and_the_fit_recovers_the_plane(self):
+        lines, K, normals, noise_free = simulate(seed=3, numLines=5)
+        for i in range(5):
+            n = normals[i]
+            conic = op.lineImageConic(n, K)
+            np.testing.assert_allclose(op.lineImageNormal(conic, K), n, atol=1e-9)
+            q = np.hstack([noise_free[i], np.ones((len(noise_free[i]), 1))])
+            residual = np.einsum("ij,jk,ik->i", q, np.asarray(conic), q)
+            np.testing.assert_allclose(residual, 0, atol=1e-9)
+            np.testing.assert_allclose(op.fitLineImage(noise_free[i], K), n, atol=1e-7)
+            rms, distances = op.lineImageDistances(noise_free[i], n, K)
+            self.assertEqual(distances.shape, (len(noise_free[i]), 1))
+            self.assertLess(rms, 1e-9)
+
+    def test_too_few_or_non_finite_points_raise(self):
+        assert_raises_cv(self, "NaN or Inf", op.fitCircle,
+                         np.array([[0.0, 1], [1, np.nan], [2, 3]]))
+        assert_raises_cv(self, "points must be Nx2", op.fitCircle, np.zeros((4, 3)))
+
+
+class SimulationTest(unittest.TestCase):
+    def test_params_are_the_papers_and_writable(self):
+        params = op.SimulationParams()
+        self.assertEqual((params.numLines, params.pointsPerLine, params.focalLength,
+                          params.noiseSigma, params.fieldOfView), (20, 20, 120, 1, 180))
+        params.numLines = 7
+        params.aspectRatio = 1.2
+        self.assertEqual((params.numLines, params.aspectRatio), (7, 1.2))
+
+    def test_scene_shapes_and_seed(self):
+        lines, K, normals, noise_free = simulate(seed=5, numLines=7, pointsPerLine=9)
+        self.assertEqual(len(lines), 7)
+        self.assertEqual(len(noise_free), 7)
+        for points in lines:
+            self.assertEqual((points.shape, points.dtype), ((9, 2), np.float64))
+        self.assertEqual(K.shape, (3, 3))
+        self.assertEqual(normals.shape, (7, 3))
+        np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1, rtol=1e-12)
+        self.assertTrue(np.all(normals[:, 2] >= 0))
+        again = simulate(seed=5, numLines=7, pointsPerLine=9)[0]
+        other = simulate(seed=6, numLines=7, pointsPerLine=9)[0]
+        self.assertTrue(all(np.array_equal(a, b) for a, b in zip(lines, again)))
+        self.assertFalse(np.array_equal(lines[0], other[0]))
+        # 1 px noise on each coordinate: the noisy points are around it from the true ones.
+        noise = np.concatenate([a - b for a, b in zip(lines, noise_free)])
+        self.assertTrue(0.7 < noise.std() < 1.3, noise.std())
+
+
+class CalibrationTest(unittest.TestCase):
+    @staticmethod
+    def truth(K):
+        f, center, aspect, skew = op.decomposeCameraMatrix(K)
+        return np.array([f, center[0], center[1], aspect, skew])
+
+    def test_calibrates_the_papers_scene_within_its_deviations(self):
+        lines, trueK, _, _ = simulate(seed=0)
+        rms, K, sd, per_line, inliers = op.calibrateParacatadioptric(
+            lines, None, KNOWN_ASPECT, CRITERIA)
+        self.assertEqual(sd.shape, (5, 1))
+        self.assertEqual(per_line.shape, (20, 1))
+        self.assertEqual(inliers.ravel().tolist(), [1] * 20)
+        error = self.truth(K) - self.truth(trueK)
+        sd = sd.ravel()
+        # The fixed aspect ratio and skew are exact and their deviations zero.
+        np.testing.assert_array_equal(error[3:], [0, 0])
+        np.testing.assert_array_equal(sd[3:], [0, 0])
+        # f, cx, cy: within 4 reported standard deviations (which are a pixel or so here).
+        self.assertTrue(np.all(sd[:3] > 0) and np.all(sd[:3] < 5), sd)
+        self.assertTrue(np.all(np.abs(error[:3]) < 4 * sd[:3]), (error, sd))
+        # 1 px noise per coordinate: the RMS distance to the line images is near 1.
+        self.assertTrue(0.7 < rms < 1.3, rms)
+
+    def test_estimates_aspect_ratio_and_skew(self):
+        lines, trueK, _, _ = simulate(seed=2, aspectRatio=1.1, skew=0.02, numLines=30)
+        rms, K, sd, _, _ = op.calibrateParacatadioptric(lines, np.eye(3), 0, CRITERIA)
+        error = np.abs(self.truth(K) - self.truth(trueK))
+        sd = sd.ravel()
+        self.assertTrue(np.all(sd > 0), sd)
+        self.assertTrue(np.all(error < 4 * sd), (error, sd))
+
+    def test_closed_form_from_python_leaves_the_deviations_empty(self):
+        # The bindings request every output; the closed form has no deviations to give.
+        lines, trueK, _, _ = simulate(seed=0)
+        rms, K, sd, per_line, _ = op.calibrateParacatadioptric(
+            lines, None, KNOWN_ASPECT | op.CALIB_CLOSED_FORM)
+        self.assertIsNone(sd)
+        self.assertEqual(per_line.shape, (20, 1))
+        self.assertLess(abs(self.truth(K)[0] - self.truth(trueK)[0]), 10)
+
+    def test_use_intrinsic_guess_keeps_the_fixed_values(self):
+        lines, _, _, _ = simulate(seed=4, aspectRatio=1.2)
+        guess = op.composeCameraMatrix(100.0, (0.0, 0.0), 1.2, 0.0)
+        _, K, _, _, _ = op.calibrateParacatadioptric(
+            lines, guess, KNOWN_ASPECT | op.CALIB_USE_INTRINSIC_GUESS)
+        self.assertAlmostEqual(self.truth(K)[3], 1.2, places=12)
+
+    def test_robust_rejects_an_arc_of_another_circle(self):
+        lines, trueK, _, _ = simulate(seed=7)
+        t = np.linspace(0, 1.5, 20)
+        lines = list(lines) + [np.stack([40 * np.cos(t) + 5, 40 * np.sin(t) - 7], axis=1)]
+        _, K, _, _, inliers = op.calibrateParacatadioptric(
+            lines, None, KNOWN_ASPECT | op.CALIB_ROBUST)
+        self.assertEqual(inliers.ravel().tolist(), [1] * 20 + [0])
+        self.assertLess(abs(self.truth(K)[0] - self.truth(trueK)[0]), 5)
+
+    def test_every_layout_of_the_line_images_gives_the_same_camera(self):
+        lines, _, _, _ = simulate(seed=1, numLines=8)
+        reference = op.calibrateParacatadioptric(lines, None)[1]
+        for name in layouts(lines[0]):
+            with self.subTest(layout=name):
+                converted = [layouts(points)[name] for points in lines]
+                K = op.calibrateParacatadioptric(converted, None)[1]
+                tolerance = 1e-2 if name == "float32" else 1e-9
+                np.testing.assert_allclose(K, reference, atol=tolerance)
+
+    def test_reads_the_bundled_scene(self):
+        fs = cv.FileStorage(os.path.join(DATA_DIR, "simulated_lines.yml"), cv.FILE_STORAGE_READ)
+        self.assertTrue(fs.isOpened())
+        node = fs.getNode("lines")
+        lines = [node.at(i).mat() for i in range(node.size())]
+        trueK = fs.getNode("true_camera_matrix").mat()
+        fs.release()
+        self.assertEqual(len(lines), 20)
+        rms, K, sd, _, _ = op.calibrateParacatadioptric(lines, None)
+        error = np.abs(self.truth(K) - self.truth(trueK))[:3]
+        self.assertTrue(np.all(error < 4 * sd.ravel()[:3]), (error, sd))
+
+    def test_bad_input_raises_with_the_line_image_at_fault(self):
+        lines, _, _, _ = simulate(seed=0, numLines=4)
+        assert_raises_cv(self, "need at least 3 line images, got 2",
+                         op.calibrateParacatadioptric, lines[:2], None)
+        short = list(lines)
+        short[2] = short[2][:2]
+        assert_raises_cv(self, "line image 2 has 2 points", op.calibrateParacatadioptric,
+                         short, None)
+        repeated = list(lines)
+        repeated[1] = np.vstack([repeated[1], repeated[1][:1]])
+        assert_raises_cv(self, "line image 1 has a repeated point",
+                         op.calibrateParacatadioptric, repeated, None)
+        assert_raises_cv(self, "unknown flags 0x400", op.calibrateParacatadioptric, lines,
+                         None, 1 << 10)
+
+    def test_cramer_rao_bound(self):
+        _, K, _, noise_free = simulate(seed=0)
+        sd, covariance = op.computeCramerRaoBound(noise_free, K, 1.0, KNOWN_ASPECT)
+        self.assertEqual((sd.shape, covariance.shape), ((5, 1), (5, 5)))
+        np.testing.assert_allclose(sd.ravel() ** 2, np.diag(covariance), rtol=1e-12)
+        self.assertTrue(np.all(sd[:3] > 0) and np.all(sd[3:] == 0), sd)
+        # The bound scales with the noise.
+        sd2, _ = op.computeCramerRaoBound(noise_free, K, 2.0, KNOWN_ASPECT)
+        np.testing.assert_allclose(sd2, 2 * sd, rtol=1e-9)
+        assert_raises_cv(self, "sigma must be positive", op.computeCramerRaoBound,
+                         noise_free, K, 0.0, KNOWN_ASPECT)
+
+
+class UnwarpTest(unittest.TestCase):
+    K = op.composeCameraMatrix(120.0, (320.0, 240.0))
+    SRC_SIZE = (640, 480)
+
+    @staticmethod
+    def smooth_image(size, channels=3):
+        """A smooth 8-bit image (gradients of at most 3 gray levels per pixel), so that a
+        1/32-pixel difference in a coordinate moves a value by less than one level."""
+        w, h = size
+        x, y = np.meshgrid(np.arange(w), np.arange(h))
+        planes = [(x * 0.3 + y * 0.1) % 256, 128 + 100 * np.sin(x / 40.0) * np.cos(y / 30.0),
+                  (255 - y * 0.5) % 256]
+        return np.dstack(planes[:channels]).astype(np.uint8)
+
+    def perspective_maps(self, R, m1type=cv.CV_32FC1):
+        size = (160, 120)
+        newK = op.perspectiveViewMatrix(size, 90.0)
+        map1, map2 = op.initUnwarpMaps(self.K, None, 1.0, R, newK, size, m1type)
+        return size, newK, map1, map2
+
+    def test_view_matrices_follow_their_formulas(self):
+        newK = np.asarray(op.perspectiveViewMatrix((160, 120), 90.0))
+        np.testing.assert_allclose(newK, [[80, 0, 79.5], [0, 80, 59.5], [0, 0, 1]], atol=1e-12)
+        pano = np.asarray(op.panoramaViewMatrix((720, 101), -60.0, 10.0))
+        fy = 100 / (np.tan(np.radians(10)) - np.tan(np.radians(-60)))
+        np.testing.assert_allclose(pano, [[720 / (2 * np.pi), 0, 360],
+                                          [0, fy, fy * np.tan(np.radians(10))], [0, 0, 1]],
+                                   rtol=1e-12)
+        np.testing.assert_allclose(op.viewRotation(0, 0, 0), np.eye(3), atol=1e-15)
+        R = np.asarray(op.viewRotation(30, 40, 10))
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+        self.assertAlmostEqual(np.linalg.det(R), 1, places=12)
+
+    def test_maps_are_the_projection_of_the_view_rays(self):
+        R = np.asarray(op.viewRotation(30, 40, 0))
+        size, newK, map1, map2 = self.perspective_maps(R)
+        self.assertEqual((map1.shape, map1.dtype), ((120, 160), np.float32))
+        self.assertEqual((map2.shape, map2.dtype), ((120, 160), np.float32))
+        u, v = np.meshgrid(np.arange(size[0]), np.arange(size[1]))
+        pixels = np.stack([u.ravel(), v.ravel(), np.ones(u.size)], axis=1)
+        rays = (R.T @ np.linalg.inv(newK) @ pixels.T).T
+        expected, _, valid = op.projectPoints(rays, self.K)
+        self.assertTrue(np.all(valid == 255))
+        expected = expected.reshape(size[1], size[0], 2)
+        np.testing.assert_allclose(map1, expected[..., 0], atol=1e-3)
+        np.testing.assert_allclose(map2, expected[..., 1], atol=1e-3)
+        # The other map types hold the same coordinates.
+        _, _, xy, none = self.perspective_maps(R, cv.CV_32FC2)
+        self.assertIsNone(none)
+        np.testing.assert_array_equal(xy, np.dstack([map1, map2]))
+
+    def test_the_centre_of_a_view_along_the_axis_is_the_mirror_centre(self):
+        _, _, map1, map2 = self.perspective_maps(None)
+        # The four pixels around the view's center (79.5, 59.5) surround (320, 240).
+        np.testing.assert_allclose(map1[59:61, 79:81].mean(), 320, atol=1e-3)
+        np.testing.assert_allclose(map2[59:61, 79:81].mean(), 240, atol=1e-3)
+
+    def test_unwarper_from_maps_equals_remap(self):
+        _, _, map1, map2 = self.perspective_maps(np.asarray(op.viewRotation(-20, 60, 0)))
+        # A view into a larger image, as apply() allows.
+        big = self.smooth_image((700, 500))
+        src = big[10:490, 30:670]
+        self.assertFalse(src.flags["C_CONTIGUOUS"])
+        unwarper = op.Unwarper.create(map1, map2, self.SRC_SIZE, cv.CV_8UC3)
+        self.assertEqual(tuple(unwarper.dstSize()), (160, 120))
+        self.assertEqual(tuple(unwarper.srcSize()), self.SRC_SIZE)
+        self.assertEqual(unwarper.srcType(), cv.CV_8UC3)
+        dst = unwarper.apply(src)
+        reference = cv.remap(np.ascontiguousarray(src), map1, map2, cv.INTER_LINEAR,
+                             borderMode=cv.BORDER_CONSTANT)
+        self.assertEqual((dst.shape, dst.dtype), (reference.shape, np.uint8))
+        self.assertLessEqual(np.abs(dst.astype(int) - reference).max(), 1)
+
+    def test_a_view_unwarper_follows_its_rotation(self):
+        size = (160, 120)
+        newK = op.perspectiveViewMatrix(size, 90.0)
+        src = self.smooth_image(self.SRC_SIZE, 1)[..., 0]
+        unwarper = op.Unwarper.createView(self.K, None, 1.0, op.VIEW_PERSPECTIVE, newK, size,
+                                          self.SRC_SIZE, cv.CV_8UC1)
+        for yaw, pitch in [(0, 0), (45, 50), (-120, 70)]:
+            with self.subTest(yaw=yaw, pitch=pitch):
+                R = np.asarray(op.viewRotation(yaw, pitch, 0))
+                unwarper.setRotation(R)
+                dst = unwarper.apply(src)
+                map1, map2 = op.initUnwarpMaps(self.K, None, 1.0, R, newK, size, cv.CV_32FC1)
+                reference = cv.remap(src, map1, map2, cv.INTER_LINEAR,
+                                     borderMode=cv.BORDER_CONSTANT)
+                self.assertLessEqual(np.abs(dst.astype(int) - reference).max(), 2)
+
+    def test_panorama_of_the_whole_field_of_view(self):
+        size = (360, 90)
+        pano = op.panoramaViewMatrix(size, -80.0, 0.0)
+        map1, map2 = op.initUnwarpMaps(self.K, None, 1.0, None, pano, size, cv.CV_32FC1,
+                                       view=op.VIEW_CYLINDRICAL)
+        # The top row is the horizon: the circle of radius 2f around the mirror center.
+        radius = np.hypot(map1[0] - 320, map2[0] - 240)
+        np.testing.assert_allclose(radius, 240, atol=1e-2)
+
+    def test_errors_are_raised_with_their_reason(self):
+        _, _, map1, map2 = self.perspective_maps(None)
+        assert_raises_cv(self, "source images must be CV_8UC1, CV_8UC3 or CV_8UC4",
+                         op.Unwarper.create, map1, map2, self.SRC_SIZE, cv.CV_32FC1)
+        assert_raises_cv(self, "a CV_32FC2 map1 takes an empty map2", op.Unwarper.create,
+                         np.dstack([map1, map2]), map2, self.SRC_SIZE, cv.CV_8UC1)
+        unwarper = op.Unwarper.create(map1, map2, self.SRC_SIZE, cv.CV_8UC1)
+        assert_raises_cv(self, "no camera to turn", unwarper.setRotation, np.eye(3))
+        assert_raises_cv(self, "expected a 640x480", unwarper.apply, np.zeros((10, 10), np.uint8))
+        assert_raises_cv(self, "horizontalFov must be", op.perspectiveViewMatrix, (10, 10), 180.0)
+
+if __name__ == "__main__":
+    unittest.main()
