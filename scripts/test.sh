@@ -1,8 +1,26 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds everything and runs every test.
+# Installs the dependencies, builds everything and runs every test: the standalone build and
+# its GoogleTest suite, cv2.omnipara from OpenCV's own build and its Python tests, and the
+# installed tree used from another CMake project and from pkg-config.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+stage() { echo; echo "=== test.sh: $* ==="; }
+
+stage "dependencies"
 bash scripts/install_deps.sh
-cmake -S . -B build -G Ninja
-cmake --build build
-ctest --test-dir build --output-on-failure
+
+stage "standalone build and C++ tests"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B build -G Ninja "${launcher[@]}"
+nice -n 10 cmake --build build -j2
+ctest --test-dir build --output-on-failure -j2
+
+stage "Python bindings (OpenCV's in-tree build) and Python tests"
+bash scripts/build_python.sh
+bash scripts/test_python.sh
+
+stage "install and consumer project"
+bash scripts/test_install.sh build
+
+stage "all passed"
