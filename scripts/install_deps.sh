@@ -10,6 +10,10 @@ packages=(
   libembree-dev          # Embree 3.13, the renderer's ray tracing (renderer/)
   libopenimageio-dev     # OpenImageIO 2.4, the renderer's image files
   ffmpeg                 # ffmpeg's remap filter, which a test feeds the maps of omnipara_unwarp
+  ccache                 # compiler cache for the in-tree OpenCV build (scripts/build_python.sh)
+  python3-dev python3-numpy python3-pytest  # cv2.omnipara: built and tested for /usr/bin/python3
+  dpkg-dev               # apt-get source (scripts/build_python.sh)
+  pkgconf                # pkg-config, for the install test (scripts/test_install.sh)
   cmake ninja-build g++
 )
 missing=()

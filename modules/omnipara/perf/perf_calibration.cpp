@@ -1,56 +1,45 @@
-// Google Benchmark of calibrateParacatadioptric on the paper's scenes (section 4.1): the closed
-// form alone, with the maximum-likelihood refinement, and CALIB_ROBUST (on clean scenes: the
-// price of the tests), for 20 lines of 20 points and for 100 lines of 100 points. Run build/bin/omnipara_perf; the machine's load moves absolute
-// times, the ratios between the rows of one run hold.
-#include <vector>
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+//
+// OpenCV-style perf tests (opencv_perf_omnipara, built by OpenCV's own build with
+// BUILD_PERF_TESTS=ON) of calibrateParacatadioptric on the paper's scenes (section 4.1). The
+// standalone build's reference for speed is the Google Benchmark in samples/bench/.
+#include "perf_precomp.hpp"
 
-#include <benchmark/benchmark.h>
-#include <opencv2/omnipara.hpp>
+namespace opencv_test { namespace {
 
-namespace {
+/// Lines, points per line.
+typedef tuple<int, int> Scene_t;
+typedef perf::TestBaseWithParam<Scene_t> Calibration;
 
-namespace op = cv::omnipara;
-
-std::vector<cv::Mat> scene(int lines, int points)
+std::vector<Mat> simulatedScene(const Scene_t& size)
 {
-    op::SimulationParams p;
-    p.numLines = lines;
-    p.pointsPerLine = points;
-    p.seed = 1;
-    std::vector<cv::Mat> out;
-    cv::Mat K, normals;
-    op::simulateLineImages(p, out, K, normals);
-    return out;
+    omnipara::SimulationParams params;
+    params.numLines = get<0>(size);
+    params.pointsPerLine = get<1>(size);
+    params.seed = 1;
+    std::vector<Mat> lines;
+    Mat K, normals;
+    omnipara::simulateLineImages(params, lines, K, normals);
+    return lines;
 }
 
-/// Arguments: lines, points per line.
-void BM_Calibrate(benchmark::State& state, int flags)
+const int kKnownAspect = omnipara::CALIB_FIX_ASPECT_RATIO | omnipara::CALIB_FIX_SKEW;
+
+PERF_TEST_P(Calibration, closedForm, testing::Values(Scene_t(20, 20), Scene_t(100, 100)))
 {
-    const std::vector<cv::Mat> lines = scene(static_cast<int>(state.range(0)),
-                                             static_cast<int>(state.range(1)));
-    cv::Matx33d K;
-    for (auto _ : state)
-        benchmark::DoNotOptimize(op::calibrateParacatadioptric(lines, K, flags));
+    const std::vector<Mat> lines = simulatedScene(GetParam());
+    Matx33d K;
+    TEST_CYCLE() omnipara::calibrateParacatadioptric(lines, K, kKnownAspect | omnipara::CALIB_CLOSED_FORM);
+    SANITY_CHECK_NOTHING();
 }
 
-const int kKnownAspect = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW;
+PERF_TEST_P(Calibration, refined, testing::Values(Scene_t(20, 20), Scene_t(100, 100)))
+{
+    const std::vector<Mat> lines = simulatedScene(GetParam());
+    Matx33d K;
+    TEST_CYCLE() omnipara::calibrateParacatadioptric(lines, K, kKnownAspect);
+    SANITY_CHECK_NOTHING();
+}
 
-BENCHMARK_CAPTURE(BM_Calibrate, closed_form, kKnownAspect | op::CALIB_CLOSED_FORM)
-        ->ArgNames({"lines", "points"})->Args({20, 20})->Args({100, 100})
-        ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Calibrate, refined, kKnownAspect)
-        ->ArgNames({"lines", "points"})->Args({20, 20})->Args({100, 100})
-        ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Calibrate, robust, kKnownAspect | op::CALIB_ROBUST)
-        ->ArgNames({"lines", "points"})->Args({20, 20})->Args({100, 100})
-        ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Calibrate, refined_aspect, int(op::CALIB_FIX_SKEW))
-        ->ArgNames({"lines", "points"})->Args({20, 20})->Args({100, 100})
-        ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Calibrate, refined_aspect_skew, 0)
-        ->ArgNames({"lines", "points"})->Args({20, 20})->Args({100, 100})
-        ->Unit(benchmark::kMillisecond);
-
-}  // namespace
-
-BENCHMARK_MAIN();
+}}  // namespace
