@@ -68,22 +68,6 @@ inline void trigTables<float>(const ViewGeometry& g, const float*& cosPu, const 
     cosPu = g.cosPuF, sinPu = g.sinPuF, cosQu = g.cosQuF, sinQu = g.sinQuF;
 }
 
-// sqrt(d) and 1 / n: in single precision directly; in double from single-precision estimates
-// refined by one Newton step each (relative error about 1e-14), since the double-precision
-// square root and division are the slowest instructions of the projection.
-inline v_float32 squareRoot(const v_float32& d) { return v_sqrt(d); }
-inline v_float32 reciprocal(const v_float32& n) { return vx_setall_f32(1.f) / n; }
-inline v_float64 squareRoot(const v_float64& d)
-{
-    const v_float64 y = v_cvt_f64(v_invsqrt(v_cvt_f32(d)));
-    return d * y * v_fma(vx_setall_f64(-0.5) * d, y * y, vx_setall_f64(1.5));
-}
-inline v_float64 reciprocal(const v_float64& n)
-{
-    const v_float64 r = v_cvt_f64(vx_setall_f32(1.f) / v_cvt_f32(n));
-    return r * v_fma(vx_setall_f64(-1.) * n, r, vx_setall_f64(2.));
-}
-
 /// The camera's constants, broadcast once per row: the stores of the projected rows could
 /// alias a ViewGeometry, so the compiler would otherwise load and broadcast them per vector.
 template <typename T>
@@ -110,17 +94,15 @@ inline void projectRays(const CameraConstants<T>& c, const V& X, const V& Y, con
                         T* yOut)
 {
     const V r2 = v_fma(X, X, Y * Y);
-    const V rho = squareRoot(v_fma(Z, Z, r2));
+    const V rho = v_sqrt(v_fma(Z, Z, r2));
     // z + xi rho cancels for rays behind the mirror's horizon; there it equals
     // (xi^2 (x^2 + y^2) + (xi^2 - 1) z^2) / (xi rho - z), which does not. The denominator is
-    // kept as a fraction num / den so that a single reciprocal serves both cases.
+    // kept as a fraction num / den so that a single division serves both cases.
     const V behind = Z < c.zero;
     const V num = v_select(behind, v_fma(c.xi2, r2, (c.xi2 - c.one) * Z * Z), v_fma(c.xi, rho, Z));
     const V den = v_select(behind, c.xi * rho - Z, c.one);
-    // rho > 0 also drops rays beyond the single-precision range of the estimates (absurd
-    // intrinsics), whose rho comes out 0 or NaN.
     const V valid = (rho > c.zero) & (Z >= rho * c.cosHalfFov) & (num > rho * c.tiny * den);
-    const V inv = den * reciprocal(v_select(valid, num, c.one));
+    const V inv = den / v_select(valid, num, c.one);
     V mx = X * inv, my = Y * inv;
     if (c.distorted)
     {
