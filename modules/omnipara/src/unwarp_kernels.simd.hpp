@@ -426,9 +426,12 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int
             const VI x0 = ix >> 5, y0 = iy >> 5;
             frac[h] = ((iy & mask5) << 5) | (ix & mask5);
             const VI whole = (x0 >= zero) & (x0 <= lastFastX) & (y0 >= zero) & (y0 <= lastFastY);
+            code[h] = y0 * step + x0 * cn;
+            if (v_check_all(whole))  // the common case: no border to encode
+                continue;
             const VI some = (x0 >= minusOne) & (x0 <= lastX) & (y0 >= minusOne) & (y0 <= lastY);
             const VI partial = partialBase - (((y0 - minusOne) * stride) + (x0 - minusOne));
-            code[h] = v_select(whole, y0 * step + x0 * cn, v_select(some, partial, minusOne));
+            code[h] = v_select(whole, code[h], v_select(some, partial, minusOne));
         }
         v_store(offsets + i, code[0]);
         v_store(offsets + i + lanes, code[1]);
