@@ -76,12 +76,6 @@ Mat readSource(InputArray src, Size srcSize, int srcType, OutputArray dst, Size 
     return s;
 }
 
-/// cv::convertMaps' integer form of a coordinate: 1/32 pixels, rounded to nearest.
-inline int toFixedPoint(double coordinate)
-{
-    return cv::saturate_cast<int>(coordinate * INTER_TAB_SIZE);
-}
-
 /// The table entry of integer coordinates and a fraction index (the CV_16SC2 maps).
 inline int entryOffset(int x0, int y0, const detail::SourceLayout& L)
 {
@@ -310,16 +304,7 @@ void initUnwarpMaps(InputArray K, InputArray D, double xi, InputArray R, InputAr
             }
             else
             {
-                short* mxy = m1.ptr<short>(r);
-                ushort* mf = m2.ptr<ushort>(r);
-                for (int u = 0; u < size.width; ++u)
-                {
-                    const int iu = toFixedPoint(x[u]), iv = toFixedPoint(y[u]);
-                    mxy[2 * u] = saturate_cast<short>(iu >> INTER_BITS);
-                    mxy[2 * u + 1] = saturate_cast<short>(iv >> INTER_BITS);
-                    mf[u] = static_cast<ushort>((iv & (INTER_TAB_SIZE - 1)) * INTER_TAB_SIZE +
-                                                (iu & (INTER_TAB_SIZE - 1)));
-                }
+                detail::fixedPointRow(x, y, size.width, m1.ptr<short>(r), m2.ptr<uint16_t>(r));
             }
         }
     }, stripesFor(size.height));

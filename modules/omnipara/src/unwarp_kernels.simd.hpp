@@ -7,6 +7,7 @@
 // images from such entries. No include guard: the dispatcher includes this file once per
 // mode with CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY.
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -25,6 +26,11 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y);
 /// The same in single precision, for the views computed on the fly.
 void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
+
+/// The CV_16SC2 and CV_16UC1 maps of the coordinates, as cv::convertMaps makes them: the
+/// coordinates rounded to 1/32 pixel, their integer parts (saturated) and the fraction index
+/// fy * 32 + fx. x and y hold paddedLength(n) values; xy receives 2n and fractions n.
+void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions);
 
 /// The remap table entries (offset, fraction index fy * 32 + fx) of the coordinates: cv::remap's
 /// rounding to 1/32 pixel. All arrays hold paddedLength(n) values.
@@ -400,6 +406,37 @@ void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, 
 void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
     projectViewRow<float>(g, row, u0, n, x, y);
+}
+
+void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions)
+{
+    using V = v_float64;
+    using VI = v_int32;
+    const int lanes = VI::nlanes, half = V::nlanes;  // one int32 vector from two of doubles
+    // Clamped first, as in encodeRow, so that rounding cannot overflow; packing saturates.
+    const V scale = vx_setall_f64(32.), lo = vx_setall_f64(-1e6), hi = vx_setall_f64(1e6);
+    auto fixedPoint = [&](const double* p) {
+        return v_round(v_min(v_max(vx_load(p) * scale, lo), hi),
+                       v_min(v_max(vx_load(p + half) * scale, lo), hi));
+    };
+    const VI mask5 = vx_setall_s32(31);
+    int i = 0;
+    for (; i + 2 * lanes <= n; i += 2 * lanes)
+    {
+        const VI ix0 = fixedPoint(x + i), ix1 = fixedPoint(x + i + lanes);
+        const VI iy0 = fixedPoint(y + i), iy1 = fixedPoint(y + i + lanes);
+        v_store_interleave(xy + 2 * i, v_pack(ix0 >> 5, ix1 >> 5), v_pack(iy0 >> 5, iy1 >> 5));
+        v_store(fractions + i, v_pack(v_reinterpret_as_u32(((iy0 & mask5) << 5) | (ix0 & mask5)),
+                                      v_reinterpret_as_u32(((iy1 & mask5) << 5) | (ix1 & mask5))));
+    }
+    for (; i < n; ++i)
+    {
+        const int ix = cvRound(std::min(std::max(x[i] * 32, -1e6), 1e6));
+        const int iy = cvRound(std::min(std::max(y[i] * 32, -1e6), 1e6));
+        xy[2 * i] = saturate_cast<short>(ix >> 5);
+        xy[2 * i + 1] = saturate_cast<short>(iy >> 5);
+        fractions[i] = static_cast<uint16_t>(((iy & 31) << 5) | (ix & 31));
+    }
 }
 
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int* offsets,

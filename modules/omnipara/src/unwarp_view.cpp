@@ -169,6 +169,11 @@ void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, f
     CV_CPU_DISPATCH(projectViewRow32, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
 }
 
+void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions)
+{
+    CV_CPU_DISPATCH(fixedPointRow, (x, y, n, xy, fractions), CV_CPU_DISPATCH_MODES_ALL);
+}
+
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
                uint16_t* fractions)
 {
