@@ -21,8 +21,6 @@ Eigen::Vector3d canonicalNormal(Eigen::Vector3d n)
     return n.z() < 0 ? Eigen::Vector3d(-n) : n;
 }
 
-}  // namespace
-
 /// The conic of the line image in normalised coordinates m (eq. 5 divided by 4 f^2):
 /// n_z (|m|^2 - 1) - 2 (n_x m_x + n_y m_y) = 0.
 Eigen::Matrix3d normalizedConic(const Eigen::Vector3d& n)
@@ -33,6 +31,8 @@ Eigen::Matrix3d normalizedConic(const Eigen::Vector3d& n)
          -n.x(), -n.y(), -n.z();
     return C;
 }
+
+}  // namespace
 
 Eigen::Vector3d fitLineImage(const Points2d& pixels, const Intrinsics& intrinsics)
 {

@@ -83,6 +83,8 @@ std::vector<Points2d> selected(const std::vector<Points2d>& sets, const std::vec
     return out;
 }
 
+namespace {
+
 /// The 99.9 % quantile of chi-square with k degrees of freedom, by Wilson and Hilferty's
 /// approximation (z = 3.09); exact for k = 1.
 double chiSquare999(double k)
@@ -92,6 +94,8 @@ double chiSquare999(double k)
     const double z = 3.09, a = 2 / (9 * k);
     return k * std::pow(1 - a + z * std::sqrt(a), 3);
 }
+
+}  // namespace
 
 double InlierTest::maxRms(size_t points) const
 {
