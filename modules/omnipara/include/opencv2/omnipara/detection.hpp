@@ -1,0 +1,129 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_DETECTION_HPP
+#define OPENCV_OMNIPARA_DETECTION_HPP
+
+#include <opencv2/core.hpp>
+
+namespace cv {
+namespace omnipara {
+
+//! @addtogroup omnipara
+//! @{
+
+/** @brief Parameters of detectLineImages. Lengths and distances are in pixels of the input
+image; the defaults suit 8-bit images of 256 to 1280 pixels a side. */
+struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
+{
+    CV_WRAP LineImageDetectorParams()
+        : blurSigma(1.0),
+          lowThreshold(20),
+          highThreshold(50),
+          maskMargin(3),
+          minChainLength(20),
+          cornerAngle(30),
+          minArcLength(25),
+          inlierThreshold(1.0),
+          ransacIterations(100),
+          maxArcRms(0.5),
+          mergeThreshold(1.5),
+          minRadius(0),
+          darkLevel(20),
+          maxLineImages(100),
+          seed(0)
+    {
+    }
+
+    /** @brief Standard deviation in pixels of the Gaussian smoothing before the gradient;
+    0 smooths nothing. */
+    CV_PROP_RW double blurSigma;
+    /** @brief Hysteresis thresholds of the edges (cv::Canny with the L2 norm of the 3x3
+    Sobel gradient of the smoothed 8-bit grey image): pixels above highThreshold start an
+    edge, pixels above lowThreshold continue it. 0 < lowThreshold <= highThreshold. */
+    CV_PROP_RW double lowThreshold;
+    CV_PROP_RW double highThreshold;  //!< See lowThreshold.
+    /** @brief Edges closer than this to an unusable pixel of the mask (or to the border of the
+    image) are dropped: the border of a mask around the mirror's disc is an edge itself. >= 0. */
+    CV_PROP_RW int maskMargin;
+    /** @brief Chains of linked edge pixels shorter than this (in pixels) are dropped as texture
+    before any fit. >= 3. */
+    CV_PROP_RW int minChainLength;
+    /** @brief A chain is split where its direction turns by more than this angle in degrees
+    over a few pixels (a corner, a junction of two curves). In (0, 180]. */
+    CV_PROP_RW double cornerAngle;
+    /** @brief Arcs (runs of a chain on one circle) shorter than this many points are not kept.
+    >= 3. */
+    CV_PROP_RW int minArcLength;
+    /** @brief RANSAC's inlier distance in pixels: a point belongs to a circle through three
+    sampled points of its chain when it lies this close to it. With K, the distance of points
+    to a line image for growing it. > 0. */
+    CV_PROP_RW double inlierThreshold;
+    /** @brief RANSAC triples drawn per chain (each run on what is left of a chain). >= 1. */
+    CV_PROP_RW int ransacIterations;
+    /** @brief Arcs whose RMS distance to their fitted circle (or, with K, to their fitted line
+    image) exceeds this, in pixels, are dropped as wiggly texture or curves of another family.
+    > 0. */
+    CV_PROP_RW double maxArcRms;
+    /** @brief Two arcs are merged into one line image when the RMS distance of their joint
+    points to their joint fit (a circle, or with K a line image, eq. 9) stays below this, in
+    pixels. > 0. */
+    CV_PROP_RW double mergeThreshold;
+    /** @brief Circles of a smaller radius in pixels are dropped (small round objects, the
+    camera's lens disc): every line image has radius at least 2f. 0 picks a tenth of the
+    image's smaller side without K, and 1.8 f with K. >= 0. */
+    CV_PROP_RW double minRadius;
+    /** @brief Arcs with a side darker than this grey level over most of their length are
+    dropped as the mirror's rim or the lens disc (both border black). Negative disables the
+    test. */
+    CV_PROP_RW double darkLevel;
+    /** @brief At most this many line images are returned, the longest; 0 for all. >= 0. */
+    CV_PROP_RW int maxLineImages;
+    /** @brief Seed of RANSAC's random triples: the result is deterministic for a seed. */
+    CV_PROP_RW int seed;
+};
+
+/** @brief Extracts the images of straight 3D lines from a paracatadioptric picture: point sets
+ready for calibrateParacatadioptric with CALIB_ROBUST.
+
+The stages (section 4 of @cite Geyer2002, which thresholds a Laplacian filter and runs RANSAC
+over triples of points):
+1. Edges: cv::Canny on the smoothed grey image, each edge pixel moved to subpixel precision
+   along its gradient (the peak of the gradient magnitude), pixels near the mask's border
+   dropped.
+2. Chains: the edge pixels linked into chains, split at junctions and where they turn by more
+   than cornerAngle; short chains dropped.
+3. Arcs: without K, circles found on each chain by RANSAC over point triples, their runs of
+   inliers refitted (fitCircle); with K, each chain's pieces fitted as line images
+   (fitLineImage, eq. 9). Arcs that are too short, too wiggly, too small a circle, or bordered
+   by black (the rim, the lens disc) are dropped.
+4. Merging: arcs that belong to one circle (one line image with K) are joined; with K, every
+   line image then collects the edge points of short arcs and of other chains that lie within
+   inlierThreshold of it, so short pieces grow.
+
+A picture calibrates in two passes: detectLineImages without K, calibrateParacatadioptric
+with CALIB_ROBUST for a rough K, then detectLineImages with that K and a second calibration.
+Some sets that are not line images may remain (curved objects that happen to be circles); the
+robust calibration rejects them.
+
+@param image The picture, 8-bit: CV_8UC1, or CV_8UC3 (BGR, converted to grey). Not empty.
+@param mask Empty (every pixel usable) or CV_8UC1 of the image's size: nonzero marks the
+usable pixels, for example the mirror's disc.
+@param lineImagePoints Output: one element per line image, each an Nx1 CV_64FC2 matrix of
+subpixel edge points (pixels, OpenCV's convention), ordered along the curve; longest first.
+Accepts `std::vector<cv::Mat>` and `std::vector<std::vector<cv::Point2d>>`.
+@param K Optional rough camera matrix, 3x3 CV_32F or CV_64F (see composeCameraMatrix):
+enables the constrained fits of stage 3 and 4. Empty (noArray()) for none. NaN or a matrix
+that is not a camera matrix throws.
+@param params See LineImageDetectorParams; out-of-range values throw.
+ */
+CV_EXPORTS_W void detectLineImages(InputArray image, InputArray mask,
+                                   OutputArrayOfArrays lineImagePoints,
+                                   InputArray K = noArray(),
+                                   const LineImageDetectorParams& params = LineImageDetectorParams());
+
+//! @}
+
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_DETECTION_HPP
