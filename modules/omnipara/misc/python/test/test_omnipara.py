@@ -83,7 +83,8 @@ class ModuleTest(unittest.TestCase):
                      "fitLineImage", "lineImageConic", "lineImageNormal", "lineImageDistances",
                      "calibrateParacatadioptric", "computeCramerRaoBound",
                      "simulateLineImages", "initUnwarpMaps", "perspectiveViewMatrix",
-                     "panoramaViewMatrix", "viewRotation"]:
+                     "panoramaViewMatrix", "viewRotation", "detectMirrorBoundary",
+                     "calibrateFromMirrorBoundary"]:
             self.assertTrue(callable(getattr(op, name, None)), name)
 
 
@@ -451,6 +452,67 @@ class UnwarpTest(unittest.TestCase):
         assert_raises_cv(self, "no camera to turn", unwarper.setRotation, np.eye(3))
         assert_raises_cv(self, "expected a 640x480", unwarper.apply, np.zeros((10, 10), np.uint8))
         assert_raises_cv(self, "horizontalFov must be", op.perspectiveViewMatrix, (10, 10), 180.0)
+
+
+class MirrorBoundaryTest(unittest.TestCase):
+    CENTER = (203.37, 151.81)
+    RADIUS = 131.6
+
+    @classmethod
+    def device_image(cls, size=(400, 320)):
+        """A drawn device, 4x supersampled: the bright disc of the mirror with dark spokes, the
+        camera's lens at its center, the black mount around the rim and the grey housing."""
+        s = 4
+        big = np.full((size[1] * s, size[0] * s), 40, np.uint8)
+        c = (int(round((cls.CENTER[0] + 0.5 - 0.5 / s) * s * 16)),
+             int(round((cls.CENTER[1] + 0.5 - 0.5 / s) * s * 16)))
+        r = cls.RADIUS * s * 16
+        cv.circle(big, c, int(round(1.3 * r)), 8, -1, cv.LINE_8, 4)
+        cv.circle(big, c, int(round(r)), 200, -1, cv.LINE_8, 4)
+        cv.circle(big, c, int(round(0.15 * r)), 5, -1, cv.LINE_8, 4)
+        return cv.resize(big, size, interpolation=cv.INTER_AREA)
+
+    def test_finds_the_rim_of_a_drawn_device(self):
+        rim = op.detectMirrorBoundary(self.device_image())
+        np.testing.assert_allclose(rim[:2], self.CENTER, atol=0.1)
+        self.assertAlmostEqual(rim[2], self.RADIUS, delta=0.15)
+        # Colour and float images give the same rim; a mask of the disc keeps it.
+        image = self.device_image()
+        colour = np.dstack([image] * 3)
+        np.testing.assert_allclose(op.detectMirrorBoundary(colour), rim, atol=0.02)
+        np.testing.assert_allclose(op.detectMirrorBoundary(image.astype(np.float32) / 255), rim,
+                                   atol=0.02)
+        mask = np.zeros_like(image)
+        cv.circle(mask, (203, 152), 136, 255, -1)
+        np.testing.assert_allclose(op.detectMirrorBoundary(image, mask), rim, atol=0.1)
+
+    def test_the_rim_is_the_image_of_the_rays_at_half_the_field_of_view(self):
+        rim = (310.2, 245.7, 230.0)
+        for fov in (120.0, 180.0, 210.0):
+            K = op.calibrateFromMirrorBoundary(rim, fov)
+            f, center, aspect, skew = op.decomposeCameraMatrix(K)
+            np.testing.assert_allclose(center, rim[:2])
+            theta = np.radians(fov / 2)
+            phi = np.linspace(0, 2 * np.pi, 7, endpoint=False)
+            rays = np.stack([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi),
+                             np.full_like(phi, np.cos(theta))], axis=1)
+            pixels = op.projectPoints(rays, K)[0].reshape(-1, 2)
+            np.testing.assert_allclose(np.hypot(pixels[:, 0] - rim[0], pixels[:, 1] - rim[1]),
+                                       rim[2], atol=1e-9)
+        f, _, _, _ = op.decomposeCameraMatrix(op.calibrateFromMirrorBoundary(rim, 180.0))
+        self.assertAlmostEqual(f, 115.0)
+
+    def test_errors_are_raised_with_their_reason(self):
+        image = self.device_image()
+        assert_raises_cv(self, "field of view must be in (0, 360)",
+                         op.calibrateFromMirrorBoundary, (320, 240, 200), 360.0)
+        assert_raises_cv(self, "positive radius", op.calibrateFromMirrorBoundary,
+                         (320, 240, 0), 180.0)
+        assert_raises_cv(self, "the mask is 10x10", op.detectMirrorBoundary, image,
+                         np.ones((10, 10), np.uint8))
+        assert_raises_cv(self, "uniform", op.detectMirrorBoundary,
+                         np.full((100, 100), 7, np.uint8))
+
 
 if __name__ == "__main__":
     unittest.main()

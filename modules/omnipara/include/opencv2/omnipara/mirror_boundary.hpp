@@ -1,0 +1,67 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_MIRROR_BOUNDARY_HPP
+#define OPENCV_OMNIPARA_MIRROR_BOUNDARY_HPP
+
+#include <opencv2/core.hpp>
+
+namespace cv {
+namespace omnipara {
+
+//! @addtogroup omnipara
+//! @{
+
+/** @brief Finds the circle of the mirror's rim in an image: the baseline calibration that
+the paper compares with (section 4.2 and Table 1 of @cite Geyer2002).
+
+The rim is where the bright disc of the mirror ends and the dark mount around it begins. The
+search has two stages:
+1. A first circle from the disc: the image (reduced to at most 512 pixels a side) is
+   thresholded with Otsu's method (and with the mask when one is given), the largest bright
+   region kept with its holes filled (the camera's own lens, a dark disc near the center, is
+   such a hole), and a circle fitted to the points of its outline that lie on its convex hull
+   and away from the image border (the rim may leave the image).
+2. Subpixel refinement: along 720 rays from the current center, the strongest bright-to-dark
+   step of the smoothed image within a window around the current radius, located to a
+   fraction of a pixel by a parabola through the derivative; a circle fitted to these points
+   by RANSAC and then by geometric least squares on the inliers. The window narrows from a
+   tenth of the radius to 3 pixels over four passes. The dark ring outside the rim ends with a
+   dark-to-bright step and the lens disc lies far inside the window, so neither is taken.
+   Rays whose window leaves the image are skipped.
+
+@param image 8-bit, 16-bit or 32-bit float image, 1, 3 or 4 channels (converted to grey).
+@param mask Optional 8-bit single-channel mask of the image's size, nonzero where the image
+is usable (the mirror's disc): only its pixels count as the disc in the first stage. Empty for
+none.
+@return \f$(c_x, c_y, r)\f$: the center and radius of the rim in pixels.
+
+Throws cv::Exception for an empty image, an unsupported type, a mask of another size or type,
+and when no disc or too few rim points (fewer than 36 rays) are found.
+ */
+CV_EXPORTS_W Vec3d detectMirrorBoundary(InputArray image, InputArray mask = noArray());
+
+/** @brief The camera matrix from the mirror's rim and the field of view.
+
+The rim is the image of the rays at \f$\theta = \mathrm{fov}/2\f$ from the mirror axis. A
+direction at \f$\theta\f$ from \f$+z\f$ projects (projectPoints) to the normalised radius
+\f$\sin\theta / (1 + \cos\theta) = \tan(\theta/2)\f$, so the rim is the circle of radius
+\f[
+r = 2f \tan(\mathrm{fov}/4)
+\f]
+around the mirror center, and \f$f = r / (2\tan(\mathrm{fov}/4))\f$ (for a field of view of
+180 degrees, the rim is the horizon, \f$r = 2f\f$). The mirror center is the rim's center;
+aspect ratio 1 and skew 0. This assumes that the rim is exactly at the given angle and centered
+on the mirror axis: what the paper's comparison puts to the test.
+
+@param boundary \f$(c_x, c_y, r)\f$ of the rim, in pixels (detectMirrorBoundary); r > 0.
+@param fieldOfView The full field of view in degrees, in (0, 360).
+@return K = composeCameraMatrix(f, (c_x, c_y)).
+ */
+CV_EXPORTS_W Matx33d calibrateFromMirrorBoundary(Vec3d boundary, double fieldOfView);
+
+//! @}
+
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_MIRROR_BOUNDARY_HPP
