@@ -23,3 +23,15 @@ $render --scene=corridor --size=320x256 --f=40 --fov=210 --spp=16 --spacing=4 --
 # A short walk along the corridor.
 $render --scene=corridor --size=128x96 --f=16 --fov=210 --spp=4 --video=12 --fps=6 \
         --output=$out/corridor_walk.avi --ground-truth=$out/corridor_walk.yml
+# The Table 1 analogue (omnipara_table1): the grid target in six poses, 640x480 like the paper's
+# S360m, with its f and center (f = 116.1, (317.3, 238.1)), 180 degrees; clean, and with shot
+# and read noise, defocus and JPEG.
+table1_poses=(0 1 2 3 "160,-25,40,-0.3,0.35,0.4" "-165,15,-30,-0.25,-0.4,0.35")
+table1="--scene=grid --size=640x480 --f=116.1 --center=317.3,238.1 --fov=180 --spp=16 --spacing=4 --gray"
+mkdir -p $out/table1
+for i in "${!table1_poses[@]}"; do
+  $render $table1 --pose=${table1_poses[$i]} --output=$out/table1/grid_clean_$i.png \
+          --ground-truth=$out/table1/grid_clean_$i.yml.gz
+  $render $table1 --pose=${table1_poses[$i]} --seed=$((i + 1)) --noise=600,3 --blur=0.8 --jpeg=85 \
+          --output=$out/table1/grid_noisy_$i.jpg --ground-truth=$out/table1/grid_noisy_$i.yml.gz
+done
