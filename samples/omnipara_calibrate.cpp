@@ -3,10 +3,14 @@
 //   omnipara_calibrate --points=FILE [--estimate-aspect] [--estimate-skew]
 //                      [--method=ml|closed-form] [--robust] [--paper-weights]
 //                      --output=camera.yml
+//   omnipara_calibrate --image=IMAGE [--image=IMAGE ...] [--mask=MASK] [--invert-mask]
+//                      [--method=ml|mirror-boundary --fov=DEG] [--passes=2]
+//                      --output=camera.yml [--overlay=OUT.png] [--overlay-width=PX]
 //
 // FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
 // matrices, one per line image. When it also holds `true_camera_matrix` (as the files of
-// omnipara_simulate do), the estimate is printed beside the truth.
+// omnipara_simulate do), the estimate is printed beside the truth. With --image, the line
+// images are detected in the pictures (calibrate_image.cpp).
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -15,6 +19,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "calibrate_image.hpp"
 #include "sample_utils.hpp"
 
 namespace {
@@ -26,9 +31,64 @@ const char* const kKeys =
         "{estimate-aspect|             | estimate the aspect ratio (default: fixed at 1) }"
         "{estimate-skew  |             | estimate the skew (default: fixed at 0) }"
         "{method         | ml          | ml (closed form refined to maximum likelihood) or "
-        "closed-form (the paper's algorithm, section 3.1, alone) }"
+        "closed-form (the paper's algorithm, section 3.1, alone); with --image: ml (line images) or "
+        "mirror-boundary (the rim and --fov) }"
         "{robust         |             | reject point sets that are not line images (RANSAC) }"
-        "{paper-weights  |             | use the paper's algebraic weights in the closed form }";
+        "{paper-weights  |             | use the paper's algebraic weights in the closed form }"
+        "{image          |             | a picture, repeatable (one camera): detect line images and "
+        "calibrate robustly; with --method=mirror-boundary, from the mirror's rim }"
+        "{mask           |             | with --image: mask of the usable pixels (nonzero), the images' size }"
+        "{invert-mask    |             | with --mask: the mask's zero pixels are the usable ones }"
+        "{fov            | 0           | with --method=mirror-boundary: the field of view in degrees }"
+        "{passes         | 2           | with --image: 2 detects again with the first estimate }"
+        "{overlay        |             | with --image: the overlay image to write (PATH_i.EXT for several images) }"
+        "{overlay-width  | 0           | with --overlay: its width in pixels (0: the image's) }";
+
+int gArgc = 0;
+char** gArgv = nullptr;
+
+/// The --image arguments in their order (cv::CommandLineParser keeps only one of them).
+std::vector<std::string> imageArguments()
+{
+    std::vector<std::string> images;
+    for (int i = 1; i < gArgc; ++i)
+    {
+        std::string arg = gArgv[i];
+        arg.erase(0, arg.find_first_not_of('-'));
+        if (arg.compare(0, 6, "image=") == 0)
+            images.push_back(arg.substr(6));
+        else if (arg == "image")
+            throw std::runtime_error("--image needs a path: --image=IMAGE");
+    }
+    return images;
+}
+
+int runImages(const cv::CommandLineParser& parser)
+{
+    omnipara_samples::ImageCalibrationOptions options;
+    options.images = imageArguments();
+    options.mask = parser.get<std::string>("mask");
+    options.invertMask = parser.has("invert-mask");
+    const std::string method = parser.get<std::string>("method");
+    options.method = method;
+    options.fov = parser.get<double>("fov");
+    options.passes = parser.get<int>("passes");
+    options.output = parser.get<std::string>("output");
+    options.overlay = parser.get<std::string>("overlay");
+    options.overlayWidth = parser.get<int>("overlay-width");
+    if (!parser.check())
+        throw std::runtime_error("a number option is malformed (see --help)");
+    if (parser.has("points"))
+        throw std::runtime_error("--points and --image exclude each other");
+    if (parser.has("paper-weights") || parser.has("robust"))
+        throw std::runtime_error("--image always calibrates robustly with the default weights");
+    options.flags = 0;
+    if (!parser.has("estimate-aspect"))
+        options.flags |= cv::omnipara::CALIB_FIX_ASPECT_RATIO;
+    if (!parser.has("estimate-skew"))
+        options.flags |= cv::omnipara::CALIB_FIX_SKEW;
+    return omnipara_samples::runImageCalibration(options);
+}
 
 /// Reads the `lines` sequence; throws a one-line message when the file does not have it.
 std::vector<cv::Mat> readLines(const cv::FileStorage& fs, const std::string& path)
@@ -60,6 +120,8 @@ void printIntrinsics(const char* label, const cv::Matx33d& K)
 
 int run(const cv::CommandLineParser& parser)
 {
+    if (parser.has("image"))
+        return runImages(parser);
     const std::string pointsPath = parser.get<std::string>("points");
     const std::string outputPath = parser.get<std::string>("output");
     const std::string method = parser.get<std::string>("method");
@@ -132,5 +194,7 @@ int run(const cv::CommandLineParser& parser)
 
 int main(int argc, char** argv)
 {
+    gArgc = argc;
+    gArgv = argv;
     return omnipara_samples::runMain(argc, argv, "omnipara_calibrate", kKeys, run);
 }

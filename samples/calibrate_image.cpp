@@ -1,0 +1,399 @@
+// The image side of omnipara_calibrate (--image); see calibrate_image.hpp.
+#include "calibrate_image.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace omnipara_samples {
+
+namespace op = cv::omnipara;
+
+namespace {
+
+std::string sizeText(cv::Size s)
+{
+    return std::to_string(s.width) + "x" + std::to_string(s.height);
+}
+
+cv::Mat readImage(const std::string& path, int mode)
+{
+    cv::Mat image;
+    try
+    {
+        image = cv::imread(path, mode);
+    }
+    catch (const cv::Exception&)
+    {
+    }
+    if (image.empty())
+        throw std::runtime_error(path + ": cannot read the image");
+    return image;
+}
+
+/// Calibrates from the pooled line images; throws one line when it cannot.
+double calibrate(const std::vector<cv::Mat>& lines, int flags, cv::Matx33d& K, cv::Mat& sd,
+                 cv::Mat& inliers)
+{
+    if (lines.size() < 3)
+        throw std::runtime_error("only " + std::to_string(lines.size()) +
+                                 " line images found in the pictures: the calibration needs at least 3");
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
+    try
+    {
+        return op::calibrateParacatadioptric(lines, K, flags | op::CALIB_ROBUST, criteria, sd,
+                                             cv::noArray(), inliers);
+    }
+    catch (const cv::Exception& e)
+    {
+        throw std::runtime_error("the calibration from " + std::to_string(lines.size()) +
+                                 " line images failed: " + e.err);
+    }
+}
+
+/// One detection pass over every picture (with K when not empty): the pooled line images and
+/// the picture each came from.
+std::vector<cv::Mat> detectAll(const std::vector<cv::Mat>& greys, const cv::Mat& mask,
+                               const cv::Matx33d* K, const op::LineImageDetectorParams& params,
+                               std::vector<int>& owner, std::vector<PictureResult>& pictures)
+{
+    std::vector<cv::Mat> pool;
+    owner.clear();
+    for (size_t i = 0; i < greys.size(); ++i)
+    {
+        std::vector<cv::Mat> lines;
+        if (K)
+            op::detectLineImages(greys[i], mask, lines, *K, params);
+        else
+            op::detectLineImages(greys[i], mask, lines, cv::noArray(), params);
+        pictures[i].lines = lines;
+        pictures[i].found = static_cast<int>(lines.size());
+        for (const cv::Mat& l : lines)
+        {
+            pool.push_back(l);
+            owner.push_back(static_cast<int>(i));
+        }
+    }
+    return pool;
+}
+
+void assignInliers(const cv::Mat& inliers, const std::vector<int>& owner,
+                   std::vector<PictureResult>& pictures)
+{
+    for (PictureResult& p : pictures)
+    {
+        p.inlier.assign(p.lines.size(), 0);
+        p.kept = 0;
+    }
+    std::vector<size_t> next(pictures.size(), 0);
+    for (size_t k = 0; k < owner.size(); ++k)
+    {
+        PictureResult& p = pictures[owner[k]];
+        const uchar in = inliers.empty() ? 1 : inliers.at<uchar>(static_cast<int>(k));
+        p.inlier[next[owner[k]]++] = in ? 1 : 0;
+        p.kept += in ? 1 : 0;
+    }
+}
+
+/// A curve given by rays, drawn as a polyline broken where the projection leaves the image's
+/// neighbourhood or, when clipRadius > 0, the disc of that radius around the mirror center.
+void drawRays(cv::Mat& canvas, const std::vector<cv::Vec3d>& rays, const cv::Matx33d& K,
+              double scale, const cv::Scalar& colour, int thickness, double clipRadius = 0)
+{
+    std::vector<cv::Point2d> pixels;
+    cv::Mat valid;
+    op::projectPoints(rays, pixels, K, cv::noArray(), valid);
+    const int shift = 4;
+    const double w = canvas.cols / scale, h = canvas.rows / scale;
+    const auto inside = [&](const cv::Point2d& p) {
+        if (clipRadius > 0)
+            return std::hypot(p.x - K(0, 2), p.y - K(1, 2)) < clipRadius;
+        return p.x > -w && p.x < 2 * w && p.y > -h && p.y < 2 * h;
+    };
+    for (size_t i = 1; i < pixels.size(); ++i)
+    {
+        const cv::Point2d &a = pixels[i - 1], &b = pixels[i];
+        if (!valid.at<uchar>(static_cast<int>(i - 1)) || !valid.at<uchar>(static_cast<int>(i)) ||
+            !inside(a) || !inside(b) || cv::norm(a - b) > 0.25 * std::max(w, h))
+            continue;
+        const auto fixed = [&](const cv::Point2d& p) {
+            return cv::Point(static_cast<int>(std::lround((p.x + 0.5) * scale * (1 << shift) - 0.5 * (1 << shift))),
+                             static_cast<int>(std::lround((p.y + 0.5) * scale * (1 << shift) - 0.5 * (1 << shift))));
+        };
+        cv::line(canvas, fixed(a), fixed(b), colour, thickness, cv::LINE_AA, shift);
+    }
+}
+
+/// The rays of the great circle with unit normal n.
+std::vector<cv::Vec3d> greatCircle(const cv::Vec3d& n, int samples = 1440)
+{
+    const cv::Vec3d seed = std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0);
+    const cv::Vec3d u = cv::normalize(n.cross(seed)), v = n.cross(u);
+    std::vector<cv::Vec3d> rays;
+    for (int k = 0; k <= samples; ++k)
+    {
+        const double phi = 2 * CV_PI * k / samples;
+        rays.push_back(std::cos(phi) * u + std::sin(phi) * v);
+    }
+    return rays;
+}
+
+void printIntrinsics(const char* label, const cv::Matx33d& K, const cv::Mat& sd)
+{
+    double f, aspect, skew;
+    cv::Point2d center;
+    op::decomposeCameraMatrix(K, f, center, aspect, skew);
+    if (sd.empty())
+        std::printf("%-10s f = %10.4f  center = (%10.4f, %10.4f)\n", label, f, center.x, center.y);
+    else
+        std::printf("%-10s f = %10.4f +- %.4f  center = (%10.4f +- %.4f, %10.4f +- %.4f)\n", label, f,
+                    sd.at<double>(0), center.x, sd.at<double>(1), center.y, sd.at<double>(2));
+}
+
+}  // namespace
+
+cv::Mat readMask(const std::string& path, cv::Size size, bool invert)
+{
+    cv::Mat mask = readImage(path, cv::IMREAD_GRAYSCALE);
+    if (mask.size() != size)
+        throw std::runtime_error(path + ": the mask is " + sizeText(mask.size()) +
+                                 ", the images are " + sizeText(size));
+    cv::Mat usable = invert ? (mask == 0) : (mask != 0);
+    if (cv::countNonZero(usable) == 0)
+        throw std::runtime_error(path + ": the mask marks no pixel as usable" +
+                                 std::string(invert ? "" : " (nonzero = usable; see --invert-mask)"));
+    return usable;
+}
+
+ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
+{
+    if (options.images.empty())
+        throw std::runtime_error("no --image given");
+    const bool boundary = options.method == "mirror-boundary";
+    if (!boundary && options.method != "lines" && options.method != "ml")
+        throw std::runtime_error("unknown --method '" + options.method +
+                                 "' with --image (known: ml, mirror-boundary)");
+    if (boundary && !(options.fov > 0 && options.fov < 360))
+        throw std::runtime_error("--method=mirror-boundary needs --fov=DEG, the field of view in (0, 360)");
+    if (options.passes < 1 || options.passes > 2)
+        throw std::runtime_error("--passes must be 1 or 2");
+
+    ImageCalibrationResult result;
+    std::vector<cv::Mat> greys;
+    for (const std::string& path : options.images)
+    {
+        greys.push_back(readImage(path, cv::IMREAD_GRAYSCALE));
+        if (greys.size() > 1 && greys.back().size() != greys.front().size())
+            throw std::runtime_error(path + " is " + sizeText(greys.back().size()) + ", " +
+                                     options.images.front() + " is " + sizeText(greys.front().size()) +
+                                     ": the pictures of one camera have one size");
+        PictureResult p;
+        p.path = path;
+        result.pictures.push_back(p);
+    }
+    result.imageSize = greys.front().size();
+    const cv::Mat mask = options.mask.empty() ? cv::Mat()
+                                              : readMask(options.mask, result.imageSize, options.invertMask);
+
+    if (boundary)
+    {
+        // One rim per picture; with several, their mean and the spread of the estimates.
+        std::vector<cv::Vec3d> params;  // f, cx, cy
+        cv::Vec3d sum(0, 0, 0);
+        for (size_t i = 0; i < greys.size(); ++i)
+        {
+            cv::Vec3d rim;
+            try
+            {
+                rim = op::detectMirrorBoundary(greys[i], mask);
+            }
+            catch (const cv::Exception& e)
+            {
+                throw std::runtime_error(options.images[i] + ": " + e.err);
+            }
+            result.pictures[i].rim = rim;
+            double f, aspect, skew;
+            cv::Point2d c;
+            op::decomposeCameraMatrix(op::calibrateFromMirrorBoundary(rim, options.fov), f, c, aspect, skew);
+            params.emplace_back(f, c.x, c.y);
+            sum += params.back();
+        }
+        const cv::Vec3d mean = sum / static_cast<double>(params.size());
+        result.K = op::composeCameraMatrix(mean[0], cv::Point2d(mean[1], mean[2]));
+        if (params.size() > 1)
+        {
+            result.stdDeviations = cv::Mat::zeros(5, 1, CV_64F);
+            for (const cv::Vec3d& p : params)
+                for (int j = 0; j < 3; ++j)
+                    result.stdDeviations.at<double>(j) += (p[j] - mean[j]) * (p[j] - mean[j]);
+            for (int j = 0; j < 3; ++j)
+                result.stdDeviations.at<double>(j) =
+                        std::sqrt(result.stdDeviations.at<double>(j) / (params.size() - 1));
+        }
+        return result;
+    }
+
+    std::vector<int> owner;
+    cv::Mat inliers;
+    std::vector<cv::Mat> pool = detectAll(greys, mask, nullptr, options.detector, owner, result.pictures);
+    result.rms = calibrate(pool, options.flags, result.K, result.stdDeviations, inliers);
+    assignInliers(inliers, owner, result.pictures);
+    if (options.passes == 2)
+    {
+        // Again with the rough K: constrained fits grow short arcs and join pieces.
+        std::vector<PictureResult> again = result.pictures;
+        std::vector<int> againOwner;
+        std::vector<cv::Mat> pool2 = detectAll(greys, mask, &result.K, options.detector, againOwner, again);
+        cv::Matx33d K2;
+        cv::Mat sd2, inliers2;
+        const double rms2 = calibrate(pool2, options.flags, K2, sd2, inliers2);
+        result.K = K2;
+        result.stdDeviations = sd2;
+        result.rms = rms2;
+        result.pictures = again;
+        assignInliers(inliers2, againOwner, result.pictures);
+    }
+    return result;
+}
+
+cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv::Matx33d& K,
+                    bool mirrorBoundary, int width)
+{
+    const double scale = width > 0 ? static_cast<double>(width) / image.cols : 1.0;
+    cv::Mat canvas;
+    if (image.channels() == 1)
+        cv::cvtColor(image, canvas, cv::COLOR_GRAY2BGR);
+    else
+        canvas = image.clone();
+    if (scale != 1.0)
+        cv::resize(canvas, canvas, cv::Size(), scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    // Dimmed, so that the drawing stands out.
+    canvas.convertTo(canvas, -1, 0.6, 0);
+    const int thick = std::max(1, static_cast<int>(std::lround(canvas.cols / 800.0)));
+    const cv::Scalar green(0, 230, 0), red(0, 0, 255), yellow(0, 230, 255), cyan(255, 230, 0),
+            magenta(255, 0, 255);
+
+    // The fitted line images, within the disc that the detected points and the horizon span
+    // (whole circles would cross the picture many times over).
+    double reach = 2 * std::sqrt(K(0, 0) * K(1, 1)) / 2;
+    for (const cv::Mat& l : picture.lines)
+    {
+        cv::Mat p64;
+        l.reshape(2, static_cast<int>(l.total())).convertTo(p64, CV_64FC2);
+        for (int k = 0; k < p64.rows; ++k)
+            reach = std::max(reach, cv::norm(p64.at<cv::Point2d>(k) - cv::Point2d(K(0, 2), K(1, 2))));
+    }
+    for (size_t i = 0; i < picture.lines.size(); ++i)
+        if (picture.inlier.empty() || picture.inlier[i])
+            drawRays(canvas, greatCircle(op::fitLineImage(picture.lines[i], K)), K, scale, yellow, 1,
+                     1.03 * reach);
+    for (size_t i = 0; i < picture.lines.size(); ++i)
+    {
+        const bool kept = picture.inlier.empty() || picture.inlier[i];
+        const cv::Mat pts = picture.lines[i].reshape(2, static_cast<int>(picture.lines[i].total()));
+        cv::Mat p64;
+        pts.convertTo(p64, CV_64FC2);
+        for (int k = 0; k < p64.rows; ++k)
+        {
+            const cv::Point2d p = p64.at<cv::Point2d>(k) * scale;
+            cv::circle(canvas, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
+                       thick, kept ? green : red, -1, cv::LINE_8);
+        }
+    }
+    if (mirrorBoundary)
+    {
+        const cv::Vec3d rim = picture.rim;
+        cv::circle(canvas, cv::Point(static_cast<int>(std::lround(rim[0] * scale * 16)),
+                                     static_cast<int>(std::lround(rim[1] * scale * 16))),
+                   static_cast<int>(std::lround(rim[2] * scale * 16)), magenta, thick + 1, cv::LINE_AA, 4);
+    }
+    // The horizon (the plane z = 0, radius 2f) and the mirror center.
+    drawRays(canvas, greatCircle(cv::Vec3d(0, 0, 1)), K, scale, cyan, thick + 1);
+    const cv::Point2d c(K(0, 2) * scale, K(1, 2) * scale);
+    const int arm = 6 * thick + 4;
+    cv::line(canvas, cv::Point(static_cast<int>(c.x) - arm, static_cast<int>(c.y)),
+             cv::Point(static_cast<int>(c.x) + arm, static_cast<int>(c.y)), cyan, thick + 1, cv::LINE_AA);
+    cv::line(canvas, cv::Point(static_cast<int>(c.x), static_cast<int>(c.y) - arm),
+             cv::Point(static_cast<int>(c.x), static_cast<int>(c.y) + arm), cyan, thick + 1, cv::LINE_AA);
+
+    const double fontScale = std::max(0.35, canvas.cols / 1600.0);
+    const std::string legend = mirrorBoundary
+            ? "rim (magenta), center and 2f horizon (cyan)"
+            : "kept " + std::to_string(picture.kept) + " (green), rejected " +
+                      std::to_string(picture.found - picture.kept) +
+                      " (red), fitted line images (yellow), center and 2f horizon (cyan)";
+    cv::putText(canvas, legend, cv::Point(8, static_cast<int>(20 * fontScale / 0.5)),
+                cv::FONT_HERSHEY_SIMPLEX, fontScale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    return canvas;
+}
+
+std::string overlayPath(const std::string& path, size_t index, size_t count)
+{
+    if (count <= 1)
+        return path;
+    const size_t slash = path.find_last_of('/');
+    const size_t dot = path.find_last_of('.');
+    const bool hasExtension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+    const std::string stem = hasExtension ? path.substr(0, dot) : path;
+    const std::string ext = hasExtension ? path.substr(dot) : "";
+    return stem + "_" + std::to_string(index) + ext;
+}
+
+int runImageCalibration(const ImageCalibrationOptions& options)
+{
+    if (options.output.empty())
+        throw std::runtime_error("--output is required (see --help)");
+    const ImageCalibrationResult result = calibrateImages(options);
+    const bool boundary = options.method == "mirror-boundary";
+    try
+    {
+        op::writeCameraFile(options.output, result.K, result.imageSize, result.rms,
+                            result.stdDeviations);
+    }
+    catch (const cv::Exception& e)
+    {
+        throw std::runtime_error(options.output + ": cannot write the camera file");
+    }
+
+    for (size_t i = 0; i < result.pictures.size(); ++i)
+    {
+        const PictureResult& p = result.pictures[i];
+        if (boundary)
+            std::printf("%s: rim center (%.3f, %.3f), radius %.3f\n", p.path.c_str(), p.rim[0],
+                        p.rim[1], p.rim[2]);
+        else
+            std::printf("%s: %d line images found, %d kept\n", p.path.c_str(), p.found, p.kept);
+    }
+    std::printf("method %s%s\n", options.method.c_str(),
+                boundary ? (" (field of view " + std::to_string(options.fov) + " degrees)").c_str() : "");
+    printIntrinsics("estimate", result.K, result.stdDeviations);
+    if (result.rms >= 0)
+        std::printf("rms distance of the points to their line images: %.4f px\n", result.rms);
+    std::printf("camera written to %s\n", options.output.c_str());
+
+    if (!options.overlay.empty())
+        for (size_t i = 0; i < result.pictures.size(); ++i)
+        {
+            const std::string path = overlayPath(options.overlay, i, result.pictures.size());
+            const cv::Mat image = readImage(result.pictures[i].path, cv::IMREAD_COLOR);
+            const cv::Mat overlay = drawOverlay(image, result.pictures[i], result.K, boundary,
+                                                options.overlayWidth);
+            bool written = false;
+            try
+            {
+                written = cv::imwrite(path, overlay);
+            }
+            catch (const cv::Exception&)
+            {
+            }
+            if (!written)
+                throw std::runtime_error(path + ": cannot write the overlay");
+            std::printf("overlay written to %s\n", path.c_str());
+        }
+    return 0;
+}
+
+}  // namespace omnipara_samples

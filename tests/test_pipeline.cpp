@@ -1,0 +1,444 @@
+// From a picture to intrinsics: the mirror-boundary baseline (mirror_boundary.hpp) and the
+// image pipeline of omnipara_calibrate --image, on the bundled renders against their ground
+// truth and on a real picture.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/omnipara.hpp>
+
+namespace {
+
+namespace op = cv::omnipara;
+
+const std::string kData = OMNIPARA_DATA_DIR;
+const std::string kReal = std::string(OMNIPARA_DATA_DIR) + "/../../shared/real";
+
+/// A rendered image with the rim and the camera of its ground truth.
+struct Render
+{
+    cv::Mat image;
+    cv::Matx33d K;
+    double f = 0, rimRadius = 0, fov = 0;
+    cv::Point2d center;
+};
+
+Render loadRender(const std::string& name, const std::string& extension = ".png")
+{
+    Render r;
+    r.image = cv::imread(kData + "/render/" + name + extension, cv::IMREAD_GRAYSCALE);
+    cv::FileStorage fs(kData + "/render/" + name + ".yml.gz", cv::FileStorage::READ);
+    cv::Mat K;
+    fs["camera_matrix"] >> K;
+    r.K = cv::Matx33d(K);
+    r.f = static_cast<double>(fs["f"]);
+    r.center = cv::Point2d(static_cast<double>(fs["cx"]), static_cast<double>(fs["cy"]));
+    r.fov = static_cast<double>(fs["device"]["fov_degrees"]);
+    r.rimRadius = 2 * r.f * static_cast<double>(fs["rim"]["radius_normalised"]);
+    return r;
+}
+
+/// A drawn device: a textured bright disc of radius r, the dark lens disc at its center, the
+/// black ring outside the rim and the grey housing beyond, 8-bit, 4x supersampled.
+cv::Mat drawnDevice(cv::Size size, cv::Point2d c, double r)
+{
+    const int s = 4;
+    cv::Mat big(size * s, CV_8U, cv::Scalar(40));
+    const auto at = [&](double v) { return static_cast<int>(std::lround(v * s * 16)); };
+    const cv::Point cc(at(c.x + 0.5 - 0.5 / s), at(c.y + 0.5 - 0.5 / s));
+    cv::circle(big, cc, at(1.3 * r), cv::Scalar(8), -1, cv::LINE_8, 4);
+    cv::circle(big, cc, at(r), cv::Scalar(200), -1, cv::LINE_8, 4);
+    for (int k = 0; k < 12; ++k)  // texture: dark spokes that reach the rim
+    {
+        const double a = k * CV_PI / 6;
+        cv::line(big, cc, cv::Point(at(c.x + r * std::cos(a)), at(c.y + r * std::sin(a))),
+                 cv::Scalar(60), 3 * s, cv::LINE_8, 4);
+    }
+    cv::circle(big, cc, at(0.15 * r), cv::Scalar(5), -1, cv::LINE_8, 4);
+    cv::Mat out;
+    cv::resize(big, out, size, 0, 0, cv::INTER_AREA);
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// calibrateFromMirrorBoundary
+
+TEST(MirrorBoundary, TheRimIsTheImageOfTheRaysAtHalfTheFieldOfView)
+{
+    for (double fov : {120.0, 180.0, 210.0, 250.0})
+    {
+        const cv::Vec3d rim(310.2, 245.7, 230);
+        const cv::Matx33d K = op::calibrateFromMirrorBoundary(rim, fov);
+        double f, aspect, skew;
+        cv::Point2d center;
+        op::decomposeCameraMatrix(K, f, center, aspect, skew);
+        EXPECT_DOUBLE_EQ(center.x, rim[0]);
+        EXPECT_DOUBLE_EQ(center.y, rim[1]);
+        EXPECT_EQ(aspect, 1);
+        EXPECT_EQ(skew, 0);
+        // Directions at fov/2 from +z, all around: projectPoints puts them on the rim.
+        const double theta = fov * CV_PI / 360;
+        std::vector<cv::Point3d> rays;
+        for (int k = 0; k < 8; ++k)
+            rays.emplace_back(std::sin(theta) * std::cos(k * 0.8), std::sin(theta) * std::sin(k * 0.8),
+                              std::cos(theta));
+        std::vector<cv::Point2d> pixels;
+        op::projectPoints(rays, pixels, K);
+        for (const cv::Point2d& p : pixels)
+            EXPECT_NEAR(std::hypot(p.x - rim[0], p.y - rim[1]), rim[2], 1e-9) << fov;
+    }
+    // 180 degrees: the rim is the horizon, at 2f.
+    double f, aspect, skew;
+    cv::Point2d center;
+    op::decomposeCameraMatrix(op::calibrateFromMirrorBoundary(cv::Vec3d(0, 0, 232), 180), f,
+                              center, aspect, skew);
+    EXPECT_NEAR(f, 116, 1e-12);
+}
+
+TEST(MirrorBoundary, RefusesImpossibleFieldsOfViewAndRims)
+{
+    for (double fov : {0.0, -10.0, 360.0, 400.0, std::nan("")})
+        EXPECT_THROW(op::calibrateFromMirrorBoundary(cv::Vec3d(320, 240, 200), fov), cv::Exception)
+                << fov;
+    EXPECT_THROW(op::calibrateFromMirrorBoundary(cv::Vec3d(320, 240, 0), 180), cv::Exception);
+    EXPECT_THROW(op::calibrateFromMirrorBoundary(cv::Vec3d(320, 240, -5), 180), cv::Exception);
+    EXPECT_THROW(op::calibrateFromMirrorBoundary(cv::Vec3d(NAN, 240, 200), 180), cv::Exception);
+    try
+    {
+        op::calibrateFromMirrorBoundary(cv::Vec3d(320, 240, 200), 360);
+        FAIL();
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.err.find("field of view"), std::string::npos) << e.err;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// detectMirrorBoundary
+
+TEST(MirrorBoundary, FindsTheRimOfADrawnDeviceToAFractionOfAPixel)
+{
+    const cv::Point2d c(203.37, 151.81);
+    const double r = 131.6;
+    const cv::Mat image = drawnDevice(cv::Size(400, 320), c, r);
+    const cv::Vec3d rim = op::detectMirrorBoundary(image);
+    EXPECT_NEAR(rim[0], c.x, 0.1);
+    EXPECT_NEAR(rim[1], c.y, 0.1);
+    EXPECT_NEAR(rim[2], r, 0.15);
+}
+
+TEST(MirrorBoundary, AcceptsEveryDepthAndColour)
+{
+    const cv::Point2d c(160.4, 121.2);
+    const double r = 100.3;
+    const cv::Mat grey = drawnDevice(cv::Size(320, 256), c, r);
+    const cv::Vec3d reference = op::detectMirrorBoundary(grey);
+    cv::Mat bgr, bgra, words, floats;
+    cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+    cv::cvtColor(grey, bgra, cv::COLOR_GRAY2BGRA);
+    grey.convertTo(words, CV_16U, 257);
+    grey.convertTo(floats, CV_32F, 1 / 255.0);
+    for (const cv::Mat& image : {bgr, bgra, words, floats})
+    {
+        const cv::Vec3d rim = op::detectMirrorBoundary(image);
+        EXPECT_LT(cv::norm(rim - reference), 0.02) << image.type();
+    }
+}
+
+TEST(MirrorBoundary, FindsTheRimOfTheBundledRendersAsTheirGroundTruthSays)
+{
+    // grid: 180 degrees; room: 210 degrees, whose rim is not the horizon.
+    for (const char* name : {"grid", "room", "ceiling"})
+    {
+        const Render r = loadRender(name);
+        ASSERT_FALSE(r.image.empty()) << name;
+        const cv::Vec3d rim = op::detectMirrorBoundary(r.image);
+        EXPECT_NEAR(rim[0], r.center.x, 0.1) << name;
+        EXPECT_NEAR(rim[1], r.center.y, 0.1) << name;
+        EXPECT_NEAR(rim[2], r.rimRadius, 0.2) << name;
+        double f, aspect, skew;
+        cv::Point2d center;
+        op::decomposeCameraMatrix(op::calibrateFromMirrorBoundary(rim, r.fov), f, center, aspect, skew);
+        EXPECT_NEAR(f, r.f, 0.003 * r.f) << name;
+    }
+}
+
+TEST(MirrorBoundary, AMaskKeepsOutWhatIsNotTheDisc)
+{
+    // A bright object across the rim joins the disc; with the mask of the disc (nonzero inside)
+    // the first circle comes from the disc alone. (A mask read the wrong way round leaves no
+    // disc at all.)
+    const cv::Point2d c(200.2, 160.6);
+    const double r = 120.4;
+    cv::Mat image = drawnDevice(cv::Size(400, 320), c, r);
+    cv::rectangle(image, cv::Rect(290, 0, 110, 320), cv::Scalar(230), -1);
+    cv::Mat mask(image.size(), CV_8U, cv::Scalar(0));
+    cv::circle(mask, cv::Point(200, 161), 125, cv::Scalar(255), -1);
+    const cv::Vec3d rim = op::detectMirrorBoundary(image, mask);
+    EXPECT_NEAR(rim[0], c.x, 0.25);
+    EXPECT_NEAR(rim[1], c.y, 0.25);
+    EXPECT_NEAR(rim[2], r, 0.25);
+}
+
+TEST(MirrorBoundary, TheTwoPicturesOfOneRealCameraGiveOneRim)
+{
+    const cv::Mat a = cv::imread(kReal + "/img_para_002.png", cv::IMREAD_GRAYSCALE);
+    const cv::Mat b = cv::imread(kReal + "/img_para_005.png", cv::IMREAD_GRAYSCALE);
+    if (a.empty() || b.empty())
+        GTEST_SKIP() << "the real pictures are not in " << kReal;
+    const cv::Vec3d ra = op::detectMirrorBoundary(a), rb = op::detectMirrorBoundary(b);
+    EXPECT_LT(cv::norm(ra - rb), 2.0) << ra << " " << rb;
+    // The mirror fills most of the 1024 rows.
+    EXPECT_GT(ra[2], 300);
+    EXPECT_LT(ra[2], 512);
+}
+
+TEST(MirrorBoundary, BadInputThrowsWithItsReason)
+{
+    const cv::Mat image = drawnDevice(cv::Size(200, 160), cv::Point2d(100, 80), 60);
+    const auto expectError = [](const std::function<void()>& call, const std::string& what) {
+        try
+        {
+            call();
+            ADD_FAILURE() << "no exception, expected: " << what;
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(e.err.find(what), std::string::npos) << e.err;
+        }
+    };
+    expectError([] { op::detectMirrorBoundary(cv::Mat()); }, "empty");
+    expectError([&] { op::detectMirrorBoundary(image, cv::Mat(10, 10, CV_8U, cv::Scalar(1))); },
+                "mask is 10x10");
+    expectError([&] { op::detectMirrorBoundary(image, cv::Mat(image.size(), CV_32F)); }, "8-bit");
+    expectError([] { op::detectMirrorBoundary(cv::Mat(100, 100, CV_8U, cv::Scalar(7))); }, "uniform");
+    expectError([] { op::detectMirrorBoundary(cv::Mat(100, 100, CV_64F, cv::Scalar(7))); },
+                "8-bit, 16-bit or 32-bit float");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The pipeline: detectLineImages, then the robust calibration, twice (omnipara_calibrate --image)
+
+struct SampleRun
+{
+    int status;
+    std::string out, err;
+};
+
+std::string slurp(const std::string& path)
+{
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// A path in the temporary directory of this process alone (ctest -j runs tests in parallel).
+std::string tempPath(const std::string& name)
+{
+    return ::testing::TempDir() + "/omnipara_pipeline_" + std::to_string(getpid()) + "_" + name;
+}
+
+SampleRun runCalibrate(const std::string& args)
+{
+    const std::string out = tempPath("stdout.txt"), err = tempPath("stderr.txt");
+    const std::string command = std::string(OMNIPARA_SAMPLES_DIR) + "/omnipara_calibrate " + args +
+                                " >" + out + " 2>" + err + " </dev/null";
+    const int status = std::system(command.c_str());
+    return {status, slurp(out), slurp(err)};
+}
+
+void expectOneLineError(const SampleRun& run, const std::string& what)
+{
+    EXPECT_NE(run.status, 0);
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+    EXPECT_NE(run.err.find(what), std::string::npos) << run.err;
+}
+
+/// The two passes of the pipeline through the library: detection without K, robust
+/// calibration, detection with that K, robust calibration.
+struct PipelineResult
+{
+    cv::Matx33d K;
+    cv::Mat sd, inliers;
+    size_t found = 0;
+};
+
+PipelineResult calibratePictures(const std::vector<cv::Mat>& images, const cv::Mat& mask,
+                                 const op::LineImageDetectorParams& params = op::LineImageDetectorParams())
+{
+    PipelineResult r;
+    const int flags = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW | op::CALIB_ROBUST;
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
+    for (int pass = 0; pass < 2; ++pass)
+    {
+        std::vector<cv::Mat> pool;
+        for (const cv::Mat& image : images)
+        {
+            std::vector<cv::Mat> lines;
+            if (pass == 0)
+                op::detectLineImages(image, mask, lines, cv::noArray(), params);
+            else
+                op::detectLineImages(image, mask, lines, r.K, params);
+            pool.insert(pool.end(), lines.begin(), lines.end());
+        }
+        r.found = pool.size();
+        op::calibrateParacatadioptric(pool, r.K, flags, criteria, r.sd, cv::noArray(), r.inliers);
+    }
+    return r;
+}
+
+void expectNearTruth(const cv::Matx33d& K, const Render& truth, double centerTolerance,
+                     double relativeFTolerance, const std::string& what)
+{
+    double f, aspect, skew;
+    cv::Point2d center;
+    op::decomposeCameraMatrix(K, f, center, aspect, skew);
+    EXPECT_LT(cv::norm(center - truth.center), centerTolerance) << what << ": " << center;
+    EXPECT_LT(std::abs(f - truth.f), relativeFTolerance * truth.f) << what << ": f = " << f;
+}
+
+TEST(Pipeline, CalibratesTheSixGridRendersOfTable1)
+{
+    std::vector<cv::Mat> images;
+    for (int i = 0; i < 6; ++i)
+        images.push_back(loadRender("table1/grid_clean_" + std::to_string(i)).image);
+    const Render truth = loadRender("table1/grid_clean_0");
+    const PipelineResult r = calibratePictures(images, cv::Mat());
+    EXPECT_GE(r.found, 30u);
+    EXPECT_GE(cv::countNonZero(r.inliers), 20);
+    expectNearTruth(r.K, truth, 0.5, 0.003, "grid_clean");
+}
+
+TEST(Pipeline, CalibratesTheRoomRenderFromOnePicture)
+{
+    const Render truth = loadRender("room");
+    const PipelineResult r = calibratePictures({truth.image}, cv::Mat());
+    EXPECT_GE(cv::countNonZero(r.inliers), 5);
+    expectNearTruth(r.K, truth, 1.0, 0.01, "room");
+}
+
+TEST(Pipeline, CalibratesARealPictureStablyUnderSmallChangesOfTheDetector)
+{
+    const cv::Mat image = cv::imread(kReal + "/paracat_1024x768_01.jpg", cv::IMREAD_GRAYSCALE);
+    const cv::Mat pbm = cv::imread(kReal + "/paracat_1024x768_01.pbm", cv::IMREAD_GRAYSCALE);
+    if (image.empty() || pbm.empty())
+        GTEST_SKIP() << "the real pictures are not in " << kReal;
+    const cv::Mat mask = pbm == 0;  // the PBM's black pixels are the mirror's disc
+    const PipelineResult base = calibratePictures({image}, mask);
+    EXPECT_GE(base.found, 10u);
+    EXPECT_GE(cv::countNonZero(base.inliers), 8);
+    double f, aspect, skew;
+    cv::Point2d center;
+    op::decomposeCameraMatrix(base.K, f, center, aspect, skew);
+    // The mirror center is near the center of the mask's disc, (520, 393).
+    EXPECT_LT(cv::norm(center - cv::Point2d(520, 393)), 30) << center;
+    ASSERT_EQ(base.sd.total(), 5u);
+    // Small changes of the detector move the estimate by a few of its deviations at most.
+    std::vector<op::LineImageDetectorParams> variants(3);
+    variants[0].blurSigma = 1.2;
+    variants[1].lowThreshold = 18;
+    variants[1].highThreshold = 55;
+    variants[2].inlierThreshold = 1.2;
+    for (size_t v = 0; v < variants.size(); ++v)
+    {
+        const PipelineResult r = calibratePictures({image}, mask, variants[v]);
+        double fv, av, sv;
+        cv::Point2d cv_;
+        op::decomposeCameraMatrix(r.K, fv, cv_, av, sv);
+        const double sdF = std::max(base.sd.at<double>(0), 0.2);
+        const double sdC = std::max(std::hypot(base.sd.at<double>(1), base.sd.at<double>(2)), 0.3);
+        EXPECT_LT(std::abs(fv - f), 5 * sdF) << "variant " << v << ": f " << fv << " against " << f;
+        EXPECT_LT(cv::norm(cv_ - center), 5 * sdC) << "variant " << v << ": " << cv_ << " against " << center;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// omnipara_calibrate --image
+
+TEST(OmniparaCalibrateImage, WritesTheCameraAndOneOverlayAPicture)
+{
+    const std::string camera = tempPath("grid_camera.yml"), overlay = tempPath("grid_overlay.png");
+    std::string args;
+    for (int i = 0; i < 6; ++i)
+        args += " --image=" + kData + "/render/table1/grid_clean_" + std::to_string(i) + ".png";
+    const SampleRun run = runCalibrate(args + " --output=" + camera + " --overlay=" + overlay);
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find("line images found"), std::string::npos) << run.out;
+    cv::Mat K;
+    cv::Size size;
+    op::readCameraFile(camera, K, size);
+    EXPECT_EQ(size, cv::Size(640, 480));
+    expectNearTruth(cv::Matx33d(K), loadRender("table1/grid_clean_0"), 0.5, 0.003, "--image");
+    cv::FileStorage fs(camera, cv::FileStorage::READ);
+    cv::Mat sd;
+    fs["std_deviations"] >> sd;
+    ASSERT_EQ(sd.total(), 5u);
+    EXPECT_GT(sd.at<double>(0), 0);
+    // Several pictures: one overlay each, PATH_i.
+    for (int i = 0; i < 6; ++i)
+    {
+        const std::string path = tempPath("grid_overlay_" + std::to_string(i) + ".png");
+        const cv::Mat o = cv::imread(path);
+        EXPECT_EQ(o.size(), cv::Size(640, 480)) << path;
+        std::remove(path.c_str());
+    }
+}
+
+TEST(OmniparaCalibrateImage, MirrorBoundaryMethodNeedsTheFieldOfView)
+{
+    const std::string image = kData + "/render/grid.png", camera = tempPath("rim_camera.yml");
+    expectOneLineError(runCalibrate("--image=" + image + " --method=mirror-boundary --output=" + camera),
+                       "--fov");
+    const SampleRun run = runCalibrate("--image=" + image + " --method=mirror-boundary --fov=180 --output=" +
+                                       camera + " --overlay=" + tempPath("rim.png") + " --overlay-width=128");
+    ASSERT_EQ(run.status, 0) << run.err;
+    cv::Mat K;
+    cv::Size size;
+    op::readCameraFile(camera, K, size);
+    const Render truth = loadRender("grid");
+    expectNearTruth(cv::Matx33d(K), truth, 0.1, 0.003, "mirror-boundary");
+    EXPECT_EQ(cv::imread(tempPath("rim.png")).size(), cv::Size(128, 128));
+}
+
+TEST(OmniparaCalibrateImage, FailsWithOneLineOnBadInput)
+{
+    const std::string camera = tempPath("never.yml"), image = kData + "/render/grid.png";
+    expectOneLineError(runCalibrate("--image=" + tempPath("missing.png") + " --output=" + camera),
+                       "cannot read the image");
+    // A mask of another size than the image.
+    const std::string mask = tempPath("small_mask.png");
+    ASSERT_TRUE(cv::imwrite(mask, cv::Mat(10, 20, CV_8U, cv::Scalar(255))));
+    expectOneLineError(runCalibrate("--image=" + image + " --mask=" + mask + " --output=" + camera),
+                       "the mask is 20x10, the images are 256x256");
+    // Pictures of different sizes are not one camera.
+    expectOneLineError(runCalibrate("--image=" + image + " --image=" + kData + "/render/corridor.png --output=" +
+                                    camera), "one size");
+    expectOneLineError(runCalibrate("--image=" + image), "--output");
+    expectOneLineError(runCalibrate("--image=" + image + " --points=x.yml --output=" + camera), "exclude");
+    expectOneLineError(runCalibrate("--image=" + image + " --method=closed-form --output=" + camera),
+                       "unknown --method");
+    // A picture with no line images: a uniform grey image.
+    const std::string grey = tempPath("grey.png");
+    ASSERT_TRUE(cv::imwrite(grey, cv::Mat(64, 64, CV_8U, cv::Scalar(128))));
+    expectOneLineError(runCalibrate("--image=" + grey + " --output=" + camera), "line images found");
+    // An overlay that cannot be written.
+    expectOneLineError(runCalibrate("--image=" + image + " --method=mirror-boundary --fov=180 --output=" +
+                                    camera + " --overlay=/nonexistent/dir/o.png"), "cannot write the overlay");
+    std::remove(mask.c_str());
+    std::remove(grey.c_str());
+}
+
+}  // namespace
