@@ -20,6 +20,7 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
           lowThreshold(20),
           highThreshold(50),
           maskMargin(3),
+          maxGap(8),
           minChainLength(20),
           cornerAngle(30),
           minArcLength(25),
@@ -28,7 +29,7 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
           maxArcRms(0.5),
           mergeThreshold(1.5),
           minRadius(0),
-          darkLevel(20),
+          darkLevel(50),
           maxLineImages(100),
           seed(0)
     {
@@ -45,6 +46,10 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     /** @brief Edges closer than this to an unusable pixel of the mask (or to the border of the
     image) are dropped: the border of a mask around the mirror's disc is an edge itself. >= 0. */
     CV_PROP_RW int maskMargin;
+    /** @brief Chains whose ends face each other across a gap of at most this many pixels
+    (along the same direction, the same side dark) are joined: the edge of a bar continues
+    across the bars that cross it, and across small occlusions. 0 joins none. >= 0. */
+    CV_PROP_RW int maxGap;
     /** @brief Chains of linked edge pixels shorter than this (in pixels) are dropped as texture
     before any fit. >= 3. */
     CV_PROP_RW int minChainLength;
@@ -72,9 +77,9 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     camera's lens disc): every line image has radius at least 2f. 0 picks a tenth of the
     image's smaller side without K, and 1.8 f with K. >= 0. */
     CV_PROP_RW double minRadius;
-    /** @brief Arcs with a side darker than this grey level over most of their length are
-    dropped as the mirror's rim or the lens disc (both border black). Negative disables the
-    test. */
+    /** @brief Arcs whose dark side is darker than this grey level, 3 and 6 px off the edge,
+    at four points in five are dropped as the mirror's rim, the black mount beyond it or the
+    camera's lens disc near the mirror center. Negative disables the test. */
     CV_PROP_RW double darkLevel;
     /** @brief At most this many line images are returned, the longest; 0 for all. >= 0. */
     CV_PROP_RW int maxLineImages;
@@ -91,11 +96,11 @@ over triples of points):
    along its gradient (the peak of the gradient magnitude), pixels near the mask's border
    dropped.
 2. Chains: the edge pixels linked into chains, split at junctions and where they turn by more
-   than cornerAngle; short chains dropped.
+   than cornerAngle, joined across gaps of up to maxGap pixels; short chains dropped.
 3. Arcs: without K, circles found on each chain by RANSAC over point triples, their runs of
    inliers refitted (fitCircle); with K, each chain's pieces fitted as line images
    (fitLineImage, eq. 9). Arcs that are too short, too wiggly, too small a circle, or bordered
-   by black (the rim, the lens disc) are dropped.
+   by a dark region (the rim, the lens disc) are dropped.
 4. Merging: arcs that belong to one circle (one line image with K) are joined; with K, every
    line image then collects the edge points of short arcs and of other chains that lie within
    inlierThreshold of it, so short pieces grow.

@@ -1,0 +1,485 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+
+// Stages 3 and 4 of detectLineImages: arcs on the chains, then line images from the arcs.
+//
+// A curve model says how far a point lies from a curve, makes a curve from a minimal sample,
+// and fits one to many points. Without intrinsics the curves are circles (three points, the
+// hyper-accurate fit of circle_fit.cpp); with them they are line images (two rays span the
+// plane of a line, fitLineImage refits it, eq. 9), so RANSAC samples fewer points and every
+// arc obeys the invariant r^2 - d^2 = 4 f^2. On each chain RANSAC finds the longest run of
+// consecutive points near one curve, keeps it as an arc and goes on with the rest of the
+// chain on either side. Arcs are then merged greedily, longest first, when they lie on one
+// curve, with the same side dark; with intrinsics the line images also collect the short
+// pieces that lie on them.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "detection_stages.hpp"
+#include "line_image.hpp"
+#include "paracatadioptric_model.hpp"
+
+namespace cv {
+namespace omnipara {
+namespace detail {
+
+namespace {
+
+using Model = ParacatadioptricModel<double>;
+
+/// A curve: a normalised circle (A, D, E, F), or with intrinsics the unit normal of a line
+/// image's plane in the first three entries.
+using Curve = Eigen::Vector4d;
+
+class CurveModel
+{
+public:
+    CurveModel(const EdgeMap& edges, const Intrinsics* intrinsics)
+        : edges_(edges), intrinsics_(intrinsics)
+    {
+        if (!intrinsics_)
+            return;
+        const Model::Params p = intrinsics_->params();
+        const int n = static_cast<int>(edges.points.size());
+        rays_.resize(n);
+        scale_.resize(n);
+        for (int i = 0; i < n; ++i)
+        {
+            const Eigen::Vector2d m = Model::normalize(p, edges.points[i]);
+            const double m2 = m.squaredNorm();
+            rays_[i] = Eigen::Vector3d(2 * m.x(), 2 * m.y(), 1 - m2) / (1 + m2);
+            // The projection is conformal (stereographic) for aspect 1 and skew 0: an angle
+            // of one radian spans f (1 + |m|^2) pixels there.
+            scale_[i] = intrinsics_->f * (1 + m2);
+        }
+    }
+
+    bool constrained() const { return intrinsics_ != nullptr; }
+    int sampleSize() const { return constrained() ? 2 : 3; }
+
+    /// Unsigned distance in pixels (first order for line images).
+    double distance(const Curve& c, int i) const
+    {
+        if (constrained())
+            return std::abs(c.head<3>().dot(rays_[i])) * scale_[i];
+        return std::abs(circleDistance(c, edges_.points[i]));
+    }
+
+    /// The signed value whose sign tells the side of the curve, for the polarity.
+    double side(const Curve& c, const Eigen::Vector2d& p) const
+    {
+        if (constrained())
+            return c.head<3>().dot(Model::unproject(intrinsics_->params(), p));
+        return circleResidual(c, p);
+    }
+
+    /// The curve through a minimal sample; false if degenerate.
+    bool fromSample(const int* idx, Curve& c) const
+    {
+        if (constrained())
+        {
+            const Eigen::Vector3d n = rays_[idx[0]].cross(rays_[idx[1]]);
+            const double norm = n.norm();
+            if (!(norm > 1e-9))
+                return false;
+            c << n / norm, 0;
+            return true;
+        }
+        // The circle through three points: the null vector of the 3x4 system, normalised.
+        // The centroid shift keeps the system well conditioned.
+        const Eigen::Vector2d o = (edges_.points[idx[0]] + edges_.points[idx[1]] +
+                                   edges_.points[idx[2]]) / 3;
+        Eigen::Matrix<double, 3, 4> Ms;
+        for (int k = 0; k < 3; ++k)
+        {
+            const Eigen::Vector2d p = edges_.points[idx[k]] - o;
+            Ms.row(k) << p.squaredNorm(), p.x(), p.y(), 1;
+        }
+        Eigen::Vector4d v = Ms.fullPivLu().kernel().col(0);
+        // Back from the shifted frame: A|p-o|^2 + D(x-ox) + E(y-oy) + F.
+        Curve s;
+        s << v[0], v[1] - 2 * v[0] * o.x(), v[2] - 2 * v[0] * o.y(),
+                v[0] * o.squaredNorm() - v[1] * o.x() - v[2] * o.y() + v[3];
+        const double norm2 = s[1] * s[1] + s[2] * s[2] - 4 * s[0] * s[3];
+        if (!(norm2 > 0) || !std::isfinite(norm2))
+            return false;
+        s /= std::sqrt(norm2);
+        if (s[0] < 0)
+            s = -s;
+        c = s;
+        return true;
+    }
+
+    /// The least-squares curve through the points; false if degenerate.
+    bool fit(const std::vector<int>& idx, Curve& c) const
+    {
+        Points2d pts(idx.size());
+        for (size_t k = 0; k < idx.size(); ++k)
+            pts[k] = edges_.points[idx[k]];
+        try
+        {
+            if (constrained())
+                c << detail::fitLineImage(pts, *intrinsics_), 0;
+            else
+                c = fitCircle(pts, CIRCLE_FIT_HYPER);
+        }
+        catch (const cv::Exception&)
+        {
+            return false;
+        }
+        return c.allFinite();
+    }
+
+    double rms(const Curve& c, const std::vector<int>& idx) const
+    {
+        double sum = 0;
+        for (int i : idx)
+        {
+            const double d = distance(c, i);
+            sum += d * d;
+        }
+        return idx.empty() ? 0 : std::sqrt(sum / idx.size());
+    }
+
+    /// +1 when the points' gradients (dark to bright) point to the positive side of the
+    /// curve, -1 when to the negative side, 0 when they disagree.
+    int polarity(const Curve& c, const std::vector<int>& idx) const
+    {
+        int positive = 0, negative = 0;
+        const int stride = std::max<int>(1, static_cast<int>(idx.size()) / 16);
+        for (size_t k = 0; k < idx.size(); k += stride)
+        {
+            const int i = idx[k];
+            const Eigen::Vector2d g = edges_.gradient[i].cast<double>();
+            const double s = side(c, edges_.points[i] + 0.5 * g) - side(c, edges_.points[i] - 0.5 * g);
+            (s > 0 ? positive : negative) += 1;
+        }
+        if (positive >= 4 * negative)
+            return 1;
+        if (negative >= 4 * positive)
+            return -1;
+        return 0;
+    }
+
+private:
+    const EdgeMap& edges_;
+    const Intrinsics* intrinsics_;
+    std::vector<Eigen::Vector3d> rays_;
+    std::vector<double> scale_;
+};
+
+struct Arc
+{
+    std::vector<int> idx;
+    Curve curve;
+};
+
+/// The longest run of points within `threshold` of the curve, allowing gaps of up to two
+/// outlying points; returns [begin, end) of the run in `piece`.
+std::pair<int, int> longestRun(const CurveModel& model, const Curve& c,
+                               const std::vector<int>& piece, double threshold)
+{
+    const int kMaxGap = 2;
+    int bestBegin = 0, bestEnd = 0;
+    int begin = -1, lastInlier = -1;
+    const int n = static_cast<int>(piece.size());
+    for (int k = 0; k < n; ++k)
+    {
+        if (model.distance(c, piece[k]) > threshold)
+            continue;
+        if (begin < 0 || k - lastInlier - 1 > kMaxGap)
+            begin = k;
+        lastInlier = k;
+        if (k + 1 - begin > bestEnd - bestBegin)
+        {
+            bestBegin = begin;
+            bestEnd = k + 1;
+        }
+    }
+    return {bestBegin, bestEnd};
+}
+
+class ArcFinder
+{
+public:
+    ArcFinder(const EdgeMap& edges, const CurveModel& model, const LineImageDetectorParams& params)
+        : edges_(edges), model_(model), params_(params), rng_(static_cast<uint64>(params.seed) + 1)
+    {
+    }
+
+    /// Splits a piece of a chain into arcs (kept) and the rest (leftovers).
+    void process(const std::vector<int>& piece, std::vector<Arc>& arcs,
+                 std::vector<std::vector<int>>& leftovers)
+    {
+        const int n = static_cast<int>(piece.size());
+        if (n < params_.minArcLength)
+        {
+            if (n > 0)
+                leftovers.push_back(piece);
+            return;
+        }
+        std::pair<int, int> run(0, 0);
+        Curve curve;
+        // The common case first: the whole piece on one curve.
+        if (model_.fit(piece, curve))
+        {
+            run = longestRun(model_, curve, piece, params_.inlierThreshold);
+            if (run.second - run.first < n)
+                run = std::make_pair(0, 0);
+        }
+        if (run.second - run.first < n)
+            run = ransac(piece, curve);
+        // Refit on the run and take the run again, twice.
+        for (int pass = 0; pass < 2 && run.second - run.first >= params_.minArcLength; ++pass)
+        {
+            std::vector<int> inliers(piece.begin() + run.first, piece.begin() + run.second);
+            Curve refined;
+            if (!model_.fit(inliers, refined))
+                break;
+            const std::pair<int, int> next =
+                    longestRun(model_, refined, piece, params_.inlierThreshold);
+            if (next.second - next.first < run.second - run.first)
+                break;
+            curve = refined;
+            run = next;
+        }
+        if (run.second - run.first < params_.minArcLength)
+        {
+            leftovers.push_back(piece);
+            return;
+        }
+        Arc arc;
+        arc.idx.assign(piece.begin() + run.first, piece.begin() + run.second);
+        if (!model_.fit(arc.idx, arc.curve))
+            arc.curve = curve;
+        arcs.push_back(std::move(arc));
+        process(std::vector<int>(piece.begin(), piece.begin() + run.first), arcs, leftovers);
+        process(std::vector<int>(piece.begin() + run.second, piece.end()), arcs, leftovers);
+    }
+
+private:
+    std::pair<int, int> ransac(const std::vector<int>& piece, Curve& bestCurve)
+    {
+        const int n = static_cast<int>(piece.size());
+        const int k = model_.sampleSize();
+        std::pair<int, int> best(0, 0);
+        for (int it = 0; it < params_.ransacIterations; ++it)
+        {
+            // Samples spread along a random stretch of the chain: points of one arc are
+            // consecutive, and spread points pin the curve better than close ones.
+            const int span = std::max(k, params_.minArcLength / 2 +
+                                                 rng_.uniform(0, std::max(1, n - params_.minArcLength / 2)));
+            const int start = rng_.uniform(0, std::max(1, n - span + 1));
+            const int last = std::min(n - 1, start + span - 1);
+            int sample[3];
+            sample[0] = piece[start];
+            sample[k - 1] = piece[last];
+            if (k == 3)
+                sample[1] = piece[(start + last) / 2 + rng_.uniform(-span / 8, span / 8 + 1)];
+            Curve c;
+            if (!model_.fromSample(sample, c))
+                continue;
+            const std::pair<int, int> run = longestRun(model_, c, piece, params_.inlierThreshold);
+            if (run.second - run.first > best.second - best.first)
+            {
+                best = run;
+                bestCurve = c;
+                if (best.second - best.first == n)
+                    break;
+            }
+        }
+        return best;
+    }
+
+    const EdgeMap& edges_;
+    const CurveModel& model_;
+    const LineImageDetectorParams& params_;
+    RNG rng_;
+};
+
+/// The mirror's rim, the black mount beyond it and the camera's own lens disc are edges of
+/// no line, and each has a uniformly dark side: the arcs whose points see a grey level below
+/// darkLevel both 3 and 6 px off the edge on their dark side (against the gradient), for four
+/// points in five, are taken for them.
+bool hasDarkSide(const EdgeMap& edges, const std::vector<int>& idx, double darkLevel)
+{
+    if (darkLevel < 0 || idx.empty())
+        return false;
+    auto greyAt = [&](const Eigen::Vector2d& q) {
+        const int x = std::min(std::max(cvRound(q.x()), 0), edges.grey.cols - 1);
+        const int y = std::min(std::max(cvRound(q.y()), 0), edges.grey.rows - 1);
+        return static_cast<double>(edges.grey(y, x));
+    };
+    int dark = 0;
+    for (int i : idx)
+    {
+        const Eigen::Vector2d g = edges.gradient[i].cast<double>();
+        if (greyAt(edges.points[i] - 3 * g) < darkLevel && greyAt(edges.points[i] - 6 * g) < darkLevel)
+            ++dark;
+    }
+    return 5 * dark >= 4 * static_cast<int>(idx.size());
+}
+
+/// Orders the points of one line image along it: by angle about the circle's center (by
+/// position along a line), starting after the widest gap.
+Points2d orderAlongCurve(const EdgeMap& edges, const std::vector<int>& idx)
+{
+    Points2d pts(idx.size());
+    for (size_t k = 0; k < idx.size(); ++k)
+        pts[k] = edges.points[idx[k]];
+    Circle c;
+    try
+    {
+        c = fitCircle(pts, CIRCLE_FIT_HYPER);
+    }
+    catch (const cv::Exception&)
+    {
+        return pts;
+    }
+    std::vector<std::pair<double, int>> key(pts.size());
+    const bool line = !(c[0] * 1e6 > 1);  // radius above 500000 px
+    const Eigen::Vector2d center = line ? Eigen::Vector2d::Zero()
+                                        : Eigen::Vector2d(-c[1] / (2 * c[0]), -c[2] / (2 * c[0]));
+    for (size_t k = 0; k < pts.size(); ++k)
+    {
+        const Eigen::Vector2d d = pts[k] - center;
+        key[k].first = line ? -c[2] * pts[k].x() + c[1] * pts[k].y() : std::atan2(d.y(), d.x());
+        key[k].second = static_cast<int>(k);
+    }
+    std::sort(key.begin(), key.end());
+    size_t startAt = 0;
+    if (!line && key.size() > 1)
+    {
+        double widest = key.front().first + 2 * CV_PI - key.back().first;
+        for (size_t k = 1; k < key.size(); ++k)
+            if (key[k].first - key[k - 1].first > widest)
+            {
+                widest = key[k].first - key[k - 1].first;
+                startAt = k;
+            }
+    }
+    Points2d out;
+    out.reserve(pts.size());
+    for (size_t k = 0; k < key.size(); ++k)
+    {
+        const Eigen::Vector2d& p = pts[key[(startAt + k) % key.size()].second];
+        if (out.empty() || p != out.back())  // a point found twice counts once
+            out.push_back(p);
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<Points2d> findLineImages(const EdgeMap& edges,
+                                     const std::vector<std::vector<int>>& chains,
+                                     const Intrinsics* intrinsics,
+                                     const LineImageDetectorParams& params)
+{
+    const CurveModel model(edges, intrinsics);
+    ArcFinder finder(edges, model, params);
+    std::vector<Arc> arcs;
+    std::vector<std::vector<int>> leftovers;
+    for (const std::vector<int>& chain : chains)
+    {
+        if (static_cast<int>(chain.size()) >= params.minChainLength)
+            finder.process(chain, arcs, leftovers);
+        else
+            leftovers.push_back(chain);
+    }
+
+    // Filters: too wiggly, too small a circle, the rim or the lens disc.
+    const int minSide = std::min(edges.grey.cols, edges.grey.rows);
+    const double minRadius = params.minRadius > 0 ? params.minRadius
+                             : intrinsics          ? intrinsics->f
+                                                   : 0.1 * minSide;
+    std::vector<Arc> kept;
+    for (Arc& arc : arcs)
+    {
+        if (model.rms(arc.curve, arc.idx) > params.maxArcRms)
+            continue;
+        Circle circle;
+        if (intrinsics)
+        {
+            Points2d pts(arc.idx.size());
+            for (size_t k = 0; k < arc.idx.size(); ++k)
+                pts[k] = edges.points[arc.idx[k]];
+            circle = fitCircle(pts, CIRCLE_FIT_HYPER);
+        }
+        else
+        {
+            circle = arc.curve;
+        }
+        if (circle[0] > 0 && 0.5 / circle[0] < minRadius)
+            continue;
+        if (hasDarkSide(edges, arc.idx, params.darkLevel))
+            continue;
+        kept.push_back(std::move(arc));
+    }
+    std::stable_sort(kept.begin(), kept.end(),
+                     [](const Arc& a, const Arc& b) { return a.idx.size() > b.idx.size(); });
+
+    // Merging, longest first: an arc joins a group when it lies on the group's curve with the
+    // same side dark and the joint fit stays good.
+    std::vector<std::vector<int>> groups;
+    std::vector<uchar> used(kept.size(), 0);
+    for (size_t a = 0; a < kept.size(); ++a)
+    {
+        if (used[a])
+            continue;
+        used[a] = 1;
+        std::vector<int> group = kept[a].idx;
+        Curve curve = kept[a].curve;
+        int polarity = model.polarity(curve, group);
+        auto tryJoin = [&](const std::vector<int>& idx, double rmsLimit, double jointLimit) {
+            // Cheap rejection on three points first.
+            const int probes[3] = {idx.front(), idx[idx.size() / 2], idx.back()};
+            for (int i : probes)
+                if (model.distance(curve, i) > 3 * rmsLimit)
+                    return false;
+            if (polarity == 0 || model.polarity(curve, idx) != polarity)
+                return false;
+            if (model.rms(curve, idx) > rmsLimit)
+                return false;
+            std::vector<int> joint = group;
+            joint.insert(joint.end(), idx.begin(), idx.end());
+            Curve jointCurve;
+            if (!model.fit(joint, jointCurve) || model.rms(jointCurve, joint) > jointLimit ||
+                model.polarity(jointCurve, joint) == 0)
+                return false;
+            group = std::move(joint);
+            curve = jointCurve;
+            polarity = model.polarity(curve, group);
+            return true;
+        };
+        for (size_t b = a + 1; b < kept.size(); ++b)
+            if (!used[b] && tryJoin(kept[b].idx, params.mergeThreshold, params.maxArcRms))
+                used[b] = 1;
+        // With intrinsics a line image is pinned by few points: short pieces that lie on it
+        // join it.
+        if (intrinsics)
+            for (std::vector<int>& piece : leftovers)
+                if (piece.size() >= 5 &&
+                    tryJoin(piece, 0.5 * params.inlierThreshold + 0.5 * params.maxArcRms,
+                            params.maxArcRms))
+                    piece.clear();
+        groups.push_back(std::move(group));
+    }
+    std::stable_sort(groups.begin(), groups.end(),
+                     [](const std::vector<int>& a, const std::vector<int>& b) {
+                         return a.size() > b.size();
+                     });
+    if (params.maxLineImages > 0 && static_cast<int>(groups.size()) > params.maxLineImages)
+        groups.resize(params.maxLineImages);
+
+    std::vector<Points2d> out;
+    out.reserve(groups.size());
+    for (const std::vector<int>& group : groups)
+        out.push_back(orderAlongCurve(edges, group));
+    return out;
+}
+
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv
