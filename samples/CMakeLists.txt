@@ -1,5 +1,6 @@
 # Sample programs, built into bin/.
-foreach(sample omnipara_calibrate omnipara_simulate omnipara_experiments omnipara_accuracy)
+foreach(sample omnipara_calibrate omnipara_simulate omnipara_experiments omnipara_accuracy
+               omnipara_rectify omnipara_rectify_noise)
   add_executable(${sample} ${sample}.cpp)
   target_link_libraries(${sample} PRIVATE opencv_omnipara opencv_core opencv_imgproc opencv_imgcodecs)
   target_compile_options(${sample} PRIVATE -Wall -Wextra)

@@ -9,6 +9,9 @@ out=data/render
 mkdir -p "$out"
 common="--size=256x256 --f=56 --spp=16 --spacing=4"
 $render --scene=ceiling $common --output=$out/ceiling.png --ground-truth=$out/ceiling.yml.gz
+# The ceiling seen from a tilted camera, for omnipara_rectify (the paper's Fig. 5).
+$render --scene=ceiling --pose=2 --size=384x384 --f=84 --spp=16 --spacing=4 \
+        --output=$out/ceiling_tilted.png --ground-truth=$out/ceiling_tilted.yml.gz
 $render --scene=room $common --fov=210 --f=44 --output=$out/room.png --ground-truth=$out/room.yml.gz
 $render --scene=grid --pose=1 $common --output=$out/grid.png --ground-truth=$out/grid.yml.gz
 $render --scene=checkerboard --pose=1 $common --output=$out/checkerboard.png \

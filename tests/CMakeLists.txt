@@ -14,6 +14,7 @@ target_compile_options(omnipara_tests PRIVATE -Wall -Wextra)
 if(OMNIPARA_BUILD_RENDERER)
   find_package(OpenCV 4 REQUIRED COMPONENTS imgproc videoio)
   target_link_libraries(omnipara_tests PRIVATE omnipara_renderer opencv_imgproc opencv_videoio)
+  target_compile_definitions(omnipara_tests PRIVATE OMNIPARA_HAVE_RENDERER)
 endif()
 target_compile_definitions(omnipara_tests PRIVATE
   OMNIPARA_SAMPLES_DIR="$<TARGET_FILE_DIR:omnipara_calibrate>"

@@ -8,6 +8,7 @@
 #include "opencv2/omnipara/calibration.hpp"
 #include "opencv2/omnipara/simulation.hpp"
 #include "opencv2/omnipara/unwarp.hpp"
+#include "opencv2/omnipara/rectification.hpp"
 
 /** @defgroup omnipara Paracatadioptric camera calibration
 

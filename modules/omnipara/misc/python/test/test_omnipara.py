@@ -452,5 +452,122 @@ class UnwarpTest(unittest.TestCase):
         assert_raises_cv(self, "expected a 640x480", unwarper.apply, np.zeros((10, 10), np.uint8))
         assert_raises_cv(self, "horizontalFov must be", op.perspectiveViewMatrix, (10, 10), 180.0)
 
+
+class RectificationTest(unittest.TestCase):
+    """Plane orientation from sets of parallel lines (section 3.2), grouping, rectifying maps."""
+
+    K = op.composeCameraMatrix(150.0, (320.4, 239.7))
+
+    @classmethod
+    def plane(cls, sigma=0.0, seed=0):
+        """A plane facing the camera (normal N towards the viewpoint), 25 degrees from the mirror
+        axis, with two families of six parallel lines 70 degrees apart."""
+        rng = np.random.default_rng(seed)
+        t = np.radians(25)
+        N = np.array([0.0, np.sin(t), -np.cos(t)])
+        e1 = np.array([1.0, 0.0, 0.0])
+        e2 = np.cross(N, e1)
+        lines, groups, dirs = [], [], []
+        for g, phi in enumerate([0.4, 0.4 + np.radians(70)]):
+            u = np.cos(phi) * e1 + np.sin(phi) * e2
+            w = np.cross(N, u)
+            dirs.append(u)
+            for k in range(6):
+                base = -1.5 * N + (0.13 + 0.6 * (k - 3)) * w
+                X = base + np.linspace(-6, 6, 40)[:, None] * u
+                X = X[X[:, 2] > 0.05 * np.linalg.norm(X, axis=1)]
+                pixels, _, _ = op.projectPoints(X, cls.K)
+                pixels = pixels.reshape(-1, 2) + rng.normal(0, sigma, (len(X), 2))
+                lines.append(pixels)
+                groups.append(g)
+        return lines, np.array(groups, np.int32), N, dirs
+
+    def test_every_function_is_wrapped(self):
+        for name in ["estimatePlaneOrientation", "groupParallelLineImages", "planeViewRotation",
+                     "initRectifyMaps"]:
+            self.assertTrue(callable(getattr(op, name, None)), name)
+        self.assertEqual(op.PLANE_CLOSED_FORM, 1)
+
+    def test_normal_is_exact_without_noise(self):
+        lines, groups, N, dirs = self.plane()
+        for flags in (0, op.PLANE_CLOSED_FORM):
+            rms, normal, std, vps, horizon = op.estimatePlaneOrientation(
+                lines, groups, self.K, flags=flags)
+            self.assertLess(rms, 1e-8)
+            np.testing.assert_allclose(normal.ravel(), N, atol=1e-9)
+            self.assertEqual(vps.shape[0], 4)
+            horizon_expected = np.asarray(op.lineImageConic(N, self.K))
+            self.assertLess(min(np.abs(horizon - horizon_expected).max(),
+                                np.abs(horizon + horizon_expected).max()), 1e-9)
+            if flags:
+                self.assertIsNone(std)
+            else:
+                self.assertEqual(std.shape, (3, 1))
+        # Vanishing points: the images of +-u, u with u_z >= 0 first.
+        u = dirs[0] if dirs[0][2] >= 0 else -dirs[0]
+        expected, _, _ = op.projectPoints(np.array([u, -u]), self.K)
+        np.testing.assert_allclose(vps[:2].reshape(-1, 2), expected.reshape(-1, 2), atol=1e-6)
+
+    def test_noisy_normal_is_within_its_deviation_and_float32_works(self):
+        lines, groups, N, _ = self.plane(sigma=0.5, seed=3)
+        lines32 = [l.astype(np.float32).reshape(-1, 1, 2) for l in lines]
+        rms, normal, std, _, _ = op.estimatePlaneOrientation(lines32, groups, self.K)
+        self.assertGreater(rms, 0.3)
+        self.assertLess(rms, 0.7)
+        err = np.arccos(np.clip(normal.ravel() @ N, -1, 1))
+        self.assertLess(err, 4 * np.linalg.norm(std) + 1e-9)
+        self.assertLess(np.degrees(err), 0.5)
+
+    def test_grouping_finds_the_families(self):
+        lines, groups, N, _ = self.plane(sigma=0.2, seed=4)
+        params = op.LineGroupingParams()
+        self.assertEqual((params.angleTolerance, params.minLines, params.maxGroups), (0.5, 3, 0))
+        count, found, directions = op.groupParallelLineImages(lines, self.K, params=params)
+        self.assertEqual(count, 2)
+        found = found.ravel()
+        self.assertEqual(found.dtype, np.int32)
+        same = found == found[0]
+        np.testing.assert_array_equal(same, groups == groups[0])
+        self.assertEqual(directions.shape[0], 2)
+        _, normal, _, _, _ = op.estimatePlaneOrientation(lines, found, self.K)
+        self.assertLess(np.degrees(np.arccos(np.clip(normal.ravel() @ N, -1, 1))), 0.5)
+
+    def test_rectify_maps_look_straight_at_the_plane(self):
+        _, _, N, _ = self.plane()
+        R = np.asarray(op.planeViewRotation(N, 30.0))
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+        np.testing.assert_allclose(R[2], -N, atol=1e-12)
+        size = (200, 150)
+        map1, map2, newK, R2 = op.initRectifyMaps(self.K, N, size, 90.0, cv.CV_32FC1, angle=30.0,
+                                                  offset=(0.1, 0.0))
+        self.assertEqual(map1.shape, (150, 200))
+        np.testing.assert_allclose(R2, R, atol=1e-15)
+        np.testing.assert_allclose(newK, [[90, 0, 99.5 - 9], [0, 90, 74.5], [0, 0, 1]], atol=1e-12)
+        ref1, ref2 = op.initUnwarpMaps(self.K, None, 1.0, R, newK, size, cv.CV_32FC1)
+        np.testing.assert_array_equal(map1, ref1)
+        np.testing.assert_array_equal(map2, ref2)
+        unwarper = op.Unwarper.create(map1, map2, (640, 480), cv.CV_8UC1)
+        self.assertEqual(unwarper.apply(np.zeros((480, 640), np.uint8)).shape, (150, 200))
+
+    def test_errors_are_raised_with_their_reason(self):
+        lines, groups, _, _ = self.plane()
+        assert_raises_cv(self, "at least two sets", op.estimatePlaneOrientation, lines,
+                         np.zeros(len(lines), np.int32), self.K)
+        family = [l for l, g in zip(lines, groups) if g == 0]
+        assert_raises_cv(self, "directions of the sets coincide", op.estimatePlaneOrientation,
+                         family, np.arange(len(family), dtype=np.int32) % 2, self.K)
+        assert_raises_cv(self, "coincide, so the axis", op.estimatePlaneOrientation,
+                         [lines[0], lines[0].copy(), lines[-1], lines[-2]],
+                         np.array([0, 0, 1, 1], np.int32), self.K)
+        params = op.LineGroupingParams()
+        params.minLines = 2
+        assert_raises_cv(self, "minLines must be at least 3", op.groupParallelLineImages, lines,
+                         self.K, params=params)
+        assert_raises_cv(self, "scale must be positive", op.initRectifyMaps, self.K,
+                         np.array([0.0, 0.0, -1.0]), (10, 10), 0.0, cv.CV_32FC1)
+        assert_raises_cv(self, "normal must be finite and not zero", op.planeViewRotation,
+                         np.zeros(3))
+
+
 if __name__ == "__main__":
     unittest.main()

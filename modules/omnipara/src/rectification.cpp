@@ -1,0 +1,622 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+//
+// Plane rectification (§3.2 of the paper) on the sphere of directions: a line image is the
+// unit normal n of its plane through the viewpoint (fitLineImage), a set of parallel lines with
+// direction u has n . u = 0 for all its line images (their circles are coaxal and meet at the
+// vanishing points, the images of +-u), and the plane's normal N is perpendicular to every u
+// (the horizon is the line image of N). The paper's steps in pixels (the line through the
+// circles' centers, the vanishing points on it, the circle through them) are these same fits
+// written in the image; on the sphere they stay finite when a line image is a straight line
+// (n_z = 0) or a vanishing point lies far outside the image.
+#include "precomp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "input_arrays.hpp"
+#include "line_image.hpp"
+#include "paracatadioptric_model.hpp"
+
+namespace cv {
+namespace omnipara {
+
+namespace {
+
+using detail::Intrinsics;
+using detail::Points2d;
+using Model = detail::ParacatadioptricModel<double>;
+using Eigen::Vector3d;
+
+/// Normals of one set that span less than this angle (radians) leave its axis undetermined.
+const double kMinAxisSpread = 1e-5;
+/// Directions of two sets closer than this (radians) give no horizon.
+const double kMinDirectionAngle = 0.1 * CV_PI / 180;
+
+std::vector<Points2d> readSets(InputArrayOfArrays lineImagePoints, size_t minPoints,
+                               const char* function)
+{
+    const _InputArray::KindFlag kind = lineImagePoints.kind();
+    if (kind != _InputArray::STD_VECTOR_MAT && kind != _InputArray::STD_VECTOR_VECTOR &&
+        kind != _InputArray::STD_ARRAY_MAT && kind != _InputArray::STD_VECTOR_UMAT)
+        CV_Error(Error::StsBadArg, cv::format("%s: lineImagePoints must be a vector of point "
+                                              "arrays, one per line image", function));
+    const int n = static_cast<int>(lineImagePoints.total());
+    std::vector<Points2d> sets(n);
+    for (int i = 0; i < n; ++i)
+    {
+        const std::string what = cv::format("%s: line image %d", function, i);
+        sets[i] = detail::readPoints2d(lineImagePoints.getMat(i), what);
+        size_t distinct = 0;
+        for (size_t j = 0; j < sets[i].size() && distinct < minPoints; ++j)
+        {
+            bool seen = false;
+            for (size_t k = 0; k < j && !seen; ++k)
+                seen = sets[i][k] == sets[i][j];
+            distinct += seen ? 0 : 1;
+        }
+        if (distinct < minPoints)
+            CV_Error(Error::StsBadArg, cv::format("%s has %d distinct points, needs at least %d",
+                                                  what.c_str(), static_cast<int>(distinct),
+                                                  static_cast<int>(minPoints)));
+    }
+    return sets;
+}
+
+Vector3d readNormal(InputArray normal, const char* function)
+{
+    const Mat m = normal.getMat();
+    if (m.total() * m.channels() != 3 || (m.depth() != CV_32F && m.depth() != CV_64F))
+        CV_Error(Error::StsBadArg, cv::format("%s: normal must have 3 values, CV_32F or CV_64F",
+                                              function));
+    Mat d;
+    m.reshape(1, 3).convertTo(d, CV_64F);
+    const Vector3d n(d.at<double>(0), d.at<double>(1), d.at<double>(2));
+    if (!std::isfinite(n.norm()) || !(n.norm() > 0))
+        CV_Error(Error::StsBadArg, cv::format("%s: normal must be finite and not zero", function));
+    return n.normalized();
+}
+
+/// The unit vector closest to perpendicular to all of `vs` (least squares), and the spread of
+/// `vs` about it: the square roots of the two larger eigenvalues over the largest.
+Vector3d leastPerpendicular(const std::vector<Vector3d>& vs, double* spread = nullptr,
+                            double* residual = nullptr)
+{
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const Vector3d& v : vs)
+        S += v * v.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
+    const Eigen::Vector3d lambda = eig.eigenvalues().cwiseMax(0.0);
+    if (spread)
+        *spread = lambda[2] > 0 ? std::sqrt(lambda[1] / lambda[2]) : 0.0;
+    if (residual)
+        *residual = lambda[0];
+    return eig.eigenvectors().col(0);
+}
+
+/// Any unit vector perpendicular to v.
+Vector3d perpendicular(const Vector3d& v)
+{
+    const Vector3d a = std::abs(v.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
+    return v.cross(a).normalized();
+}
+
+/// What the fit needs of one point: the residual of eq. 5 in normalised coordinates is h . n
+/// and its gradient in pixels M n (see fitLineImage).
+struct PointTerm
+{
+    Vector3d h;
+    Eigen::Matrix<double, 2, 3> M;
+};
+
+std::vector<PointTerm> pointTerms(const Points2d& pixels, const Intrinsics& intrinsics)
+{
+    const Model::Params params = intrinsics.params();
+    const Eigen::Matrix2d dm_dpixel = (2 * intrinsics.f * intrinsics.affine()).inverse();
+    std::vector<PointTerm> terms(pixels.size());
+    for (size_t i = 0; i < pixels.size(); ++i)
+    {
+        const Eigen::Vector2d m = Model::normalize(params, pixels[i]);
+        terms[i].h = Vector3d(-2 * m.x(), -2 * m.y(), m.squaredNorm() - 1);
+        Eigen::Matrix<double, 2, 3> G;
+        G << -2, 0, 2 * m.x(), 0, -2, 2 * m.y();
+        terms[i].M = dm_dpixel.transpose() * G;
+    }
+    return terms;
+}
+
+/// Sampson distance of a point to the line image of n, and optionally its gradient in n.
+double sampson(const PointTerm& t, const Vector3d& n, Vector3d* d_dn = nullptr)
+{
+    const Eigen::Vector2d grad = t.M * n;
+    const double g = t.h.dot(n);
+    const double len2 = std::max(grad.squaredNorm(), 1e-300);
+    const double len = std::sqrt(len2);
+    if (d_dn)
+        *d_dn = t.h / len - g / (len2 * len) * (t.M.transpose() * grad);
+    return g / len;
+}
+
+/// The model of the refinement: the plane's normal, one direction per set in the plane, one
+/// line-image normal per line about its set's direction.
+struct PlaneModel
+{
+    Vector3d N;
+    std::vector<Vector3d> u;  ///< per set, perpendicular to N
+    std::vector<Vector3d> n;  ///< per line, perpendicular to its set's u
+};
+
+/// The local parametrisation around a model: (dN1, dN2) on the sphere of N, dphi_g turns u_g
+/// about N, dtheta_j turns n_j about u_g.
+struct LocalFrame
+{
+    Vector3d e1, e2;
+};
+
+Vector3d localN(const PlaneModel& m, const LocalFrame& fr, double d1, double d2)
+{
+    return (m.N + d1 * fr.e1 + d2 * fr.e2).normalized();
+}
+
+Vector3d localU(const Vector3d& u0, const Vector3d& N, double dphi)
+{
+    const Vector3d ubar = (u0 - u0.dot(N) * N).normalized();
+    return std::cos(dphi) * ubar + std::sin(dphi) * N.cross(ubar);
+}
+
+Vector3d localLine(const Vector3d& n0, const Vector3d& u0, const Vector3d& u, double dtheta)
+{
+    const Vector3d w0 = u0.cross(n0);
+    const Vector3d t = std::cos(dtheta) * n0 + std::sin(dtheta) * w0;
+    return (t - t.dot(u) * u).normalized();
+}
+
+/// n_j as a function of its four local parameters (dN1, dN2, dphi_g, dtheta_j).
+Vector3d lineNormal(const PlaneModel& m, const LocalFrame& fr, int g, int j, const double p[4])
+{
+    const Vector3d N = localN(m, fr, p[0], p[1]);
+    const Vector3d u = localU(m.u[g], N, p[2]);
+    return localLine(m.n[j], m.u[g], u, p[3]);
+}
+
+PlaneModel applyStep(const PlaneModel& m, const LocalFrame& fr, const std::vector<int>& setOf,
+                     const Eigen::VectorXd& step)
+{
+    const int G = static_cast<int>(m.u.size());
+    PlaneModel out = m;
+    out.N = localN(m, fr, step[0], step[1]);
+    for (int g = 0; g < G; ++g)
+        out.u[g] = localU(m.u[g], out.N, step[2 + g]);
+    for (size_t j = 0; j < m.n.size(); ++j)
+        out.n[j] = localLine(m.n[j], m.u[setOf[j]], out.u[setOf[j]], step[2 + G + j]);
+    return out;
+}
+
+double sumOfSquares(const PlaneModel& m, const std::vector<std::vector<PointTerm>>& terms)
+{
+    double sum = 0;
+    for (size_t j = 0; j < terms.size(); ++j)
+        for (const PointTerm& t : terms[j])
+            sum += std::pow(sampson(t, m.n[j]), 2);
+    return sum;
+}
+
+/// Gauss-Newton normal equations at m: H = J^T J, b = J^T r.
+void normalEquations(const PlaneModel& m, const LocalFrame& fr, const std::vector<int>& setOf,
+                     const std::vector<std::vector<PointTerm>>& terms, Eigen::MatrixXd& H,
+                     Eigen::VectorXd& b)
+{
+    const int G = static_cast<int>(m.u.size());
+    const int L = static_cast<int>(m.n.size());
+    const int P = 2 + G + L;
+    H.setZero(P, P);
+    b.setZero(P);
+    const double h = 1e-7;
+    for (int j = 0; j < L; ++j)
+    {
+        const int g = setOf[j];
+        // dn_j / d(dN1, dN2, dphi_g, dtheta_j) by central differences: a 3x4 matrix per line,
+        // exact to ~1e-13, chained below with the analytic gradient in n of each point.
+        Eigen::Matrix<double, 3, 4> dn;
+        for (int k = 0; k < 4; ++k)
+        {
+            double plus[4] = {0, 0, 0, 0}, minus[4] = {0, 0, 0, 0};
+            plus[k] = h;
+            minus[k] = -h;
+            dn.col(k) = (lineNormal(m, fr, g, j, plus) - lineNormal(m, fr, g, j, minus)) / (2 * h);
+        }
+        const int cols[4] = {0, 1, 2 + g, 2 + G + j};
+        Eigen::Matrix4d Hj = Eigen::Matrix4d::Zero();
+        Eigen::Vector4d bj = Eigen::Vector4d::Zero();
+        for (const PointTerm& t : terms[j])
+        {
+            Vector3d d_dn;
+            const double r = sampson(t, m.n[j], &d_dn);
+            const Eigen::Vector4d row = dn.transpose() * d_dn;
+            Hj += row * row.transpose();
+            bj += row * r;
+        }
+        for (int a = 0; a < 4; ++a)
+        {
+            b[cols[a]] += bj[a];
+            for (int c = 0; c < 4; ++c)
+                H(cols[a], cols[c]) += Hj(a, c);
+        }
+    }
+}
+
+LocalFrame frameAt(const PlaneModel& m)
+{
+    LocalFrame fr;
+    fr.e1 = perpendicular(m.N);
+    fr.e2 = m.N.cross(fr.e1);
+    return fr;
+}
+
+/// Levenberg-Marquardt from m; returns the covariance of N (3x3, up to the noise variance)
+/// through `covN` and the final sum of squares.
+double refine(PlaneModel& m, const std::vector<int>& setOf,
+              const std::vector<std::vector<PointTerm>>& terms, const TermCriteria& criteria,
+              Eigen::Matrix3d* covN)
+{
+    const int maxIter = (criteria.type & TermCriteria::COUNT) ? criteria.maxCount : 100;
+    const double eps = (criteria.type & TermCriteria::EPS) ? criteria.epsilon : 0.0;
+    double cost = sumOfSquares(m, terms);
+    double lambda = 1e-3;
+    Eigen::MatrixXd H;
+    Eigen::VectorXd b;
+    for (int iter = 0; iter < maxIter; ++iter)
+    {
+        const LocalFrame fr = frameAt(m);
+        normalEquations(m, fr, setOf, terms, H, b);
+        bool improved = false;
+        for (int attempt = 0; attempt < 20 && !improved; ++attempt)
+        {
+            Eigen::MatrixXd A = H;
+            A.diagonal() += lambda * (H.diagonal().array() + 1e-12).matrix();
+            const Eigen::VectorXd step = A.ldlt().solve(-b);
+            if (!step.allFinite())
+            {
+                lambda *= 10;
+                continue;
+            }
+            const PlaneModel next = applyStep(m, fr, setOf, step);
+            const double nextCost = sumOfSquares(next, terms);
+            if (nextCost <= cost)
+            {
+                const double decrease = cost - nextCost;
+                m = next;
+                improved = true;
+                lambda = std::max(lambda / 10, 1e-12);
+                const bool converged = decrease <= eps * std::max(cost, 1e-300) ||
+                                       step.lpNorm<Eigen::Infinity>() < 1e-14;
+                cost = nextCost;
+                if (converged)
+                    iter = maxIter;
+            }
+            else
+                lambda *= 10;
+        }
+        if (!improved)
+            break;
+    }
+    if (covN)
+    {
+        const LocalFrame fr = frameAt(m);
+        normalEquations(m, fr, setOf, terms, H, b);
+        // The covariance of (dN1, dN2) is the upper-left block of H^-1.
+        const Eigen::MatrixXd Hinv = H.completeOrthogonalDecomposition().pseudoInverse();
+        Eigen::Matrix<double, 3, 2> E;
+        E.col(0) = fr.e1;
+        E.col(1) = fr.e2;
+        *covN = E * Hinv.topLeftCorner<2, 2>() * E.transpose();
+    }
+    return cost;
+}
+
+void writeVec3(const Vector3d& v, OutputArray out)
+{
+    Mat(3, 1, CV_64F, const_cast<double*>(v.data())).copyTo(out);
+}
+
+}  // namespace
+
+LineGroupingParams::LineGroupingParams() : angleTolerance(0.5), minLines(3), maxGroups(0) {}
+
+int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K, OutputArray groups,
+                            OutputArray directions, const LineGroupingParams& params)
+{
+    const char* fn = "groupParallelLineImages";
+    if (!(params.angleTolerance > 0) || !(params.angleTolerance < 90))
+        CV_Error(Error::StsOutOfRange, "groupParallelLineImages: params.angleTolerance must be "
+                                       "in (0, 90) degrees");
+    if (params.minLines < 3)
+        CV_Error(Error::StsOutOfRange, "groupParallelLineImages: params.minLines must be at "
+                                       "least 3 (any two line images share a pair of points)");
+    if (params.maxGroups < 0)
+        CV_Error(Error::StsOutOfRange, "groupParallelLineImages: params.maxGroups is negative");
+    const Intrinsics intrinsics = Intrinsics::fromCameraMatrix(K);
+    const std::vector<Points2d> sets = readSets(lineImagePoints, 2, fn);
+    const int L = static_cast<int>(sets.size());
+    std::vector<Vector3d> n(L);
+    for (int j = 0; j < L; ++j)
+        n[j] = detail::fitLineImage(sets[j], intrinsics);
+
+    const double tol = std::sin(params.angleTolerance * CV_PI / 180);
+    std::vector<int> label(L, -1);
+    std::vector<Vector3d> dirs;
+    auto members = [&](const Vector3d& u) {
+        std::vector<int> in;
+        for (int k = 0; k < L; ++k)
+            if (label[k] < 0 && std::abs(n[k].dot(u)) < tol)
+                in.push_back(k);
+        return in;
+    };
+    while (params.maxGroups == 0 || static_cast<int>(dirs.size()) < params.maxGroups)
+    {
+        // The pair whose common direction the most free line images share; ties go to the
+        // smaller sum of |n . u|.
+        int bestCount = 0;
+        double bestSum = 0;
+        Vector3d best;
+        for (int i = 0; i < L; ++i)
+        {
+            if (label[i] >= 0)
+                continue;
+            for (int j = i + 1; j < L; ++j)
+            {
+                if (label[j] >= 0)
+                    continue;
+                const Vector3d c = n[i].cross(n[j]);
+                // Nearly the same plane: the direction is noise.
+                if (c.norm() < tol)
+                    continue;
+                const Vector3d u = c.normalized();
+                int count = 0;
+                double sum = 0;
+                for (int k = 0; k < L; ++k)
+                {
+                    const double e = std::abs(n[k].dot(u));
+                    if (label[k] < 0 && e < tol)
+                    {
+                        ++count;
+                        sum += e;
+                    }
+                }
+                if (count > bestCount || (count == bestCount && sum < bestSum))
+                {
+                    bestCount = count;
+                    bestSum = sum;
+                    best = u;
+                }
+            }
+        }
+        if (bestCount < params.minLines)
+            break;
+        // Refine the direction on its members (the axis fit) until the members settle.
+        std::vector<int> in = members(best);
+        for (int pass = 0; pass < 5; ++pass)
+        {
+            std::vector<Vector3d> vs;
+            for (int k : in)
+                vs.push_back(n[k]);
+            const Vector3d u = leastPerpendicular(vs);
+            std::vector<int> next = members(u);
+            best = u;
+            if (next == in || static_cast<int>(next.size()) < params.minLines)
+                break;
+            in = next;
+        }
+        if (static_cast<int>(in.size()) < params.minLines)
+            break;
+        for (int k : in)
+            label[k] = static_cast<int>(dirs.size());
+        dirs.push_back(best.z() < 0 ? Vector3d(-best) : best);
+    }
+    Mat(label, true).copyTo(groups);
+    if (directions.needed())
+    {
+        Mat d(static_cast<int>(dirs.size()), 1, CV_64FC3);
+        for (size_t g = 0; g < dirs.size(); ++g)
+            d.at<Vec3d>(static_cast<int>(g)) = Vec3d(dirs[g].x(), dirs[g].y(), dirs[g].z());
+        d.copyTo(directions);
+    }
+    return static_cast<int>(dirs.size());
+}
+
+double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
+                                InputArray K, OutputArray normal, OutputArray stdDeviations,
+                                OutputArray vanishingPoints, OutputArray horizon, int flags,
+                                TermCriteria criteria)
+{
+    const char* fn = "estimatePlaneOrientation";
+    if (flags & ~PLANE_CLOSED_FORM)
+        CV_Error(Error::StsBadFlag, cv::format("estimatePlaneOrientation: unknown flags 0x%x",
+                                               flags & ~PLANE_CLOSED_FORM));
+    if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
+        CV_Error(Error::StsOutOfRange, "estimatePlaneOrientation: criteria.maxCount is negative");
+    const bool refineMl = !(flags & PLANE_CLOSED_FORM);
+    const Intrinsics intrinsics = Intrinsics::fromCameraMatrix(K);
+    const std::vector<Points2d> sets = readSets(lineImagePoints, 3, fn);
+    const int L = static_cast<int>(sets.size());
+
+    Mat labelsMat = groups.getMat();
+    if (labelsMat.empty() || static_cast<int>(labelsMat.total()) != L ||
+        labelsMat.channels() != 1)
+        CV_Error(Error::StsBadSize, cv::format("estimatePlaneOrientation: groups must hold one "
+                                               "label per line image (%d), got %d values", L,
+                                               static_cast<int>(labelsMat.total() *
+                                                                labelsMat.channels())));
+    Mat labels;
+    labelsMat.reshape(1, L).convertTo(labels, CV_32S);
+
+    // Sets in increasing order of label; their line images.
+    std::map<int, std::vector<int>> byLabel;
+    for (int j = 0; j < L; ++j)
+        if (labels.at<int>(j) >= 0)
+            byLabel[labels.at<int>(j)].push_back(j);
+    for (const auto& kv : byLabel)
+        if (kv.second.size() < 2)
+            CV_Error(Error::StsBadArg, cv::format("estimatePlaneOrientation: set %d has one line "
+                                                  "image; each set of parallel lines needs at "
+                                                  "least two", kv.first));
+    if (byLabel.size() < 2)
+        CV_Error(Error::StsBadArg, cv::format("estimatePlaneOrientation: need at least two sets "
+                                              "of at least two parallel lines, got %d set(s)",
+                                              static_cast<int>(byLabel.size())));
+
+    // Step 2: a line image fitted to each set of points (eq. 9).
+    PlaneModel model;
+    std::vector<int> setOf;
+    std::vector<std::vector<PointTerm>> terms;
+    std::vector<const Points2d*> used;
+    std::vector<int> setLabels;
+    for (const auto& kv : byLabel)
+    {
+        const int g = static_cast<int>(setLabels.size());
+        setLabels.push_back(kv.first);
+        std::vector<Vector3d> ns;
+        for (int j : kv.second)
+        {
+            ns.push_back(detail::fitLineImage(sets[j], intrinsics));
+            model.n.push_back(ns.back());
+            setOf.push_back(g);
+            terms.push_back(pointTerms(sets[j], intrinsics));
+            used.push_back(&sets[j]);
+        }
+        // Step 3: the axis of the coaxal circles, the direction u_g in every line image's
+        // plane; its images are the vanishing points.
+        double spread = 0;
+        Vector3d u = leastPerpendicular(ns, &spread);
+        if (spread < kMinAxisSpread)
+            CV_Error(Error::StsBadArg, cv::format("estimatePlaneOrientation: the line images of "
+                                                  "set %d coincide, so the axis of its circles "
+                                                  "(its vanishing points) is undetermined",
+                                                  kv.first));
+        model.u.push_back(u.z() < 0 ? Vector3d(-u) : u);
+    }
+    // Step 4: the horizon, the great circle through all the vanishing points.
+    const int G = static_cast<int>(model.u.size());
+    double minAngle = CV_PI;
+    for (int a = 0; a < G; ++a)
+        for (int c = a + 1; c < G; ++c)
+            minAngle = std::min(minAngle, std::asin(std::min(1.0, model.u[a].cross(model.u[c]).norm())));
+    double dirSpread = 0;
+    model.N = leastPerpendicular(model.u, &dirSpread);
+    if (dirSpread < std::sin(kMinDirectionAngle) || (G == 2 && minAngle < kMinDirectionAngle))
+        CV_Error(Error::StsBadArg, cv::format("estimatePlaneOrientation: the directions of the "
+                                              "sets coincide (within %.2g degrees): their "
+                                              "vanishing points are the same and give no horizon",
+                                              kMinDirectionAngle * 180 / CV_PI));
+    // Constrain the model: each u_g into the horizon's plane, each n_j through its u_g.
+    for (int g = 0; g < G; ++g)
+        model.u[g] = (model.u[g] - model.u[g].dot(model.N) * model.N).normalized();
+    for (int j = 0; j < static_cast<int>(model.n.size()); ++j)
+    {
+        const Vector3d& u = model.u[setOf[j]];
+        Vector3d nj = model.n[j] - model.n[j].dot(u) * u;
+        model.n[j] = nj.norm() > 0 ? Vector3d(nj.normalized()) : perpendicular(u);
+    }
+
+    Eigen::Matrix3d covN = Eigen::Matrix3d::Zero();
+    if (refineMl)
+    {
+        const double cost = refine(model, setOf, terms, criteria, &covN);
+        size_t count = 0;
+        for (const auto& t : terms)
+            count += t.size();
+        const int dof = static_cast<int>(count) - (2 + G + static_cast<int>(model.n.size()));
+        covN *= dof > 0 ? cost / dof : 0.0;
+    }
+
+    // The sign: the plane faces the viewpoint, N . X < 0 for the rays of its points.
+    double side = 0;
+    for (const Points2d* set : used)
+        for (const Eigen::Vector2d& p : *set)
+        {
+            const Eigen::Vector2d m = Model::normalize(intrinsics.params(), p);
+            const Vector3d X(2 * m.x(), 2 * m.y(), 1 - m.squaredNorm());
+            side += model.N.dot(X) / (1 + m.squaredNorm());
+        }
+    if (side > 0)
+        model.N = -model.N;
+
+    double sum2 = 0;
+    size_t count = 0;
+    for (size_t j = 0; j < used.size(); ++j)
+        for (double d : detail::lineImageDistances(*used[j], model.n[j], intrinsics))
+        {
+            sum2 += d * d;
+            ++count;
+        }
+
+    writeVec3(model.N, normal);
+    if (stdDeviations.needed())
+    {
+        if (refineMl)
+            writeVec3(covN.diagonal().cwiseMax(0.0).cwiseSqrt(), stdDeviations);
+        else
+            stdDeviations.release();
+    }
+    if (vanishingPoints.needed())
+    {
+        Mat vp(2 * G, 1, CV_64FC2);
+        for (int g = 0; g < G; ++g)
+        {
+            const Vector3d u = model.u[g].z() < 0 ? Vector3d(-model.u[g]) : model.u[g];
+            for (int s = 0; s < 2; ++s)
+            {
+                Eigen::Vector2d pixel(std::numeric_limits<double>::quiet_NaN(),
+                                      std::numeric_limits<double>::quiet_NaN());
+                Model::project(intrinsics.params(), s == 0 ? u : Vector3d(-u), pixel);
+                vp.at<Vec2d>(2 * g + s) = Vec2d(pixel.x(), pixel.y());
+            }
+        }
+        vp.copyTo(vanishingPoints);
+    }
+    if (horizon.needed())
+        Mat(lineImageConic(Vec3d(model.N.x(), model.N.y(), model.N.z()), K)).copyTo(horizon);
+    return std::sqrt(sum2 / std::max<size_t>(count, 1));
+}
+
+Matx33d planeViewRotation(InputArray normal, double angle)
+{
+    if (!std::isfinite(angle))
+        CV_Error(Error::StsBadArg, "planeViewRotation: angle must be finite");
+    const Vector3d N = readNormal(normal, "planeViewRotation");
+    const Vector3d z = -N;
+    Vector3d x = Vector3d::UnitX() - Vector3d::UnitX().dot(z) * z;
+    if (x.norm() < 1e-6)
+        x = Vector3d::UnitY() - Vector3d::UnitY().dot(z) * z;
+    x.normalize();
+    const Vector3d y = z.cross(x);
+    const double a = angle * CV_PI / 180;
+    const Vector3d xr = std::cos(a) * x + std::sin(a) * y;
+    const Vector3d yr = z.cross(xr);
+    return Matx33d(xr.x(), xr.y(), xr.z(), yr.x(), yr.y(), yr.z(), z.x(), z.y(), z.z());
+}
+
+void initRectifyMaps(InputArray K, InputArray normal, Size size, double scale, int m1type,
+                     OutputArray map1, OutputArray map2, double angle, Point2d offset,
+                     double fieldOfView, OutputArray newK, OutputArray R)
+{
+    if (!(scale > 0) || !std::isfinite(scale))
+        CV_Error(Error::StsOutOfRange, "initRectifyMaps: scale must be positive and finite");
+    if (!std::isfinite(offset.x) || !std::isfinite(offset.y))
+        CV_Error(Error::StsBadArg, "initRectifyMaps: offset must be finite");
+    const Matx33d rotation = planeViewRotation(normal, angle);
+    const Matx33d view(scale, 0, (size.width - 1) / 2.0 - scale * offset.x,
+                       0, scale, (size.height - 1) / 2.0 - scale * offset.y,
+                       0, 0, 1);
+    initUnwarpMaps(K, noArray(), 1.0, rotation, view, size, m1type, map1, map2, VIEW_PERSPECTIVE,
+                   fieldOfView);
+    if (newK.needed())
+        Mat(view).copyTo(newK);
+    if (R.needed())
+        Mat(rotation).copyTo(R);
+}
+
+}  // namespace omnipara
+}  // namespace cv

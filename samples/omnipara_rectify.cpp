@@ -1,0 +1,435 @@
+// omnipara_rectify: rectifies a plane that carries two or more sets of parallel lines (the
+// paper's section 3.2 and Fig. 5): the plane's orientation from its line images, then the
+// picture reprojected onto an image plane parallel to it.
+//
+//   omnipara_rectify --image=IMAGE --camera=camera.yml --output=RECTIFIED [--steps=PREFIX]
+//                    [--points=FILE] [--size=800x800] [--fov=120] [--angle=0]
+//                    [--offset=X,Y] [--tolerance=0.5] [--closed-form]
+//
+// The line images come from --points (a cv::FileStorage file with a sequence `lines` of
+// Nx2 matrices and optionally `groups`, one label per line; or a ground-truth file of
+// omnipara_render, whose `edges` carry `points`), or else are detected in the picture. Without
+// labels they are grouped into parallel sets automatically. With --steps the pictures of
+// Fig. 5 b-f are written as PREFIX_b_circles.png ... PREFIX_f_rectified.png.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/omnipara.hpp>
+
+#include "sample_utils.hpp"
+
+namespace {
+
+namespace op = cv::omnipara;
+
+const char* const kKeys =
+        "{help h usage ? |         | print this message }"
+        "{image          |         | the picture (any format cv::imread reads) }"
+        "{camera         |         | camera file (omnipara_calibrate, or a render's ground truth) }"
+        "{output         |         | rectified image to write }"
+        "{steps          |         | write the steps of Fig. 5 b-f as PREFIX_b_circles.png ... }"
+        "{points         |         | line-image points (`lines` [+ `groups`], or a render's "
+        "`edges`) instead of detecting them }"
+        "{size           | 800x800 | size of the rectified image }"
+        "{fov            | 120     | angle in degrees that the rectified image's width spans, "
+        "seen from the viewpoint at the foot of the perpendicular (sets the scale) }"
+        "{angle          | 0       | in-plane rotation of the rectified image, degrees }"
+        "{offset         | 0,0     | plane point at the image center, in units of the plane's "
+        "distance }"
+        "{tolerance      | 0.5     | angle in degrees for grouping line images into parallel sets }"
+        "{closed-form    |         | the paper's closed form alone (no maximum-likelihood refinement) }";
+
+cv::Size parseSize(const std::string& s)
+{
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 1 ||
+        h < 1 || w > 32767 || h > 32767)
+        throw std::runtime_error("--size must be WxH with sides in [1, 32767], got '" + s + "'");
+    return cv::Size(w, h);
+}
+
+cv::Point2d parsePair(const std::string& s, const char* what)
+{
+    double a = 0, b = 0;
+    char comma = 0, rest = 0;
+    if (std::sscanf(s.c_str(), "%lf%c%lf%c", &a, &comma, &b, &rest) != 3 || comma != ',' ||
+        !std::isfinite(a) || !std::isfinite(b))
+        throw std::runtime_error(std::string(what) + " must be X,Y, got '" + s + "'");
+    return cv::Point2d(a, b);
+}
+
+/// The line images of --points, and their labels when the file has them.
+void readPoints(const std::string& path, std::vector<cv::Mat>& lines, std::vector<int>& groups)
+{
+    cv::FileStorage fs;
+    try
+    {
+        fs.open(path, cv::FileStorage::READ);
+    }
+    catch (const cv::Exception& e)
+    {
+        throw std::runtime_error(path + ": cannot parse: " + e.err);
+    }
+    if (!fs.isOpened())
+        throw std::runtime_error(path + ": cannot open");
+    const cv::FileNode lineNode = fs["lines"], edges = fs["edges"];
+    if (lineNode.isSeq())
+    {
+        for (const cv::FileNode& n : lineNode)
+        {
+            cv::Mat m;
+            n >> m;
+            lines.push_back(m);
+        }
+        const cv::FileNode g = fs["groups"];
+        if (!g.empty())
+            g >> groups;
+    }
+    else if (edges.isSeq())
+    {
+        for (const cv::FileNode& e : edges)
+        {
+            cv::Mat m;
+            e["points"] >> m;
+            // Edges that show only a few points are not worth a line image.
+            if (m.rows >= 5)
+                lines.push_back(m);
+        }
+    }
+    else
+        throw std::runtime_error(path + ": no sequence `lines` or `edges` of point matrices");
+    if (!groups.empty() && groups.size() != lines.size())
+        throw std::runtime_error(path + ": `groups` must have one label per line image");
+}
+
+/// A drawing surface: the picture enlarged and padded so that vanishing points outside it show.
+struct Canvas
+{
+    cv::Mat image;
+    double scale = 1;
+    cv::Point2d origin;  ///< canvas pixel of source pixel (0, 0)
+
+    cv::Point toCanvas(const cv::Point2d& p) const
+    {
+        const cv::Point2d q = origin + scale * p;
+        return cv::Point(cvRound(q.x * 16), cvRound(q.y * 16));  // 4 fractional bits
+    }
+    bool inside(const cv::Point2d& p) const
+    {
+        const cv::Point2d q = origin + scale * p;
+        return std::isfinite(q.x) && std::isfinite(q.y) && q.x > -1000 && q.y > -1000 &&
+               q.x < image.cols + 1000 && q.y < image.rows + 1000;
+    }
+};
+
+Canvas makeCanvas(const cv::Mat& picture, const std::vector<cv::Point2d>& extra)
+{
+    cv::Rect2d box(0, 0, picture.cols, picture.rows);
+    for (const cv::Point2d& p : extra)
+        if (std::isfinite(p.x) && std::isfinite(p.y) && std::abs(p.x) < 4 * picture.cols &&
+            std::abs(p.y) < 4 * picture.rows)
+            box |= cv::Rect2d(p.x - 10, p.y - 10, 20, 20);
+    Canvas c;
+    c.scale = std::max(1.0, 900.0 / std::max(box.width, box.height));
+    c.scale = std::min(c.scale, 3.0);
+    const cv::Size size(cvCeil(box.width * c.scale), cvCeil(box.height * c.scale));
+    c.origin = cv::Point2d(-box.x * c.scale, -box.y * c.scale);
+    c.image = cv::Mat(size, CV_8UC3, cv::Scalar(40, 40, 40));
+    cv::Mat big;
+    cv::resize(picture, big, cv::Size(), c.scale, c.scale, cv::INTER_LINEAR);
+    cv::Mat dim = big * 0.75;
+    const cv::Rect roi(cvRound(c.origin.x), cvRound(c.origin.y), big.cols, big.rows);
+    dim.copyTo(c.image(roi & cv::Rect(0, 0, size.width, size.height)));
+    return c;
+}
+
+cv::Scalar groupColor(int g)
+{
+    static const cv::Scalar colors[] = {cv::Scalar(60, 60, 255), cv::Scalar(255, 160, 40),
+                                        cv::Scalar(60, 220, 60), cv::Scalar(220, 60, 220),
+                                        cv::Scalar(40, 220, 220)};
+    return g < 0 ? cv::Scalar(150, 150, 150) : colors[g % 5];
+}
+
+/// Draws the curve of the great circle with normal n (a line image) through K.
+void drawLineImage(Canvas& c, const cv::Vec3d& n, const cv::Matx33d& K, const cv::Scalar& color,
+                   int thickness)
+{
+    const cv::Vec3d unit = cv::normalize(n);
+    cv::Vec3d a = std::abs(unit[2]) < 0.9 ? cv::Vec3d(0, 0, 1) : cv::Vec3d(1, 0, 0);
+    a = cv::normalize(a - a.dot(unit) * unit);
+    const cv::Vec3d b = unit.cross(a);
+    std::vector<cv::Vec3d> rays;
+    const int count = 720;
+    for (int i = 0; i <= count; ++i)
+    {
+        const double t = 2 * CV_PI * i / count;
+        rays.push_back(std::cos(t) * a + std::sin(t) * b);
+    }
+    cv::Mat pixels;
+    op::projectPoints(rays, pixels, K);
+    std::vector<cv::Point> run;
+    auto flush = [&]() {
+        if (run.size() > 1)
+            cv::polylines(c.image, run, false, color, thickness, cv::LINE_AA, 4);
+        run.clear();
+    };
+    for (int i = 0; i <= count; ++i)
+    {
+        const cv::Point2d p(pixels.at<cv::Vec2d>(i)[0], pixels.at<cv::Vec2d>(i)[1]);
+        if (!c.inside(p))
+        {
+            flush();
+            continue;
+        }
+        run.push_back(c.toCanvas(p));
+    }
+    flush();
+}
+
+void drawPoints(Canvas& c, const cv::Mat& points, const cv::Scalar& color)
+{
+    cv::Mat p;
+    points.reshape(2, static_cast<int>(points.total() * points.channels() / 2)).convertTo(p, CV_64FC2);
+    for (int i = 0; i < p.rows; ++i)
+        cv::circle(c.image, c.toCanvas(cv::Point2d(p.at<cv::Vec2d>(i)[0], p.at<cv::Vec2d>(i)[1])),
+                   16 * 1, color, cv::FILLED, cv::LINE_AA, 4);
+}
+
+void drawCross(Canvas& c, const cv::Point2d& p, const cv::Scalar& color, int size = 8)
+{
+    if (!c.inside(p))
+        return;
+    const cv::Point q = c.toCanvas(p);
+    cv::line(c.image, q - cv::Point(16 * size, 16 * size), q + cv::Point(16 * size, 16 * size), color, 2, cv::LINE_AA, 4);
+    cv::line(c.image, q - cv::Point(16 * size, -16 * size), q + cv::Point(16 * size, -16 * size), color, 2, cv::LINE_AA, 4);
+}
+
+/// The straight line l . (u, v, 1) = 0 clipped to the canvas.
+void drawLine(Canvas& c, const cv::Vec3d& l, const cv::Scalar& color)
+{
+    // In canvas pixels q = origin + scale * p: l . ((q - origin) / scale, 1).
+    const cv::Vec3d lc(l[0] / c.scale, l[1] / c.scale,
+                       l[2] - (l[0] * c.origin.x + l[1] * c.origin.y) / c.scale);
+    const double w = c.image.cols, h = c.image.rows;
+    std::vector<cv::Point2d> ends;
+    if (std::abs(lc[1]) > 1e-12)
+        for (double x : {0.0, w})
+        {
+            const double y = -(lc[0] * x + lc[2]) / lc[1];
+            if (y >= 0 && y <= h)
+                ends.emplace_back(x, y);
+        }
+    if (std::abs(lc[0]) > 1e-12)
+        for (double y : {0.0, h})
+        {
+            const double x = -(lc[1] * y + lc[2]) / lc[0];
+            if (x >= 0 && x <= w)
+                ends.emplace_back(x, y);
+        }
+    if (ends.size() >= 2)
+        cv::line(c.image, cv::Point(cvRound(ends[0].x * 16), cvRound(ends[0].y * 16)),
+                 cv::Point(cvRound(ends[1].x * 16), cvRound(ends[1].y * 16)), color, 1,
+                 cv::LINE_AA, 4);
+}
+
+void caption(Canvas& c, const std::string& text, int row = 0)
+{
+    cv::putText(c.image, text, cv::Point(10, 24 + 22 * row), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+void write(const std::string& path, const cv::Mat& image)
+{
+    if (!cv::imwrite(path, image))
+        throw std::runtime_error("cannot write " + path);
+}
+
+/// The center of the line image of n in pixels, the image of (n_x, n_y) / n_z (eq. 5).
+cv::Point2d lineImageCenter(const cv::Vec3d& n, const cv::Matx33d& K)
+{
+    if (std::abs(n[2]) < 1e-12)
+        return cv::Point2d(NAN, NAN);
+    const cv::Vec3d q = K * cv::Vec3d(n[0] / n[2], n[1] / n[2], 1);
+    return cv::Point2d(q[0], q[1]);
+}
+
+int run(const cv::CommandLineParser& parser)
+{
+    const std::string imagePath = parser.get<std::string>("image");
+    const std::string cameraPath = parser.get<std::string>("camera");
+    const std::string outputPath = parser.get<std::string>("output");
+    const std::string steps = parser.get<std::string>("steps");
+    const std::string pointsPath = parser.get<std::string>("points");
+    if (imagePath.empty() || cameraPath.empty() || outputPath.empty())
+        throw std::runtime_error("--image, --camera and --output are required (see --help)");
+    const cv::Size size = parseSize(parser.get<std::string>("size"));
+    const double fov = parser.get<double>("fov");
+    const double angle = parser.get<double>("angle");
+    const double tolerance = parser.get<double>("tolerance");
+    const cv::Point2d offset = parsePair(parser.get<std::string>("offset"), "--offset");
+    if (!(fov > 0 && fov < 180))
+        throw std::runtime_error("--fov must be in (0, 180) degrees");
+    if (!std::isfinite(angle))
+        throw std::runtime_error("--angle must be a number");
+
+    const cv::Mat picture = cv::imread(imagePath, cv::IMREAD_COLOR);
+    if (picture.empty())
+        throw std::runtime_error(imagePath + ": cannot read the image");
+    cv::Mat Kmat;
+    cv::Size cameraSize;
+    op::readCameraFile(cameraPath, Kmat, cameraSize);
+    const cv::Matx33d K(Kmat);
+    if (!cameraSize.empty() && cameraSize != picture.size())
+        throw std::runtime_error(cv::format("%s is %dx%d but the camera is for %dx%d images",
+                                            imagePath.c_str(), picture.cols, picture.rows,
+                                            cameraSize.width, cameraSize.height));
+
+    std::vector<cv::Mat> lines;
+    std::vector<int> labels;
+    if (!pointsPath.empty())
+        readPoints(pointsPath, lines, labels);
+    else
+        throw std::runtime_error("--points is required: this build has no line-image detector");
+    if (lines.empty())
+        throw std::runtime_error("no line images to work with");
+
+    cv::Mat groups;
+    if (labels.empty())
+    {
+        op::LineGroupingParams params;
+        params.angleTolerance = tolerance;
+        const int count = op::groupParallelLineImages(lines, K, groups, cv::noArray(), params);
+        std::printf("%zu line images, %d sets of parallel lines found\n", lines.size(), count);
+        if (count < 2)
+            throw std::runtime_error(cv::format("found %d set(s) of parallel line images; two "
+                                                "are needed", count));
+    }
+    else
+        groups = cv::Mat(labels, true);
+
+    const int flags = parser.has("closed-form") ? op::PLANE_CLOSED_FORM : 0;
+    cv::Mat normal, stdDev, vps, horizon;
+    const double rms = op::estimatePlaneOrientation(lines, groups, K, normal, stdDev, vps, horizon,
+                                                    flags);
+    const cv::Vec3d N(normal.reshape(1, 3));
+    const double tilt = std::acos(std::min(1.0, std::abs(N[2]))) * 180 / CV_PI;
+    const double azimuth = std::atan2(N[1], N[0]) * 180 / CV_PI;
+    std::printf("plane normal (%.6f, %.6f, %.6f): %.3f deg from the mirror axis, azimuth %.3f deg\n",
+                N[0], N[1], N[2], tilt, azimuth);
+    if (!stdDev.empty())
+        std::printf("standard deviation of the normal: %.4f deg\n",
+                    cv::norm(stdDev) * 180 / CV_PI);
+    std::printf("rms distance of the points to their line images: %.4f px\n", rms);
+
+    const double scale = (size.width / 2.0) / std::tan(fov / 2 * CV_PI / 180);
+    cv::Mat map1, map2, newK, R;
+    op::initRectifyMaps(K, normal, size, scale, CV_16SC2, map1, map2, angle, offset, 360, newK, R);
+    cv::Mat rectified;
+    op::Unwarper::create(map1, map2, picture.size(), picture.type())->apply(picture, rectified);
+    write(outputPath, rectified);
+    std::printf("rectified image written to %s\n", outputPath.c_str());
+
+    if (steps.empty())
+        return 0;
+
+    // The steps of Fig. 5.
+    std::vector<int> g(groups.begin<int>(), groups.end<int>());
+    std::vector<int> setIds;  // labels in increasing order, the order of the vanishing points
+    for (int label : g)
+        if (label >= 0 && std::find(setIds.begin(), setIds.end(), label) == setIds.end())
+            setIds.push_back(label);
+    std::sort(setIds.begin(), setIds.end());
+    auto slot = [&](int label) {
+        return static_cast<int>(std::find(setIds.begin(), setIds.end(), label) - setIds.begin());
+    };
+    std::vector<cv::Point2d> vanishing;
+    for (int i = 0; i < vps.rows; ++i)
+        vanishing.emplace_back(vps.at<cv::Vec2d>(i)[0], vps.at<cv::Vec2d>(i)[1]);
+    std::vector<cv::Vec3d> normals;
+    for (const cv::Mat& l : lines)
+        normals.push_back(op::fitLineImage(l, K));
+
+    // b: circles fitted to the points of each line image (before the intrinsics are used).
+    Canvas b = makeCanvas(picture, vanishing);
+    for (size_t j = 0; j < lines.size(); ++j)
+    {
+        const cv::Vec4d circle = op::fitCircle(lines[j]);
+        const cv::Scalar color = groupColor(g[j] < 0 ? -1 : slot(g[j]));
+        if (circle[0] > 1e-12)
+        {
+            const cv::Point2d center(-circle[1] / (2 * circle[0]), -circle[2] / (2 * circle[0]));
+            const double radius = 1 / (2 * circle[0]);
+            if (std::abs(radius) < 1e5)
+                cv::circle(b.image, b.toCanvas(center), cvRound(16 * radius * b.scale), color, 1,
+                           cv::LINE_AA, 4);
+        }
+        drawPoints(b, lines[j], color);
+    }
+    caption(b, "(b) circles fitted to the line images' points");
+    write(steps + "_b_circles.png", b.image);
+
+    // c: line images fitted with the intrinsics (eq. 9), their centers and each set's axis.
+    Canvas c = makeCanvas(picture, vanishing);
+    for (size_t j = 0; j < lines.size(); ++j)
+    {
+        const int s = g[j] < 0 ? -1 : slot(g[j]);
+        drawLineImage(c, normals[j], K, groupColor(s), 1);
+        const cv::Point2d center = lineImageCenter(normals[j], K);
+        if (c.inside(center))
+            cv::circle(c.image, c.toCanvas(center), 16 * 3, groupColor(s), cv::FILLED, cv::LINE_AA, 4);
+    }
+    const cv::Matx33d Kinv = K.inv();
+    for (size_t s = 0; s < setIds.size(); ++s)
+    {
+        // The centers of a set's circles lie on the line u . (m, 1) = 0 in normalised
+        // coordinates, K^-T u in pixels, with u the set's direction.
+        cv::Mat ray;
+        op::backprojectPoints(cv::Mat(1, 1, CV_64FC2, cv::Scalar(vanishing[2 * s].x,
+                                                                 vanishing[2 * s].y)), ray, K);
+        const cv::Vec3d u = ray.at<cv::Vec3d>(0);
+        drawLine(c, Kinv.t() * u, groupColor(static_cast<int>(s)));
+    }
+    caption(c, "(c) line images fitted with the intrinsics; lines through their centers");
+    write(steps + "_c_line_images.png", c.image);
+
+    // d: the vanishing points, where each set's circles meet.
+    Canvas d = makeCanvas(picture, vanishing);
+    for (size_t j = 0; j < lines.size(); ++j)
+        if (g[j] >= 0)
+            drawLineImage(d, normals[j], K, groupColor(slot(g[j])) * 0.6, 1);
+    for (size_t i = 0; i < vanishing.size(); ++i)
+        drawCross(d, vanishing[i], groupColor(static_cast<int>(i / 2)));
+    caption(d, "(d) vanishing points");
+    write(steps + "_d_vanishing_points.png", d.image);
+
+    // e: the horizon through the vanishing points; its center gives the plane's orientation.
+    Canvas e = makeCanvas(picture, vanishing);
+    drawLineImage(e, N, K, cv::Scalar(0, 255, 255), 2);
+    for (size_t i = 0; i < vanishing.size(); ++i)
+        drawCross(e, vanishing[i], groupColor(static_cast<int>(i / 2)));
+    const cv::Point2d h = lineImageCenter(N, K);
+    drawCross(e, h, cv::Scalar(0, 255, 255), 5);
+    caption(e, "(e) horizon of the plane");
+    caption(e, cv::format("normal %.1f deg from the mirror axis, azimuth %.1f deg", tilt, azimuth), 1);
+    write(steps + "_e_horizon.png", e.image);
+
+    write(steps + "_f_rectified.png", rectified);
+    std::printf("steps written to %s_{b_circles,c_line_images,d_vanishing_points,e_horizon,"
+                "f_rectified}.png\n", steps.c_str());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    return omnipara_samples::runMain(argc, argv, "omnipara_rectify", kKeys, run);
+}

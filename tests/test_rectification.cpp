@@ -1,0 +1,600 @@
+// Tests of the plane rectification (rectification.hpp, §3.2 of the paper): the plane's normal
+// from sets of parallel lines, exact without noise and with honest deviations under noise, the
+// automatic grouping, the rectifying maps, on simulated planes and on the rendered ceiling,
+// and the errors.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/omnipara.hpp>
+
+#ifdef OMNIPARA_HAVE_RENDERER
+#include <omnipara/renderer.hpp>
+#endif
+
+namespace {
+
+namespace op = cv::omnipara;
+
+double angleDeg(const cv::Vec3d& a, const cv::Vec3d& b)
+{
+    const double c = a.dot(b) / (cv::norm(a) * cv::norm(b));
+    return std::acos(std::max(-1.0, std::min(1.0, c))) * 180 / CV_PI;
+}
+
+/// A plane {X : N . X = -d} with two families of parallel lines, seen by a camera of 180
+/// degrees: the pixels of each visible line, its family, the true directions.
+struct PlaneScene
+{
+    cv::Matx33d K;
+    cv::Vec3d N, u1, u2;
+    std::vector<cv::Mat> lines;
+    std::vector<int> groups;
+};
+
+cv::Vec3d rotate(const cv::Vec3d& v, const cv::Vec3d& axisAngle)
+{
+    cv::Matx33d R;
+    cv::Rodrigues(axisAngle, R);
+    return R * v;
+}
+
+/// Lines of direction u on the plane through -d N, offsets k * spacing along w (the other
+/// in-plane direction), sampled every `step` meters out to `reach` from the foot.
+void addFamily(PlaneScene& s, const cv::Vec3d& u, const cv::Vec3d& w, int label, int count,
+               double spacing, double shift, double d, double reach, int points, cv::RNG& rng,
+               double sigma)
+{
+    const cv::Vec3d foot = -d * s.N;
+    for (int k = 0; k < count; ++k)
+    {
+        const cv::Vec3d base = foot + (shift + (k - count / 2) * spacing) * w;
+        std::vector<cv::Vec3d> X;
+        for (int i = 0; i < points; ++i)
+        {
+            const cv::Vec3d p = base + (-reach + 2 * reach * i / (points - 1)) * u;
+            // Within the camera's 180 degrees.
+            if (p[2] > 0.05 * cv::norm(p))
+                X.push_back(p);
+        }
+        if (X.size() < 5)
+            continue;
+        cv::Mat pixels;
+        op::projectPoints(X, pixels, s.K);
+        pixels = pixels.reshape(1, static_cast<int>(X.size())).clone();
+        for (int i = 0; i < pixels.rows; ++i)
+            for (int c = 0; c < 2; ++c)
+                pixels.at<double>(i, c) += sigma > 0 ? rng.gaussian(sigma) : 0.0;
+        s.lines.push_back(pixels);
+        s.groups.push_back(label);
+    }
+}
+
+/// A plane tilted `tilt` degrees from facing the camera's +z, with families meeting at
+/// `between` degrees (not 90, so nothing can lean on perpendicularity).
+PlaneScene planeScene(double sigma, cv::RNG& rng, double tilt = 25, double between = 70,
+                      int perFamily = 6, int points = 40)
+{
+    PlaneScene s;
+    s.K = op::composeCameraMatrix(150, cv::Point2d(320.4, 239.7));
+    s.N = rotate(cv::Vec3d(0, 0, -1), cv::Vec3d(tilt * CV_PI / 180, 0.3 * tilt * CV_PI / 180, 0));
+    const cv::Vec3d e1 = cv::normalize(cv::Vec3d(1, 0, 0) - cv::Vec3d(1, 0, 0).dot(s.N) * s.N);
+    const cv::Vec3d e2 = s.N.cross(e1);
+    const double b = between * CV_PI / 180, a = 0.4;
+    s.u1 = std::cos(a) * e1 + std::sin(a) * e2;
+    s.u2 = std::cos(a + b) * e1 + std::sin(a + b) * e2;
+    const cv::Vec3d w1 = cv::normalize(s.N.cross(s.u1)), w2 = cv::normalize(s.N.cross(s.u2));
+    addFamily(s, s.u1, w1, 0, perFamily, 0.6, 0.13, 1.5, 6, points, rng, sigma);
+    addFamily(s, s.u2, w2, 1, perFamily, 0.6, 0.21, 1.5, 6, points, rng, sigma);
+    return s;
+}
+
+cv::Vec3d toVec(const cv::Mat& m)
+{
+    return cv::Vec3d(m.reshape(1, 3));
+}
+
+/// The pixels of `pixels` in the rectified view (R, newK), by the view's own model.
+std::vector<cv::Point2d> toRectified(const cv::Mat& pixels, const cv::Matx33d& K,
+                                     const cv::Matx33d& R, const cv::Matx33d& newK)
+{
+    cv::Mat rays;
+    op::backprojectPoints(pixels, rays, K);
+    std::vector<cv::Point2d> out;
+    for (int i = 0; i < static_cast<int>(rays.total()); ++i)
+    {
+        const cv::Vec3d v = newK * (R * rays.at<cv::Vec3d>(i));
+        out.emplace_back(v[0] / v[2], v[1] / v[2]);
+    }
+    return out;
+}
+
+/// The angle in degrees between the two families in the rectified view: a straight line
+/// fitted to each line in the view, the mean direction of each family (axial, so doubled
+/// angles), then their difference. Also the largest RMS distance of a line's points from its
+/// straight line.
+double rectifiedAngle(const std::vector<cv::Mat>& lines, const std::vector<int>& groups,
+                      int g0, int g1, const cv::Matx33d& K, const cv::Matx33d& R,
+                      const cv::Matx33d& newK, double* worstStraightness = nullptr)
+{
+    double c[2] = {0, 0}, s[2] = {0, 0};
+    double worst = 0;
+    for (size_t j = 0; j < lines.size(); ++j)
+    {
+        const int slot = groups[j] == g0 ? 0 : groups[j] == g1 ? 1 : -1;
+        if (slot < 0)
+            continue;
+        const std::vector<cv::Point2d> q = toRectified(lines[j], K, R, newK);
+        cv::Vec4d line;
+        cv::fitLine(q, line, cv::DIST_L2, 0, 1e-9, 1e-9);
+        double sum2 = 0;
+        for (const cv::Point2d& p : q)
+            sum2 += std::pow((p.x - line[2]) * line[1] - (p.y - line[3]) * line[0], 2);
+        worst = std::max(worst, std::sqrt(sum2 / q.size()));
+        const double t = std::atan2(line[1], line[0]);
+        c[slot] += std::cos(2 * t) * q.size();
+        s[slot] += std::sin(2 * t) * q.size();
+    }
+    if (worstStraightness)
+        *worstStraightness = worst;
+    double diff = std::abs(std::atan2(s[0], c[0]) - std::atan2(s[1], c[1])) / 2 * 180 / CV_PI;
+    if (diff > 90)
+        diff = 180 - diff;
+    return diff;
+}
+
+TEST(EstimatePlaneOrientation, ExactWithoutNoise)
+{
+    cv::RNG rng(1);
+    const PlaneScene s = planeScene(0, rng);
+    ASSERT_GE(s.lines.size(), 8u);
+    for (int flags : {0, static_cast<int>(op::PLANE_CLOSED_FORM)})
+    {
+        cv::Mat normal, vps, horizon, stdDev;
+        const double rms = op::estimatePlaneOrientation(s.lines, s.groups, s.K, normal, stdDev,
+                                                        vps, horizon, flags);
+        EXPECT_LT(rms, 1e-8);
+        // Sign included: the normal faces the viewpoint.
+        EXPECT_LT(angleDeg(toVec(normal), s.N), 1e-7) << flags;
+        ASSERT_EQ(vps.rows, 4);
+        ASSERT_EQ(vps.type(), CV_64FC2);
+        // The vanishing points are the images of +-u, the first of each pair with u_z >= 0.
+        for (int g = 0; g < 2; ++g)
+        {
+            cv::Vec3d u = g == 0 ? s.u1 : s.u2;
+            if (u[2] < 0)
+                u = -u;
+            cv::Mat expected;
+            op::projectPoints(std::vector<cv::Vec3d>{u, -u}, expected, s.K);
+            for (int k = 0; k < 2; ++k)
+                EXPECT_LT(cv::norm(vps.at<cv::Vec2d>(2 * g + k) - expected.at<cv::Vec2d>(k)),
+                          1e-6 * (1 + cv::norm(expected.at<cv::Vec2d>(k))));
+        }
+        // The horizon passes through the vanishing points and is the normal's line image.
+        const cv::Matx33d H(horizon);
+        const cv::Matx33d expectedH = op::lineImageConic(s.N, s.K);
+        EXPECT_LT(std::min(cv::norm(H - expectedH), cv::norm(H + expectedH)), 1e-8);
+        if (flags == 0)
+        {
+            ASSERT_EQ(stdDev.total(), 3u);
+            EXPECT_LT(cv::norm(stdDev), 1e-8);
+        }
+        else
+            EXPECT_TRUE(stdDev.empty());
+    }
+}
+
+TEST(EstimatePlaneOrientation, NormalFacesTheViewpointForPlanesOnEitherSide)
+{
+    cv::RNG rng(2);
+    // A floor below a camera looking up at its mirror sees the plane near the horizon circle:
+    // the plane z = -0.3 (normal +z) seen within 180 degrees needs rays with z >= 0, so use a
+    // wall beside the camera instead: plane x = 1, normal (-1, 0, 0).
+    PlaneScene s;
+    s.K = op::composeCameraMatrix(150, cv::Point2d(320, 240));
+    s.N = cv::Vec3d(-1, 0, 0);
+    s.u1 = cv::normalize(cv::Vec3d(0, 1, 1));
+    s.u2 = cv::normalize(cv::Vec3d(0, 1, -0.3));
+    addFamily(s, s.u1, cv::normalize(s.N.cross(s.u1)), 0, 6, 0.4, 0.1, 1.0, 5, 40, rng, 0);
+    addFamily(s, s.u2, cv::normalize(s.N.cross(s.u2)), 1, 6, 0.4, 0.1, 1.0, 5, 40, rng, 0);
+    cv::Mat normal;
+    op::estimatePlaneOrientation(s.lines, s.groups, s.K, normal);
+    EXPECT_LT(angleDeg(toVec(normal), s.N), 1e-6);
+}
+
+TEST(EstimatePlaneOrientation, DeviationsAreHonestUnderNoise)
+{
+    // Monte Carlo: the RMS angle between estimate and truth against the predicted RMS angle
+    // (the root sum of squares of the three deviations), and the refinement no worse than
+    // the paper's closed form.
+    cv::RNG rng(12345);
+    const int trials = 150;
+    const double sigma = 0.5;
+    double sumErr2 = 0, sumPred2 = 0, sumClosed2 = 0;
+    for (int t = 0; t < trials; ++t)
+    {
+        const PlaneScene s = planeScene(sigma, rng, 30, 70, 5, 30);
+        cv::Mat normal, stdDev, closed;
+        op::estimatePlaneOrientation(s.lines, s.groups, s.K, normal, stdDev);
+        op::estimatePlaneOrientation(s.lines, s.groups, s.K, closed, cv::noArray(), cv::noArray(),
+                                     cv::noArray(), op::PLANE_CLOSED_FORM);
+        sumErr2 += std::pow(angleDeg(toVec(normal), s.N) * CV_PI / 180, 2);
+        sumClosed2 += std::pow(angleDeg(toVec(closed), s.N) * CV_PI / 180, 2);
+        sumPred2 += std::pow(cv::norm(stdDev), 2);
+    }
+    const double rmsErr = std::sqrt(sumErr2 / trials), rmsPred = std::sqrt(sumPred2 / trials);
+    // 150 trials of a 2-degree-of-freedom error: the RMS is known to about +-6 %.
+    EXPECT_GT(rmsErr / rmsPred, 0.8) << rmsErr << " vs predicted " << rmsPred;
+    EXPECT_LT(rmsErr / rmsPred, 1.25) << rmsErr << " vs predicted " << rmsPred;
+    EXPECT_LE(rmsErr, 1.05 * std::sqrt(sumClosed2 / trials));
+    std::printf("[ info     ] sigma %.2f px, %d trials: RMS normal error %.5f deg (closed form "
+                "%.5f deg), predicted %.5f deg\n", sigma, trials, rmsErr * 180 / CV_PI,
+                std::sqrt(sumClosed2 / trials) * 180 / CV_PI, rmsPred * 180 / CV_PI);
+}
+
+TEST(EstimatePlaneOrientation, MoreThanTwoSetsShareOneHorizon)
+{
+    cv::RNG rng(3);
+    PlaneScene s = planeScene(0, rng);
+    const double a = 2.0;
+    const cv::Vec3d e1 = cv::normalize(s.u1), e2 = cv::normalize(s.N.cross(e1));
+    const cv::Vec3d u3 = std::cos(a) * e1 + std::sin(a) * e2;
+    addFamily(s, u3, cv::normalize(s.N.cross(u3)), 7, 4, 0.5, 0.05, 1.5, 6, 40, rng, 0);
+    cv::Mat normal, vps;
+    op::estimatePlaneOrientation(s.lines, s.groups, s.K, normal, cv::noArray(), vps);
+    EXPECT_LT(angleDeg(toVec(normal), s.N), 1e-7);
+    EXPECT_EQ(vps.rows, 6);
+}
+
+TEST(GroupParallelLineImages, FindsTheFamiliesWithoutLabels)
+{
+    cv::RNG rng(4);
+    const PlaneScene s = planeScene(0.3, rng);
+    // A line image of neither family is left out.
+    std::vector<cv::Mat> lines = s.lines;
+    std::vector<cv::Vec3d> odd = {cv::Vec3d(0.5, 0.2, 1), cv::Vec3d(0.9, -0.4, 1.5)};
+    cv::Mat oddPixels;
+    op::projectPoints(odd, oddPixels, s.K);
+    std::vector<cv::Vec3d> oddDense;
+    for (int i = 0; i < 30; ++i)
+        oddDense.push_back(odd[0] + (odd[1] - odd[0]) * (i / 29.0));
+    op::projectPoints(oddDense, oddPixels, s.K);
+    lines.push_back(oddPixels.reshape(1, 30).clone());
+
+    cv::Mat groups, directions;
+    const int count = op::groupParallelLineImages(lines, s.K, groups, directions);
+    ASSERT_EQ(count, 2);
+    ASSERT_EQ(groups.total(), lines.size());
+    ASSERT_EQ(groups.type(), CV_32S);
+    EXPECT_EQ(groups.at<int>(static_cast<int>(lines.size()) - 1), -1);
+    // The found sets are the families, up to their numbering.
+    const int first = groups.at<int>(0);
+    for (size_t j = 0; j < s.lines.size(); ++j)
+        EXPECT_EQ(groups.at<int>(static_cast<int>(j)) == first, s.groups[j] == s.groups[0]) << j;
+    for (int g = 0; g < 2; ++g)
+    {
+        const cv::Vec3d u = directions.at<cv::Vec3d>(g);
+        EXPECT_GE(u[2], 0);
+        EXPECT_LT(std::min(angleDeg(u, s.u1), std::min(angleDeg(u, -s.u1),
+                  std::min(angleDeg(u, s.u2), angleDeg(u, -s.u2)))), 0.5);
+    }
+    // The labels go straight into estimatePlaneOrientation.
+    cv::Mat normal;
+    op::estimatePlaneOrientation(lines, groups, s.K, normal);
+    EXPECT_LT(angleDeg(toVec(normal), s.N), 0.5);
+
+    op::LineGroupingParams params;
+    params.maxGroups = 1;
+    EXPECT_EQ(op::groupParallelLineImages(lines, s.K, groups, cv::noArray(), params), 1);
+    params.minLines = 100;
+    params.maxGroups = 0;
+    EXPECT_EQ(op::groupParallelLineImages(lines, s.K, groups, cv::noArray(), params), 0);
+    EXPECT_EQ(cv::countNonZero(groups == -1), static_cast<int>(lines.size()));
+}
+
+TEST(EstimatePlaneOrientation, RejectsBadInput)
+{
+    cv::RNG rng(5);
+    const PlaneScene s = planeScene(0, rng);
+    cv::Mat normal;
+    auto message = [&](const std::vector<cv::Mat>& lines, const std::vector<int>& groups,
+                       int flags = 0) {
+        try
+        {
+            op::estimatePlaneOrientation(lines, groups, s.K, normal, cv::noArray(),
+                                         cv::noArray(), cv::noArray(), flags);
+        }
+        catch (const cv::Exception& e)
+        {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    // One set only.
+    std::vector<int> oneSet(s.groups.size(), 0);
+    EXPECT_NE(message(s.lines, oneSet).find("at least two sets"), std::string::npos);
+    // A set of one line image.
+    std::vector<int> single = s.groups;
+    for (size_t j = 0; j < single.size(); ++j)
+        if (single[j] == 1)
+            single[j] = -1;
+    single[s.groups.size() - 1] = 1;
+    EXPECT_NE(message(s.lines, single).find("set 1 has one line image"), std::string::npos);
+    // Two sets of the same family: their directions coincide.
+    std::vector<cv::Mat> family;
+    std::vector<int> split;
+    for (size_t j = 0; j < s.lines.size(); ++j)
+        if (s.groups[j] == 0)
+        {
+            family.push_back(s.lines[j]);
+            split.push_back(static_cast<int>(family.size()) % 2);
+        }
+    EXPECT_NE(message(family, split).find("directions of the sets coincide"), std::string::npos);
+    // A set whose line images coincide: no axis.
+    std::vector<cv::Mat> twice = {s.lines[0], s.lines[0].clone(), s.lines.back(),
+                                  s.lines[s.lines.size() - 2]};
+    EXPECT_NE(message(twice, {0, 0, 1, 1}).find("coincide, so the axis"), std::string::npos);
+    // Labels that do not match the line images, unknown flags, too few points.
+    EXPECT_NE(message(s.lines, {0, 1}).find("one label per line image"), std::string::npos);
+    EXPECT_NE(message(s.lines, s.groups, 8).find("unknown flags"), std::string::npos);
+    std::vector<cv::Mat> shortLine = s.lines;
+    shortLine[0] = s.lines[0].rowRange(0, 2).clone();
+    EXPECT_NE(message(shortLine, s.groups).find("line image 0 has 2 distinct points"),
+              std::string::npos);
+    EXPECT_THROW(op::estimatePlaneOrientation(s.lines[0], s.groups, s.K, normal), cv::Exception);
+}
+
+TEST(GroupParallelLineImages, RejectsBadParameters)
+{
+    cv::RNG rng(6);
+    const PlaneScene s = planeScene(0, rng);
+    cv::Mat groups;
+    op::LineGroupingParams params;
+    params.minLines = 2;
+    EXPECT_THROW(op::groupParallelLineImages(s.lines, s.K, groups, cv::noArray(), params),
+                 cv::Exception);
+    params = op::LineGroupingParams();
+    params.angleTolerance = 0;
+    EXPECT_THROW(op::groupParallelLineImages(s.lines, s.K, groups, cv::noArray(), params),
+                 cv::Exception);
+    params = op::LineGroupingParams();
+    params.maxGroups = -1;
+    EXPECT_THROW(op::groupParallelLineImages(s.lines, s.K, groups, cv::noArray(), params),
+                 cv::Exception);
+}
+
+TEST(PlaneViewRotation, LooksAtThePlaneAndTurnsAboutItsNormal)
+{
+    const cv::Vec3d N = cv::normalize(cv::Vec3d(0.2, -0.3, -0.9));
+    const cv::Matx33d R = op::planeViewRotation(N);
+    EXPECT_LT(cv::norm(R * R.t() - cv::Matx33d::eye()), 1e-12);
+    EXPECT_NEAR(cv::determinant(R), 1, 1e-12);
+    // Its z axis (third row) goes towards the plane; its x axis is the camera's x on the plane.
+    EXPECT_LT(cv::norm(cv::Vec3d(R(2, 0), R(2, 1), R(2, 2)) + N), 1e-12);
+    EXPECT_NEAR(R(0, 0), cv::norm(cv::Vec3d(1, 0, 0) - N[0] * N), 1e-12);
+    const cv::Matx33d R30 = op::planeViewRotation(N, 30);
+    // Turning by 30 degrees: the same z axis, x turned towards y.
+    const cv::Vec3d x(R(0, 0), R(0, 1), R(0, 2)), y(R(1, 0), R(1, 1), R(1, 2));
+    const cv::Vec3d x30(R30(0, 0), R30(0, 1), R30(0, 2));
+    EXPECT_LT(cv::norm(x30 - (std::cos(CV_PI / 6) * x + std::sin(CV_PI / 6) * y)), 1e-12);
+    // A normal along the camera's x axis still gives a rotation.
+    const cv::Matx33d Rx = op::planeViewRotation(cv::Vec3d(-2, 0, 0));
+    EXPECT_LT(cv::norm(Rx * Rx.t() - cv::Matx33d::eye()), 1e-12);
+    EXPECT_THROW(op::planeViewRotation(cv::Vec3d(0, 0, 0)), cv::Exception);
+    EXPECT_THROW(op::planeViewRotation(cv::Mat::zeros(2, 1, CV_64F)), cv::Exception);
+}
+
+TEST(InitRectifyMaps, MapsPlanePointsToTheirPixels)
+{
+    cv::RNG rng(7);
+    const PlaneScene s = planeScene(0, rng);
+    const cv::Size size(400, 300);
+    const double scale = 120;
+    cv::Mat map1, map2, newK, R;
+    op::initRectifyMaps(s.K, s.N, size, scale, CV_32FC1, map1, map2, 20, cv::Point2d(0.1, -0.2),
+                        360, newK, R);
+    ASSERT_EQ(map1.size(), size);
+    // A plane point at (x, y) from the foot, in the view's axes, at distance d.
+    const cv::Matx33d Rm(R), Km(newK);
+    EXPECT_NEAR(Km(0, 0), scale, 0);
+    EXPECT_NEAR(Km(0, 2), (size.width - 1) / 2.0 - scale * 0.1, 1e-12);
+    const double d = 1.5;
+    for (double x : {-0.3, 0.0, 0.4})
+        for (double y : {-0.2, 0.1, 0.3})
+        {
+            const cv::Vec3d X = Rm.t() * cv::Vec3d(x * d, y * d, d);
+            EXPECT_NEAR(X.dot(s.N), -d, 1e-12);  // on the plane
+            cv::Mat pix;
+            op::projectPoints(std::vector<cv::Vec3d>{X}, pix, s.K);
+            const cv::Point2d q(Km(0, 2) + scale * x, Km(1, 2) + scale * y);
+            const cv::Point2d p(pix.at<cv::Vec2d>(0)[0], pix.at<cv::Vec2d>(0)[1]);
+            // The map at the integer pixel nearest q, against the pixel of its own ray.
+            const cv::Point qi(cvRound(q.x), cvRound(q.y));
+            const cv::Vec3d Xi = Rm.t() * (Km.inv() * cv::Vec3d(qi.x, qi.y, 1));
+            op::projectPoints(std::vector<cv::Vec3d>{Xi}, pix, s.K);
+            EXPECT_NEAR(map1.at<float>(qi), pix.at<cv::Vec2d>(0)[0], 1e-3);
+            EXPECT_NEAR(map2.at<float>(qi), pix.at<cv::Vec2d>(0)[1], 1e-3);
+            EXPECT_LT(cv::norm(cv::Point2d(map1.at<float>(qi), map2.at<float>(qi)) - p), 3.0);
+        }
+    // The same maps as initUnwarpMaps with that rotation and matrix.
+    cv::Mat u1, u2;
+    op::initUnwarpMaps(s.K, cv::noArray(), 1.0, R, newK, size, CV_32FC1, u1, u2);
+    EXPECT_EQ(cv::norm(u1, map1, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(u2, map2, cv::NORM_INF), 0);
+    EXPECT_THROW(op::initRectifyMaps(s.K, s.N, size, 0, CV_32FC1, map1, map2), cv::Exception);
+    EXPECT_THROW(op::initRectifyMaps(s.K, cv::Vec3d(0, 0, 0), size, 10, CV_32FC1, map1, map2),
+                 cv::Exception);
+}
+
+TEST(InitRectifyMaps, UnwarperViewMakesTheSameImage)
+{
+    const cv::Matx33d K = op::composeCameraMatrix(60, cv::Point2d(127.5, 127.5));
+    cv::Mat src(256, 256, CV_8UC1);
+    cv::RNG rng(8);
+    rng.fill(src, cv::RNG::UNIFORM, 0, 256);
+    cv::GaussianBlur(src, src, cv::Size(0, 0), 2);
+    const cv::Vec3d N = cv::normalize(cv::Vec3d(0.3, 0.1, -1));
+    const cv::Size size(200, 160);
+    cv::Mat map1, map2, newK, R, viaMaps, viaView;
+    op::initRectifyMaps(K, N, size, 80, CV_16SC2, map1, map2, 15, cv::Point2d(), 360, newK, R);
+    op::Unwarper::create(map1, map2, src.size(), CV_8UC1)->apply(src, viaMaps);
+    cv::Ptr<op::Unwarper> view = op::Unwarper::createView(K, cv::noArray(), 1.0,
+                                                          op::VIEW_PERSPECTIVE, newK, size,
+                                                          src.size(), CV_8UC1);
+    view->setRotation(R);
+    view->apply(src, viaView);
+    EXPECT_LE(cv::norm(viaMaps, viaView, cv::NORM_INF), 8);
+    cv::Mat diff;
+    cv::absdiff(viaMaps, viaView, diff);
+    EXPECT_LT(cv::mean(diff)[0], 0.2);
+    cv::Mat reference;
+    cv::remap(src, reference, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    EXPECT_LE(cv::norm(reference, viaMaps, cv::NORM_INF), 1);
+}
+
+/// The edges of a ground truth: points, and the family from the 3D direction (x or y bars).
+struct CeilingLines
+{
+    cv::Matx33d K;
+    cv::Vec3d N;
+    std::vector<cv::Mat> lines;
+    std::vector<int> groups;
+};
+
+#ifdef OMNIPARA_HAVE_RENDERER
+CeilingLines fromTruth(const cv::omnipara::render::GroundTruth& truth, const cv::Matx33d& K,
+                       const cv::Vec3d& worldX, int minPoints)
+{
+    CeilingLines c;
+    c.K = K;
+    for (const auto& plane : truth.planes)
+        if (plane.name == "ceiling")
+            c.N = plane.normal;
+    for (const auto& e : truth.edges)
+    {
+        if (e.points.rows < minPoints)
+            continue;
+        const cv::Vec3d d = cv::normalize(e.edge.b - e.edge.a);
+        c.lines.push_back(e.points);
+        c.groups.push_back(std::abs(d.dot(worldX)) > 0.7 ? 0 : 1);
+    }
+    return c;
+}
+#endif
+
+CeilingLines bundledCeiling()
+{
+    CeilingLines c;
+    cv::FileStorage fs(std::string(OMNIPARA_DATA_DIR) + "/render/ceiling.yml.gz",
+                       cv::FileStorage::READ);
+    if (!fs.isOpened())
+        return c;
+    cv::Mat K, n;
+    fs["camera_matrix"] >> K;
+    c.K = cv::Matx33d(K);
+    fs["planes"][0]["normal"] >> n;
+    c.N = toVec(n);
+    for (const cv::FileNode& e : fs["edges"])
+    {
+        cv::Mat points, p0, p1;
+        e["points"] >> points;
+        e["p0"] >> p0;
+        e["p1"] >> p1;
+        if (points.rows < 10)
+            continue;
+        const cv::Vec3d d = cv::normalize(toVec(p1) - toVec(p0));
+        c.lines.push_back(points);
+        c.groups.push_back(std::abs(d[0]) > 0.7 ? 0 : 1);
+    }
+    return c;
+}
+
+/// Gaussian noise of sigma pixels on every point (seeded).
+std::vector<cv::Mat> noisy(const std::vector<cv::Mat>& lines, double sigma, uint64 seed)
+{
+    cv::RNG rng(seed);
+    std::vector<cv::Mat> out;
+    for (const cv::Mat& l : lines)
+    {
+        cv::Mat n;
+        l.reshape(1, l.rows).convertTo(n, CV_64F);
+        cv::Mat noise(n.size(), CV_64F);
+        rng.fill(noise, cv::RNG::NORMAL, 0, sigma);
+        out.push_back(n + noise);
+    }
+    return out;
+}
+
+void checkCeiling(const CeilingLines& c, const std::string& what)
+{
+    SCOPED_TRACE(what);
+    ASSERT_GE(c.lines.size(), 10u);
+    // Half a pixel of noise on the ground truth's points, the precision of an edge detector.
+    const std::vector<cv::Mat> lines = noisy(c.lines, 0.5, 11);
+    cv::Mat normal, stdDev;
+    op::estimatePlaneOrientation(lines, c.groups, c.K, normal, stdDev);
+    EXPECT_LT(angleDeg(toVec(normal), c.N), 0.5);
+    // The predicted deviation agrees with the error to a few sigma.
+    EXPECT_LT(angleDeg(toVec(normal), c.N) * CV_PI / 180, 4 * cv::norm(stdDev) + 1e-6);
+
+    // In the rectified view the families meet at 90 degrees (the bars are perpendicular; the
+    // estimate did not use it) and every line is straight.
+    cv::Mat newK, R, map1, map2;
+    op::initRectifyMaps(c.K, normal, cv::Size(400, 400), 100, CV_32FC1, map1, map2, 0,
+                        cv::Point2d(), 360, newK, R);
+    const double angle = rectifiedAngle(lines, c.groups, 0, 1, c.K, cv::Matx33d(R),
+                                        cv::Matx33d(newK));
+    EXPECT_NEAR(angle, 90, 0.5);
+
+    // The same through the automatic grouping.
+    cv::Mat groups;
+    const int count = op::groupParallelLineImages(lines, c.K, groups);
+    ASSERT_GE(count, 2);
+    cv::Mat autoNormal;
+    op::estimatePlaneOrientation(lines, groups, c.K, autoNormal);
+    EXPECT_LT(angleDeg(toVec(autoNormal), c.N), 0.5);
+    std::vector<int> g(groups.begin<int>(), groups.end<int>());
+    op::initRectifyMaps(c.K, autoNormal, cv::Size(400, 400), 100, CV_32FC1, map1, map2, 0,
+                        cv::Point2d(), 360, newK, R);
+    const double autoAngle = rectifiedAngle(lines, g, 0, 1, c.K, cv::Matx33d(R), cv::Matx33d(newK));
+    EXPECT_NEAR(autoAngle, 90, 0.5);
+    std::printf("[ info     ] %s: %zu line images; labelled: normal error %.4f deg (predicted "
+                "std %.4f deg), families at %.4f deg; grouped automatically into %d sets: normal "
+                "error %.4f deg, families at %.4f deg\n", what.c_str(), lines.size(),
+                angleDeg(toVec(normal), c.N), cv::norm(stdDev) * 180 / CV_PI, angle, count,
+                angleDeg(toVec(autoNormal), c.N), autoAngle);
+}
+
+TEST(RectifyCeiling, BundledRenderFacingTheCeiling)
+{
+    const CeilingLines c = bundledCeiling();
+    checkCeiling(c, "data/render/ceiling");
+}
+
+#ifdef OMNIPARA_HAVE_RENDERER
+TEST(RectifyCeiling, RenderedTiltedPoses)
+{
+    namespace r = cv::omnipara::render;
+    const r::Scene scene = r::makeScene("ceiling");
+    const r::Renderer renderer(scene);
+    r::Device device;
+    device.imageSize = cv::Size(512, 512);
+    device.f = 110;
+    device.center = cv::Point2d(255.3, 256.8);
+    for (int pose : {1, 2})
+    {
+        const r::Pose p = scene.posePresets[pose];
+        const r::GroundTruth truth = renderer.groundTruth(device, p);
+        // The world's x axis in the camera frame.
+        const cv::Vec3d worldX = p.R.t() * cv::Vec3d(1, 0, 0);
+        checkCeiling(fromTruth(truth, device.cameraMatrix(), worldX, 10),
+                     "pose " + std::to_string(pose));
+    }
+}
+#endif
+
+}  // namespace
