@@ -2,13 +2,20 @@
 // from sets of parallel lines, exact without noise and with honest deviations under noise, the
 // automatic grouping, the rectifying maps, on simulated planes and on the rendered ceiling,
 // and the errors.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
 
@@ -145,6 +152,118 @@ double rectifiedAngle(const std::vector<cv::Mat>& lines, const std::vector<int>&
     if (diff > 90)
         diff = 180 - diff;
     return diff;
+}
+
+/// The two dominant edge orientations of an 8-bit image, in radians modulo pi, measured from
+/// its gradients alone over the pixels where `valid` is set: the histogram of gradient
+/// orientations (weighted by magnitude), its two highest peaks at least 30 degrees apart, each
+/// refined to the weighted mean orientation within 10 degrees of it, over the whole image and
+/// over each of its four quadrants.
+struct EdgeFamilies
+{
+    double whole[2];
+    double quadrant[4][2];
+};
+
+EdgeFamilies edgeFamilies(const cv::Mat& gray, const cv::Mat& valid)
+{
+    cv::Mat gx, gy, f;
+    gray.convertTo(f, CV_32F);
+    // Smoothed, then Scharr's kernel: a 3x3 Sobel alone bends orientations by up to a degree.
+    cv::GaussianBlur(f, f, cv::Size(0, 0), 1.5);
+    cv::Scharr(f, gx, CV_32F, 1, 0);
+    cv::Scharr(f, gy, CV_32F, 0, 1);
+    const int bins = 720;
+    std::vector<double> hist(bins, 0.0);
+    std::vector<double> theta, weight;
+    std::vector<int> quadrant;
+    for (int y = 0; y < gray.rows; ++y)
+        for (int x = 0; x < gray.cols; ++x)
+        {
+            if (!valid.at<uchar>(y, x))
+                continue;
+            const double a = gx.at<float>(y, x), b = gy.at<float>(y, x);
+            const double m = std::sqrt(a * a + b * b);
+            if (m < 100)
+                continue;
+            double t = std::atan2(b, a);
+            if (t < 0)
+                t += CV_PI;
+            if (t >= CV_PI)
+                t -= CV_PI;
+            theta.push_back(t);
+            weight.push_back(m);
+            quadrant.push_back((2 * y >= gray.rows ? 2 : 0) + (2 * x >= gray.cols ? 1 : 0));
+            hist[std::min(bins - 1, static_cast<int>(t / CV_PI * bins))] += m;
+        }
+    std::vector<double> smooth(bins, 0.0);
+    for (int i = 0; i < bins; ++i)
+        for (int k = -8; k <= 8; ++k)
+            smooth[i] += std::exp(-k * k / 32.0) * hist[(i + k + bins) % bins];
+    auto binDistance = [&](int a, int b) {
+        const int d = std::abs(a - b) % bins;
+        return std::min(d, bins - d);
+    };
+    const int p1 = static_cast<int>(std::max_element(smooth.begin(), smooth.end()) - smooth.begin());
+    int p2 = -1;
+    for (int i = 0; i < bins; ++i)
+        if (binDistance(i, p1) >= bins / 6 && (p2 < 0 || smooth[i] > smooth[p2]))
+            p2 = i;
+    auto refinePeak = [&](double center, int which) {
+        for (int pass = 0; pass < 3; ++pass)
+        {
+            double sw = 0, st = 0;
+            for (size_t i = 0; i < theta.size(); ++i)
+            {
+                if (which >= 0 && quadrant[i] != which)
+                    continue;
+                double d = theta[i] - center;
+                d -= CV_PI * std::round(d / CV_PI);
+                if (std::abs(d) < 10 * CV_PI / 180)
+                {
+                    sw += weight[i];
+                    st += weight[i] * d;
+                }
+            }
+            center += sw > 0 ? st / sw : 0.0;
+        }
+        return center;
+    };
+    EdgeFamilies out;
+    const int peaks[2] = {p1, p2};
+    for (int k = 0; k < 2; ++k)
+    {
+        out.whole[k] = refinePeak((peaks[k] + 0.5) * CV_PI / bins, -1);
+        for (int q = 0; q < 4; ++q)
+            out.quadrant[q][k] = refinePeak(out.whole[k], q);
+    }
+    return out;
+}
+
+/// The angle in degrees between two orientations modulo pi, in [0, 90].
+double orientationAngle(double a, double b)
+{
+    double d = std::fmod(std::abs(a - b) * 180 / CV_PI, 180.0);
+    return d > 90 ? 180 - d : d;
+}
+
+/// The pixels of a rectified view (CV_32FC1 maps) that show the mirror well: away from the
+/// lens disc on the axis and from the rim, where the source's pixels are stretched most.
+cv::Mat rectifiedValid(const cv::Mat& map1, const cv::Mat& map2, const cv::Matx33d& K)
+{
+    double f, aspect, skew;
+    cv::Point2d center;
+    op::decomposeCameraMatrix(K, f, center, aspect, skew);
+    cv::Mat valid(map1.size(), CV_8U);
+    for (int y = 0; y < map1.rows; ++y)
+        for (int x = 0; x < map1.cols; ++x)
+        {
+            const double r = std::hypot(map1.at<float>(y, x) - center.x,
+                                        map2.at<float>(y, x) - center.y) / (2 * f);
+            valid.at<uchar>(y, x) = map1.at<float>(y, x) >= 0 && r > 0.25 && r < 0.9 ? 255 : 0;
+        }
+    cv::erode(valid, valid, cv::Mat(), cv::Point(-1, -1), 3);
+    return valid;
 }
 
 TEST(EstimatePlaneOrientation, ExactWithoutNoise)
@@ -596,5 +715,161 @@ TEST(RectifyCeiling, RenderedTiltedPoses)
     }
 }
 #endif
+
+/// The ground truth of a bundled render: its camera, the ceiling's normal, its edge points.
+CeilingLines bundledTruth(const std::string& name)
+{
+    CeilingLines c;
+    cv::FileStorage fs(std::string(OMNIPARA_DATA_DIR) + "/render/" + name + ".yml.gz",
+                       cv::FileStorage::READ);
+    if (!fs.isOpened())
+        return c;
+    cv::Mat K, n;
+    fs["camera_matrix"] >> K;
+    c.K = cv::Matx33d(K);
+    fs["planes"][0]["normal"] >> n;
+    c.N = toVec(n);
+    for (const cv::FileNode& e : fs["edges"])
+    {
+        cv::Mat points;
+        e["points"] >> points;
+        if (points.rows >= 10)
+            c.lines.push_back(points);
+    }
+    return c;
+}
+
+TEST(RectifyCeiling, RenderedPicturesRectifyToRightAngles)
+{
+    // The picture itself, remapped to the plane: the bars' edge directions are measured from
+    // the rectified image's gradients, not from the line images.
+    for (const std::string name : {"ceiling", "ceiling_tilted"})
+    {
+        SCOPED_TRACE(name);
+        const CeilingLines c = bundledTruth(name);
+        ASSERT_GE(c.lines.size(), 10u);
+        const cv::Mat picture = cv::imread(std::string(OMNIPARA_DATA_DIR) + "/render/" + name +
+                                           ".png", cv::IMREAD_GRAYSCALE);
+        ASSERT_FALSE(picture.empty());
+        const std::vector<cv::Mat> lines = noisy(c.lines, 0.5, 21);
+        cv::Mat groups, normal;
+        ASSERT_GE(op::groupParallelLineImages(lines, c.K, groups), 2);
+        op::estimatePlaneOrientation(lines, groups, c.K, normal);
+        EXPECT_LT(angleDeg(toVec(normal), c.N), 0.5);
+
+        const cv::Size size(400, 400);
+        auto measure = [&](const cv::Vec3d& n) {
+            cv::Mat map1, map2, rectified;
+            op::initRectifyMaps(c.K, n, size, 200, CV_32FC1, map1, map2);
+            cv::remap(picture, rectified, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+            const EdgeFamilies e = edgeFamilies(rectified, rectifiedValid(map1, map2, c.K));
+            return orientationAngle(e.whole[0], e.whole[1]);
+        };
+        const double angle = measure(toVec(normal));
+        EXPECT_NEAR(angle, 90, 0.5);
+        // The measurement sees a wrong normal: 3 degrees off about an axis between the
+        // families, the tilted view's families are not square. (Facing the ceiling, a tilt
+        // makes each family converge symmetrically and leaves the mean angle near 90.)
+        const cv::Vec3d wrong = cv::Matx33d(op::viewRotation(30, 3, 0)).t() * toVec(normal);
+        const double wrongAngle = measure(wrong);
+        if (name == "ceiling_tilted")
+        {
+            EXPECT_GT(std::abs(wrongAngle - 90), 1.0);
+        }
+        std::printf("[ info     ] %s.png rectified: edge families at %.3f deg (with the normal "
+                    "3 deg off: %.3f deg)\n", name.c_str(), angle, wrongAngle);
+    }
+}
+
+struct SampleRun
+{
+    int status;
+    std::string out, err;
+};
+
+std::string slurp(const std::string& path)
+{
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string tempPath(const std::string& name)
+{
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return ::testing::TempDir() + "/omnipara_" + std::to_string(getpid()) + "_" + info->name() +
+           "_" + name;
+}
+
+SampleRun runRectify(const std::string& args)
+{
+    const std::string out = tempPath("stdout.txt"), err = tempPath("stderr.txt");
+    const std::string command = std::string(OMNIPARA_SAMPLES_DIR) + "/omnipara_rectify " + args +
+                                " >" + out + " 2>" + err + " </dev/null";
+    const int status = std::system(command.c_str());
+    return {status, slurp(out), slurp(err)};
+}
+
+TEST(OmniparaRectify, WritesTheRectifiedImageAndTheStepsOfFigure5)
+{
+    const std::string data = std::string(OMNIPARA_DATA_DIR) + "/render/ceiling_tilted";
+    const std::string output = tempPath("rectified.png"), steps = tempPath("fig5");
+    const SampleRun run = runRectify("--image=" + data + ".png --camera=" + data + ".yml.gz" +
+                                     " --points=" + data + ".yml.gz --output=" + output +
+                                     " --size=300x200 --steps=" + steps);
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find("2 sets of parallel lines"), std::string::npos) << run.out;
+    // The printed normal is the ground truth's.
+    const size_t at = run.out.find("plane normal (");
+    ASSERT_NE(at, std::string::npos) << run.out;
+    cv::Vec3d n;
+    ASSERT_EQ(std::sscanf(run.out.c_str() + at, "plane normal (%lf, %lf, %lf)", &n[0], &n[1], &n[2]), 3);
+    EXPECT_LT(angleDeg(n, bundledTruth("ceiling_tilted").N), 0.01);
+    const cv::Mat rectified = cv::imread(output);
+    EXPECT_EQ(rectified.size(), cv::Size(300, 200));
+    for (const char* step : {"_b_circles", "_c_line_images", "_d_vanishing_points", "_e_horizon",
+                             "_f_rectified"})
+        EXPECT_FALSE(cv::imread(steps + step + ".png").empty()) << step;
+    EXPECT_EQ(cv::norm(cv::imread(steps + "_f_rectified.png"), rectified, cv::NORM_INF), 0);
+}
+
+TEST(OmniparaRectify, FailsWithOneLineOnBadInput)
+{
+    const std::string data = std::string(OMNIPARA_DATA_DIR) + "/render/ceiling_tilted";
+    const std::string good = "--image=" + data + ".png --camera=" + data + ".yml.gz --points=" +
+                             data + ".yml.gz --output=" + tempPath("out.png");
+    auto expectOneLine = [](const SampleRun& run, const std::string& what) {
+        EXPECT_NE(run.status, 0);
+        EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+        EXPECT_NE(run.err.find(what), std::string::npos) << run.err;
+    };
+    expectOneLine(runRectify("--image=" + data + ".png"), "are required");
+    expectOneLine(runRectify(good + " --size=0x10"), "--size must be");
+    expectOneLine(runRectify(good + " --fov=180"), "--fov must be");
+    expectOneLine(runRectify(good + " --bogus=1"), "unknown option");
+    expectOneLine(runRectify("--image=" + tempPath("missing.png") + " --camera=" + data +
+                             ".yml.gz --output=" + tempPath("o.png")), "cannot read the image");
+    // The bundled ceiling's camera is for 256x256 pictures, not the tilted one's 384x384.
+    expectOneLine(runRectify("--image=" + data + ".png --camera=" + std::string(OMNIPARA_DATA_DIR) +
+                             "/render/ceiling.yml.gz --output=" + tempPath("o.png")),
+                  "but the camera is for 256x256");
+    // Points of one family only: no second set.
+    const std::string one = tempPath("one_family.yml");
+    {
+        const CeilingLines c = bundledTruth("ceiling_tilted");
+        cv::Mat groups;
+        op::groupParallelLineImages(c.lines, c.K, groups);
+        cv::FileStorage fs(one, cv::FileStorage::WRITE);
+        fs << "lines" << "[";
+        for (size_t j = 0; j < c.lines.size(); ++j)
+            if (groups.at<int>(static_cast<int>(j)) == 0)
+                fs << c.lines[j];
+        fs << "]";
+    }
+    expectOneLine(runRectify("--image=" + data + ".png --camera=" + data + ".yml.gz --points=" +
+                             one + " --output=" + tempPath("o.png")), "found 1 set(s)");
+    std::remove(one.c_str());
+}
 
 }  // namespace
