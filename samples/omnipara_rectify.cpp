@@ -4,16 +4,21 @@
 //
 //   omnipara_rectify --image=IMAGE --camera=camera.yml --output=RECTIFIED [--steps=PREFIX]
 //                    [--points=FILE] [--size=800x800] [--fov=120] [--angle=0]
-//                    [--offset=X,Y] [--tolerance=0.5] [--closed-form]
+//                    [--offset=X,Y] [--tolerance=0.5] [--sets=I,J,...] [--closed-form]
+//                    [--calibrate]
 //
 // The line images come from --points (a cv::FileStorage file with a sequence `lines` of
 // Nx2 matrices and optionally `groups`, one label per line; or a ground-truth file of
 // omnipara_render, whose `edges` carry `points`), or else are detected in the picture. Without
-// labels they are grouped into parallel sets automatically. With --steps the pictures of
+// labels they are grouped into parallel sets automatically (--sets keeps those of the plane
+// when other planes' lines are in view). --calibrate first calibrates the camera from the
+// picture's own line images and writes it to --camera. With --steps the pictures of
 // Fig. 5 b-f are written as PREFIX_b_circles.png ... PREFIX_f_rectified.png.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -23,6 +28,11 @@
 #include <opencv2/omnipara.hpp>
 
 #include "sample_utils.hpp"
+
+// The line-image detector (detection.hpp) drives --image without --points.
+#if __has_include(<opencv2/omnipara/detection.hpp>)
+#define OMNIPARA_RECTIFY_DETECTS 1
+#endif
 
 namespace {
 
@@ -43,6 +53,10 @@ const char* const kKeys =
         "{offset         | 0,0     | plane point at the image center, in units of the plane's "
         "distance }"
         "{tolerance      | 0.5     | angle in degrees for grouping line images into parallel sets }"
+        "{sets           |         | the sets of the automatic grouping to use, e.g. 0,2 (default all): "
+        "the plane's, when other planes' lines are in view }"
+        "{calibrate      |         | calibrate the camera from the picture's detected line images "
+        "first (robustly, aspect 1, no skew) and write it to --camera }"
         "{closed-form    |         | the paper's closed form alone (no maximum-likelihood refinement) }";
 
 cv::Size parseSize(const std::string& s)
@@ -285,6 +299,34 @@ int run(const cv::CommandLineParser& parser)
         throw std::runtime_error(imagePath + ": cannot read the image");
     cv::Mat Kmat;
     cv::Size cameraSize;
+    if (parser.has("calibrate"))
+    {
+#ifdef OMNIPARA_RECTIFY_DETECTS
+        // Two passes, as detection.hpp describes: circles without intrinsics, a robust
+        // calibration, line images with it, a second calibration.
+        cv::Mat gray;
+        cv::cvtColor(picture, gray, cv::COLOR_BGR2GRAY);
+        const int flags = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW | op::CALIB_ROBUST;
+        const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
+        std::vector<cv::Mat> found;
+        op::detectLineImages(gray, cv::noArray(), found);
+        cv::Matx33d Kc;
+        op::calibrateParacatadioptric(found, Kc, flags, criteria);
+        op::detectLineImages(gray, cv::noArray(), found, Kc);
+        cv::Mat stdDev, inliers;
+        const double rmsCal = op::calibrateParacatadioptric(found, Kc, flags, criteria, stdDev,
+                                                            cv::noArray(), inliers);
+        double f, aspect, skew;
+        cv::Point2d center;
+        op::decomposeCameraMatrix(Kc, f, center, aspect, skew);
+        std::printf("calibrated from %d of %zu detected line images: f = %.3f, center = (%.3f, "
+                    "%.3f), rms %.3f px; written to %s\n", cv::countNonZero(inliers),
+                    found.size(), f, center.x, center.y, rmsCal, cameraPath.c_str());
+        op::writeCameraFile(cameraPath, Kc, picture.size(), rmsCal, stdDev);
+#else
+        throw std::runtime_error("--calibrate needs the line-image detector, which this build lacks");
+#endif
+    }
     op::readCameraFile(cameraPath, Kmat, cameraSize);
     const cv::Matx33d K(Kmat);
     if (!cameraSize.empty() && cameraSize != picture.size())
@@ -297,7 +339,16 @@ int run(const cv::CommandLineParser& parser)
     if (!pointsPath.empty())
         readPoints(pointsPath, lines, labels);
     else
+    {
+#ifdef OMNIPARA_RECTIFY_DETECTS
+        cv::Mat gray;
+        cv::cvtColor(picture, gray, cv::COLOR_BGR2GRAY);
+        op::detectLineImages(gray, cv::noArray(), lines, K);
+        std::printf("%zu line images detected\n", lines.size());
+#else
         throw std::runtime_error("--points is required: this build has no line-image detector");
+#endif
+    }
     if (lines.empty())
         throw std::runtime_error("no line images to work with");
 
@@ -306,11 +357,40 @@ int run(const cv::CommandLineParser& parser)
     {
         op::LineGroupingParams params;
         params.angleTolerance = tolerance;
-        const int count = op::groupParallelLineImages(lines, K, groups, cv::noArray(), params);
+        cv::Mat directions;
+        const int count = op::groupParallelLineImages(lines, K, groups, directions, params);
         std::printf("%zu line images, %d sets of parallel lines found\n", lines.size(), count);
+        for (int s = 0; s < count; ++s)
+        {
+            const cv::Vec3d u = directions.at<cv::Vec3d>(s);
+            std::printf("  set %d: %d line images, direction (%.4f, %.4f, %.4f)\n", s,
+                        cv::countNonZero(groups == s), u[0], u[1], u[2]);
+        }
         if (count < 2)
             throw std::runtime_error(cv::format("found %d set(s) of parallel line images; two "
                                                 "are needed", count));
+        const std::string sets = parser.get<std::string>("sets");
+        if (!sets.empty())
+        {
+            std::vector<int> keep;
+            std::stringstream list(sets);
+            std::string item;
+            while (std::getline(list, item, ','))
+            {
+                char* end = nullptr;
+                const long v = std::strtol(item.c_str(), &end, 10);
+                if (item.empty() || *end != 0 || v < 0 || v >= count)
+                    throw std::runtime_error(cv::format("--sets must list set numbers from 0 to "
+                                                        "%d, got '%s'", count - 1, sets.c_str()));
+                keep.push_back(static_cast<int>(v));
+            }
+            for (int j = 0; j < static_cast<int>(groups.total()); ++j)
+            {
+                int& label = groups.at<int>(j);
+                if (std::find(keep.begin(), keep.end(), label) == keep.end())
+                    label = -1;
+            }
+        }
     }
     else
         groups = cv::Mat(labels, true);

@@ -848,6 +848,7 @@ TEST(OmniparaRectify, FailsWithOneLineOnBadInput)
     expectOneLine(runRectify(good + " --size=0x10"), "--size must be");
     expectOneLine(runRectify(good + " --fov=180"), "--fov must be");
     expectOneLine(runRectify(good + " --bogus=1"), "unknown option");
+    expectOneLine(runRectify(good + " --sets=0,5"), "--sets must list set numbers from 0 to 1");
     expectOneLine(runRectify("--image=" + tempPath("missing.png") + " --camera=" + data +
                              ".yml.gz --output=" + tempPath("o.png")), "cannot read the image");
     // The bundled ceiling's camera is for 256x256 pictures, not the tilted one's 384x384.
