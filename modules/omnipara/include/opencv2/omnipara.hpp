@@ -10,6 +10,7 @@
 #include "opencv2/omnipara/unwarp.hpp"
 #include "opencv2/omnipara/mirror_boundary.hpp"
 #include "opencv2/omnipara/detection.hpp"
+#include "opencv2/omnipara/rectification.hpp"
 
 /** @defgroup omnipara Paracatadioptric camera calibration
 
