@@ -19,6 +19,27 @@ option(OMNIPARA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMNIPARA_BUILD_PERF "Build the Google Benchmark programs into bin/" ON)
 option(OMNIPARA_BUILD_RENDERER "Build the Embree/OpenImageIO renderer, omnipara_render and its tests" ON)
 
+option(OMNIPARA_SANITIZE "Build the library, samples and tests with AddressSanitizer and UndefinedBehaviorSanitizer (any report aborts)" OFF)
+option(OMNIPARA_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (clang; implies OMNIPARA_SANITIZE)" OFF)
+
+# Sanitizers (scripts/test_sanitizers.sh). -fno-sanitize-recover=all makes every UBSan report
+# fatal. With the fuzzers, the same build serves both: everything gets libFuzzer's coverage
+# instrumentation (fuzzer-no-link; the sanitizer runtimes give its callbacks a no-op default
+# in the test programs) and only the harnesses link libFuzzer's main (fuzz/CMakeLists.txt).
+if(OMNIPARA_SANITIZE OR OMNIPARA_BUILD_FUZZERS)
+  set(omnipara_sanitizers address,undefined)
+  if(OMNIPARA_BUILD_FUZZERS)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      message(FATAL_ERROR "OMNIPARA_BUILD_FUZZERS needs clang (-fsanitize=fuzzer), "
+                          "e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+    endif()
+    set(omnipara_sanitizers ${omnipara_sanitizers},fuzzer-no-link)
+  endif()
+  add_compile_options(-fsanitize=${omnipara_sanitizers} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -48,4 +69,8 @@ endif()
 if(OMNIPARA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(OMNIPARA_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -5,8 +5,9 @@
 //                      --output=camera.yml
 //
 // FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
-// matrices, one per line image. When it also holds `true_camera_matrix` (as the files of
-// omnipara_simulate do), the estimate is printed beside the truth.
+// matrices, one per line image, of any depth (points_file.hpp reads it). When it also holds
+// `true_camera_matrix` (as the files of omnipara_simulate do), the estimate is printed beside
+// the truth.
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -15,6 +16,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "points_file.hpp"
 #include "sample_utils.hpp"
 
 namespace {
@@ -29,25 +31,6 @@ const char* const kKeys =
         "closed-form (the paper's algorithm, section 3.1, alone) }"
         "{robust         |             | reject point sets that are not line images (RANSAC) }"
         "{paper-weights  |             | use the paper's algebraic weights in the closed form }";
-
-/// Reads the `lines` sequence; throws a one-line message when the file does not have it.
-std::vector<cv::Mat> readLines(const cv::FileStorage& fs, const std::string& path)
-{
-    const cv::FileNode lines = fs["lines"];
-    if (!lines.isSeq())
-        throw std::runtime_error(path + ": no sequence `lines` of point matrices");
-    std::vector<cv::Mat> out;
-    for (const cv::FileNode& node : lines)
-    {
-        cv::Mat m;
-        node >> m;
-        if (m.empty())
-            throw std::runtime_error(path + ": `lines` entry " + std::to_string(out.size()) +
-                                     " is not a matrix");
-        out.push_back(m);
-    }
-    return out;
-}
 
 void printIntrinsics(const char* label, const cv::Matx33d& K)
 {
@@ -68,18 +51,9 @@ int run(const cv::CommandLineParser& parser)
     if (method != "ml" && method != "closed-form")
         throw std::runtime_error("unknown --method '" + method + "' (known: ml, closed-form)");
 
-    cv::FileStorage fs;
-    try
-    {
-        fs.open(pointsPath, cv::FileStorage::READ);
-    }
-    catch (const cv::Exception& e)
-    {
-        throw std::runtime_error(pointsPath + ": cannot parse: " + e.err);
-    }
-    if (!fs.isOpened())
-        throw std::runtime_error(pointsPath + ": cannot open");
-    const std::vector<cv::Mat> lines = readLines(fs, pointsPath);
+    const cv::FileStorage fs = omnipara_samples::openStorage(pointsPath, "points file");
+    const std::vector<cv::Mat> lines = omnipara_samples::readLines(fs, pointsPath);
+    const cv::Mat truth = omnipara_samples::readTrueCameraMatrix(fs, pointsPath);
 
     int flags = 0;
     if (!parser.has("estimate-aspect"))
@@ -119,8 +93,6 @@ int run(const cv::CommandLineParser& parser)
         std::printf("%-10s f = %10.4f  center = (%10.4f, %10.4f)  aspect = %.6f  skew =  %.6f\n",
                     "std dev", sd[0], sd[1], sd[2], sd[3], sd[4]);
     }
-    cv::Mat truth;
-    fs["true_camera_matrix"] >> truth;
     if (!truth.empty())
         printIntrinsics("truth", cv::Matx33d(truth));
     std::printf("rms distance of the points to their line images: %.4f px\n", rms);

@@ -14,6 +14,8 @@ packages=(
   python3-dev python3-numpy python3-pytest  # cv2.omnipara: built and tested for /usr/bin/python3
   dpkg-dev               # apt-get source (scripts/build_python.sh)
   pkgconf                # pkg-config, for the install test (scripts/test_install.sh)
+  clang-14               # the sanitizer build and the fuzzers (scripts/test_sanitizers.sh)
+  libclang-rt-14-dev     # clang's ASan, UBSan and libFuzzer runtimes (-fsanitize=fuzzer)
   cmake ninja-build g++
 )
 missing=()

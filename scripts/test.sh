@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds everything and runs every test: the standalone build and
-# its GoogleTest suite, cv2.omnipara from OpenCV's own build and its Python tests, and the
-# installed tree used from another CMake project and from pkg-config.
+# its GoogleTest suite, the same suite under AddressSanitizer and UndefinedBehaviorSanitizer,
+# the libFuzzer harnesses for a bounded time, cv2.omnipara from OpenCV's own build and its
+# Python tests, and the installed tree used from another CMake project and from pkg-config.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 stage() { echo; echo "=== test.sh: $* ==="; }
@@ -15,6 +16,12 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build -G Ninja "${launcher[@]}"
 nice -n 10 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
+
+stage "sanitizer build (clang, AddressSanitizer + UndefinedBehaviorSanitizer) and C++ tests"
+bash scripts/test_sanitizers.sh build-sanitize
+
+stage "fuzzing: each libFuzzer harness for a bounded time"
+bash scripts/test_fuzz.sh build-sanitize
 
 stage "Python bindings (OpenCV's in-tree build) and Python tests"
 bash scripts/build_python.sh

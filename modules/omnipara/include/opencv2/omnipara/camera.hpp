@@ -101,10 +101,13 @@ CV_EXPORTS_W void writeCameraFile(const String& filename, InputArray K, Size ima
 /** @brief Reads the camera matrix and image size from a camera file written by
 writeCameraFile.
 
-@param filename Path of the file. A missing file, a `camera_model` other than
-`paracatadioptric`, or a missing or malformed `camera_matrix` throws.
+@param filename Path of the file (YAML, JSON or XML). A missing, empty or unparsable file, a
+directory, a `camera_model` other than `paracatadioptric`, a missing or malformed
+`camera_matrix`, or an `image_width` and `image_height` that are not both positive integers
+throws, with a message that names the file and the key. A `camera_matrix` of an integer
+depth (`dt: i`) is accepted and converted.
 @param K Output camera matrix, 3x3 CV_64F.
-@param imageSize Output image size, Size() when the file does not give it.
+@param imageSize Output image size, Size() when the file gives neither width nor height.
  */
 CV_EXPORTS_W void readCameraFile(const String& filename, OutputArray K, CV_OUT Size& imageSize);
 

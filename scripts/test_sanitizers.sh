@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Builds the library, the samples, the tests and the libFuzzer harnesses with clang,
+# AddressSanitizer and UndefinedBehaviorSanitizer in build-sanitize/ (one build serves this
+# run and scripts/test_fuzz.sh), and runs the whole C++ suite there: any sanitizer report
+# fails it. The system's OpenCV, Embree, TBB and OpenImageIO are not instrumented: their own
+# errors are not seen, only ours, including what we do with their memory.
+#
+#   bash scripts/test_sanitizers.sh [BUILD_DIR]     (default build-sanitize)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-sanitize}
+source scripts/sanitizer_env.sh
+
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# -O1: a third of -O2's compile time under the sanitizers, and the reports keep their lines.
+cmake -S . -B "$build" -G Ninja "${launcher[@]}" \
+      -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+      -DOMNIPARA_BUILD_FUZZERS=ON -DOMNIPARA_BUILD_PERF=OFF
+nice -n 10 cmake --build "$build" -j2
+ctest --test-dir "$build" --output-on-failure -j2
