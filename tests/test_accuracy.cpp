@@ -137,19 +137,20 @@ void checkCase(const Case& c)
         {
             cv::Matx33d K;
             cv::Mat reported;
+            cv::Vec<double, 5> error;
             try
             {
                 if (m == CLOSED)
                     op::calibrateParacatadioptric(noisy, K, c.flags | op::CALIB_CLOSED_FORM);
                 else
                     op::calibrateParacatadioptric(noisy, K, c.flags, kCriteria, reported);
+                error = parametersOf(K) - truth;  // throws for a K that is no camera
             }
             catch (const cv::Exception&)
             {
                 ++againstBound[m].failures;
                 continue;
             }
-            const cv::Vec<double, 5> error = parametersOf(K) - truth;
             againstBound[m].add(error, bound, estimated);
             if (m == REFINED)
                 honesty.add(error, cv::Vec<double, 5>(reported.ptr<double>()), estimated);

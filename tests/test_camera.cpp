@@ -14,6 +14,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/omnipara/camera.hpp>
 
+#include "temp_dir.hpp"
+
 namespace {
 
 namespace op = cv::omnipara;
@@ -115,14 +117,13 @@ void expectAgreesWithOmnidir(const cv::Mat& points, const Intrinsics& in, double
     }
 }
 
-/// Removes the file on destruction; the name is unique to the running test.
+/// Removes the file on destruction; it lies in the running test's own directory.
 struct TempFile
 {
     std::string path;
 
     explicit TempFile(const std::string& extension)
-        : path(::testing::TempDir() + "omnipara_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name() + extension)
+        : path(omnipara_test::tempPath("camera" + extension))
     {
         std::remove(path.c_str());
     }

@@ -115,16 +115,33 @@ TEST(Refinement, ReachesTheCramerRaoBoundWhenEstimatingTheAspectRatio)
 
 TEST(Calibration, EscapesAFalseBasinOfTheFirstAspectEstimate)
 {
-    // Five line images whose first aspect estimate (section 3.1, step 2) lands at 0.014, with f
-    // near 1200: the passes with the invariant from the fixed aspect ratio fit better, and
-    // both the closed form and the refinement end near the truth.
+    // Five line images (seed 1000635, aspect ratio 1.1) with a false basin at an aspect ratio
+    // near 0 and a focal length of several hundred pixels, which fits them almost as well as
+    // the truth, and into which the first aspect estimate (section 3.1, step 2) leads. The
+    // closed form's second start, the passes with the invariant from the fixed aspect ratio 1,
+    // fits better, and both the closed form and the refinement end near the truth.
     const Scene s = simulate(1000635, 1.1, 5);
     const std::vector<cv::Mat>& lines = s.noisy;
     const cv::Matx33d trueK = s.K;
     cv::Matx33d closed, refined;
     cv::Mat sd;
-    op::calibrateParacatadioptric(lines, closed, op::CALIB_FIX_SKEW | op::CALIB_CLOSED_FORM);
+    const double closedRms =
+            op::calibrateParacatadioptric(lines, closed, op::CALIB_FIX_SKEW | op::CALIB_CLOSED_FORM);
     op::calibrateParacatadioptric(lines, refined, op::CALIB_FIX_SKEW, kCriteria, sd);
+
+    // The first estimate leads into the false basin: with the second start moved to aspect
+    // ratio 2 (CALIB_USE_INTRINSIC_GUESS), both starts end there, and the better of the two
+    // (measured: a = 0.044, f = 671, RMS 1.0384 px against 1.0084 px for the default closed
+    // form) fits worse than the default's escape. Were the first estimate's passes near the
+    // truth, their fit (1.01 to 1.02 px there) would have won.
+    cv::Matx33d trapped = op::composeCameraMatrix(120, cv::Point2d(0, 0), 2.0, 0);
+    const double trappedRms = op::calibrateParacatadioptric(
+            lines, trapped,
+            op::CALIB_FIX_SKEW | op::CALIB_CLOSED_FORM | op::CALIB_USE_INTRINSIC_GUESS);
+    const cv::Vec<double, 5> trappedIntrinsics = intrinsics(trapped);
+    EXPECT_LT(trappedIntrinsics[3], 0.1);
+    EXPECT_GT(trappedIntrinsics[0], 4 * 120.0);
+    EXPECT_GT(trappedRms, closedRms);
     const cv::Vec<double, 5> truth = intrinsics(trueK);
     const cv::Vec<double, 5> closedError = intrinsics(closed) - truth;
     const cv::Vec<double, 5> refinedError = intrinsics(refined) - truth;

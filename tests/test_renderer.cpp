@@ -15,17 +15,17 @@
 #include <opencv2/videoio.hpp>
 #include <omnipara/renderer.hpp>
 
+#include "temp_dir.hpp"
+
 namespace {
 
 namespace op = cv::omnipara;
 namespace r = cv::omnipara::render;
 
-/// A path no other test uses: the test's own name, then the file name.
+/// A path no other test uses: in the running test's own directory (temp_dir.hpp).
 std::string uniquePath(const std::string& name)
 {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    return ::testing::TempDir() + "/omnipara_" + info->test_suite_name() + "_" + info->name() +
-           "_" + name;
+    return omnipara_test::tempPath(name);
 }
 
 r::Device smallDevice(int size, double f)

@@ -1,15 +1,18 @@
 // The sample programs: their output files and their errors, as a user at a shell sees them.
 #include <cstdio>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
-
-#include <unistd.h>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/omnipara.hpp>
+
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -29,12 +32,8 @@ std::string slurp(const std::string& path)
     return s.str();
 }
 
-/// A path in the temporary directory of this process alone: ctest -j runs the tests as
-/// parallel processes, and other builds on the machine share the directory.
-std::string tempPath(const std::string& name)
-{
-    return ::testing::TempDir() + "/omnipara_" + std::to_string(getpid()) + "_" + name;
-}
+// Every test writes in a directory of its own (temp_dir.hpp).
+using omnipara_test::tempPath;
 
 /// Runs a sample from the build's bin/ with the given arguments.
 SampleRun runSample(const std::string& name, const std::string& args)
@@ -111,12 +110,84 @@ TEST(OmniparaCalibrate, RobustMethodSaysHowManySetsItUsed)
     EXPECT_NE(run.out.find("20 line images, 20 used"), std::string::npos) << run.out;
 }
 
+/// The intrinsics on the line of `out` that starts with `label` (printIntrinsics' format).
+cv::Vec<double, 5> printedIntrinsics(const std::string& out, const std::string& label)
+{
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);)
+        if (line.compare(0, label.size(), label) == 0)
+        {
+            cv::Vec<double, 5> v;
+            if (std::sscanf(line.c_str() + label.size(),
+                            " f = %lf center = ( %lf, %lf) aspect = %lf skew = %lf", &v[0], &v[1],
+                            &v[2], &v[3], &v[4]) == 5)
+                return v;
+        }
+    ADD_FAILURE() << "no line '" << label << " f = ...' in:\n" << out;
+    return cv::Vec<double, 5>::all(std::numeric_limits<double>::quiet_NaN());
+}
+
+cv::Vec<double, 5> intrinsicsOf(const cv::Mat& K)
+{
+    double f, aspect, skew;
+    cv::Point2d c;
+    op::decomposeCameraMatrix(K, f, c, aspect, skew);
+    return cv::Vec<double, 5>(f, c.x, c.y, aspect, skew);
+}
+
 TEST(OmniparaCalibrate, CalibratesTheBundledData)
 {
-    const SampleRun run = runSample("omnipara_calibrate", "--points=" + std::string(OMNIPARA_DATA_DIR) +
-                              "/simulated_lines.yml --output=" + tempPath("bundled.yml"));
+    // data/simulated_lines.yml: 20 line images of 20 points, 1 px noise, with the true camera.
+    const std::string data = std::string(OMNIPARA_DATA_DIR) + "/simulated_lines.yml";
+    const std::string camera = tempPath("bundled.yml");
+    const SampleRun run = runSample("omnipara_calibrate", "--points=" + data + " --output=" + camera);
     ASSERT_EQ(run.status, 0) << run.err;
-    EXPECT_NE(run.out.find("estimate"), std::string::npos);
+
+    cv::FileStorage scene(data, cv::FileStorage::READ);
+    std::vector<cv::Mat> lines;
+    scene["lines"] >> lines;
+    cv::Mat trueK;
+    scene["true_camera_matrix"] >> trueK;
+    ASSERT_EQ(lines.size(), 20u);
+    cv::Mat K, sd;
+    cv::Size size;
+    op::readCameraFile(camera, K, size);
+    cv::FileStorage written(camera, cv::FileStorage::READ);
+    written["std_deviations"] >> sd;
+    ASSERT_EQ(sd.total(), 5u);
+
+    // What it prints is what it wrote, beside the data's truth.
+    const cv::Vec<double, 5> estimate = intrinsicsOf(K), truth = intrinsicsOf(trueK);
+    const cv::Vec<double, 5> printed = printedIntrinsics(run.out, "estimate");
+    const cv::Vec<double, 5> printedTruth = printedIntrinsics(run.out, "truth");
+    const cv::Vec<double, 5> printedSd = printedIntrinsics(run.out, "std dev");
+    for (int k = 0; k < 5; ++k)
+    {
+        SCOPED_TRACE(k);
+        EXPECT_NEAR(printed[k], estimate[k], 1e-4);  // printed with 4 or 6 decimals
+        EXPECT_NEAR(printedTruth[k], truth[k], 1e-4);
+        EXPECT_NEAR(printedSd[k], sd.at<double>(k), 1e-4);
+    }
+
+    // The maximum-likelihood estimate of a camera with the aspect ratio and skew fixed: f and
+    // the center within 3 of their deviations of the truth (measured: 0.96, 0.61 and 1.83),
+    // and those deviations the Cramer-Rao bound's (evaluated at the noisy points, which moves
+    // it by a few percent; measured ratios 0.975 to 0.986). An f off by more than 3.0 px or a cx by
+    // more than 5.7 px fails, and so do deviations that are 25 % off.
+    const int flags = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW;
+    cv::Mat bound;
+    op::computeCramerRaoBound(lines, trueK, static_cast<double>(scene["noise_sigma"]), flags, bound);
+    for (int k = 0; k < 3; ++k)
+    {
+        SCOPED_TRACE(k);
+        EXPECT_LT(std::abs(estimate[k] - truth[k]), 3 * sd.at<double>(k));
+        EXPECT_NEAR(sd.at<double>(k) / bound.at<double>(k), 1.0, 0.25);
+    }
+    EXPECT_EQ(estimate[3], 1.0);
+    EXPECT_EQ(estimate[4], 0.0);
+    // The RMS distance of 400 points with 43 parameters fitted: sigma sqrt(1 - 43/400) = 0.945
+    // on average, with a spread of 0.035 (measured: 0.9435).
+    EXPECT_NEAR(static_cast<double>(written["rms"]), 0.945, 0.1);
 }
 
 TEST(OmniparaCalibrate, FailsWithOneLineOnBadInput)

@@ -93,7 +93,13 @@ TEST(SimulateLineImages, PutsNoiseFreePointsOnTheTrueLineImages)
 
 TEST(SimulateLineImages, KeepsRaysInTheFieldOfViewAndWithinTheSubtendedAngle)
 {
+    // The maximum subtended angle is drawn from N(90, 28) truncated here to [45, 100]: about a
+    // third of the draws would exceed 100 without the truncation, so a simulation that ignored
+    // subtendedMax (or spread the rays over more than the drawn angle) fails this on many of
+    // the 60 lines. Below 180 degrees the widest angle between two rays of a great circle is
+    // the arc they span.
     op::SimulationParams p;
+    p.subtendedMax = 100;
     for (double fov : {90.0, 180.0, 270.0})
     {
         p.fieldOfView = fov;
@@ -103,7 +109,7 @@ TEST(SimulateLineImages, KeepsRaysInTheFieldOfViewAndWithinTheSubtendedAngle)
             const std::vector<cv::Vec3d> rays = raysOf(points, cv::Matx33d(s.K));
             for (const cv::Vec3d& r : rays)
                 EXPECT_LE(angleDegrees(r, cv::Vec3d(0, 0, 1)), fov / 2 + 1e-9);
-            EXPECT_LE(widestAngle(rays), 180 + 1e-9);
+            EXPECT_LE(widestAngle(rays), p.subtendedMax + 1e-9);
         }
     }
 }

@@ -19,6 +19,8 @@
 #include <opencv2/omnipara.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "temp_dir.hpp"
+
 namespace {
 
 namespace op = cv::omnipara;
@@ -42,13 +44,8 @@ bool exists(const std::string& path)
     return std::ifstream(path).good();
 }
 
-/// A path of this test's own: ctest runs the tests in parallel, each in its own process.
-std::string tempPath(const std::string& name)
-{
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    return ::testing::TempDir() + "/omnipara_unwarp_" + info->name() + "_" +
-           std::to_string(::getpid()) + "_" + name;
-}
+// Every test writes in a directory of its own (temp_dir.hpp).
+using omnipara_test::tempPath;
 
 std::string unwarpCommand(const std::string& args)
 {
