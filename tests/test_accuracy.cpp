@@ -13,23 +13,28 @@
 // of a Gaussian error pushes only 0.1 % of the trials past the cap.
 //
 // The limits. Each statistic has a reference: the value it has on these seeds with the code as
-// it is (measured, in the tables below). The test fails when a statistic exceeds kMargin = 1.3
+// it is (measured, in the cases below). The test fails when a statistic exceeds kMargin = 1.3
 // times its reference. Why 1.3:
-// - other seeds: over disjoint blocks of seeds (5 blocks of 400 trials at 5 lines, 3 of 200 at
-//   20 lines) the largest over the smallest value of any one statistic was 1.24, so the limit
-//   does not rely on a lucky seed; OMNIPARA_ACCURACY_SEED_OFFSET=k moves every seed by k to
-//   check it again;
+// - other seeds: with every seed moved by 10000, 20000, 30000, 40000 and 50000
+//   (OMNIPARA_ACCURACY_SEED_OFFSET, to check it again), no statistic rose above 1.16 times its
+//   reference nor fell below 1 / 1.19 of it (on other disjoint blocks, 5 of 400 trials at 5
+//   lines and 3 of 200 at 20 lines: at most 1.24 between the largest and smallest value), so the
+//   limit does not rely on a lucky seed;
 // - a 1.5x loss: multiplying the refinement's errors by 1.5 (noise of 1.25 times the reported
-//   variance added to its result) moved every refined statistic by 1.42 to 1.49, above 1.3.
+//   variance added to its result) moved the refined statistics by 1.36 to 1.61, every one above
+//   1.3, and failed every case.
 // The refinement must not beat the bound either: its statistics stay above reference / 1.3
-// (a bound grown too large would flatter every comparison). Honesty: the same RMS of
-// (estimate - truth) / reported sd is within kHonestTolerance of 1.
+// (a bound grown too large would flatter every comparison). Honesty: the same capped RMS of
+// (estimate - truth) / reported sd is within 0.2 of 1 at 5 lines and 0.15 at 20 (measured
+// over the six seed offsets: 0.93 to 1.16 at 5 lines, 0.90 to 1.11 at 20; with 200 trials the
+// RMS of standard normals has a spread of 0.035, and deviations 25 % off move it by 0.2 or more).
 //
-// What the closed form's tests catch, measured by making the changes (see the report of
-// issue 10): without the spheres' variance weights the 20-line closed form is 1.7x to 2x
-// worse; with unit weights in the aspect step the 20-line aspect ratio is 2.4x to 10x worse;
-// without the second start of the invariant pass the 5-line closed form with the skew is 1.4x
-// worse and fails on 1.5 % to 3 % of the scenes. The refinement hides all three.
+// What the closed form's statistics catch, measured by making the changes (see the report of
+// issue 10): without the spheres' variance weights, the 20-line f and center are 1.54 to 2.37
+// times their references; with unit weights in the aspect step, the 20-line closed form with
+// the aspect ratio estimated is 1.85 to 2.89 times; without the second start of the invariant
+// pass, the 5-line closed form with the skew is 1.34 to 1.56 times and fails on 18 of the 400
+// scenes. The refinement hides all three: its statistics do not move.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>

@@ -172,8 +172,8 @@ TEST(OmniparaCalibrate, CalibratesTheBundledData)
     // The maximum-likelihood estimate of a camera with the aspect ratio and skew fixed: f and
     // the center within 3 of their deviations of the truth (measured: 0.96, 0.61 and 1.83),
     // and those deviations the Cramer-Rao bound's (evaluated at the noisy points, which moves
-    // it by a few percent; measured ratios 0.975 to 0.986). An f off by more than 3.0 px or a cx by
-    // more than 5.7 px fails, and so do deviations that are 25 % off.
+    // it by a few percent; measured ratios 0.975 to 0.986). An f off by more than 3.0 px or a
+    // cx by more than 5.7 px fails, and so do deviations that are 25 % off.
     const int flags = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW;
     cv::Mat bound;
     op::computeCramerRaoBound(lines, trueK, static_cast<double>(scene["noise_sigma"]), flags, bound);

@@ -517,7 +517,7 @@ TEST(OmniparaUnwarpSample, FrameThatFailsToDecodeIsSkippedAndCounted)
 
 TEST(OmniparaUnwarpSample, InterruptClosesTheOutputCleanly)
 {
-    // Long enough that one second cannot finish it: 2000 frames to a large view.
+    // Long enough that it cannot finish before the interrupt: 2000 frames to a large view.
     const std::string camera = tempPath("camera.yml");
     op::writeCameraFile(camera, op::composeCameraMatrix(12, cv::Point2d(31.5, 23.5)), cv::Size(64, 48));
     const std::string input = writeTestVideo("long.avi", 2000, cv::Size(64, 48));
@@ -532,7 +532,15 @@ TEST(OmniparaUnwarpSample, InterruptClosesTheOutputCleanly)
         ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
     }
-    ::sleep(1);
+    // Interrupt once some frames are out, not after a fixed time: under ctest -j on a loaded
+    // machine one second may not see the first frame (200 kB is past the header).
+    for (int waited = 0; waited < 600; ++waited)
+    {
+        std::ifstream file(out, std::ios::binary | std::ios::ate);
+        if (file && file.tellg() > 200000)
+            break;
+        ::usleep(100000);
+    }
     ::kill(pid, SIGINT);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
