@@ -8,7 +8,7 @@
 // (computeCramerRaoBound on its noise-free points and the true camera): scenes of every
 // conditioning weigh alike. Per parameter, the statistic is the RMS of z over the trials with
 // every z^2 capped at kCap^2. Uncapped, at 5 lines the RMS is decided by the two or three scenes
-// in a hundred whose closed form lands in a far basin (|z| of 10 to 100): it varied by up to
+// in a hundred whose closed form lands in a far basin (|z| well beyond 5): it varied by up to
 // 1.6x between blocks of seeds. Capped at |z| = 5 it varies by at most 1.24x, and a 1.5x loss
 // of a Gaussian error pushes only 0.1 % of the trials past the cap.
 //
