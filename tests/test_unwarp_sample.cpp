@@ -19,6 +19,8 @@
 #include <opencv2/omnipara.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "temp_dir.hpp"
+
 namespace {
 
 namespace op = cv::omnipara;
@@ -42,13 +44,8 @@ bool exists(const std::string& path)
     return std::ifstream(path).good();
 }
 
-/// A path of this test's own: ctest runs the tests in parallel, each in its own process.
-std::string tempPath(const std::string& name)
-{
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    return ::testing::TempDir() + "/omnipara_unwarp_" + info->name() + "_" +
-           std::to_string(::getpid()) + "_" + name;
-}
+// Every test writes in a directory of its own (temp_dir.hpp).
+using omnipara_test::tempPath;
 
 std::string unwarpCommand(const std::string& args)
 {
@@ -520,7 +517,7 @@ TEST(OmniparaUnwarpSample, FrameThatFailsToDecodeIsSkippedAndCounted)
 
 TEST(OmniparaUnwarpSample, InterruptClosesTheOutputCleanly)
 {
-    // Long enough that one second cannot finish it: 2000 frames to a large view.
+    // Long enough that it cannot finish before the interrupt: 2000 frames to a large view.
     const std::string camera = tempPath("camera.yml");
     op::writeCameraFile(camera, op::composeCameraMatrix(12, cv::Point2d(31.5, 23.5)), cv::Size(64, 48));
     const std::string input = writeTestVideo("long.avi", 2000, cv::Size(64, 48));
@@ -535,7 +532,15 @@ TEST(OmniparaUnwarpSample, InterruptClosesTheOutputCleanly)
         ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
     }
-    ::sleep(1);
+    // Interrupt once some frames are out, not after a fixed time: under ctest -j on a loaded
+    // machine one second may not see the first frame (200 kB is past the header).
+    for (int waited = 0; waited < 600; ++waited)
+    {
+        std::ifstream file(out, std::ios::binary | std::ios::ate);
+        if (file && file.tellg() > 200000)
+            break;
+        ::usleep(100000);
+    }
     ::kill(pid, SIGINT);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
