@@ -23,3 +23,14 @@ $render --scene=corridor --size=320x256 --f=40 --fov=210 --spp=16 --spacing=4 --
 # A short walk along the corridor.
 $render --scene=corridor --size=128x96 --f=16 --fov=210 --spp=4 --video=12 --fps=6 \
         --output=$out/corridor_walk.avi --ground-truth=$out/corridor_walk.yml
+# Larger renders for the tests of line-image extraction (tests/test_detection.cpp): only the
+# camera and the edges' normals of their ground truth are used, so its points are 32 px apart.
+detect="--spp=4 --spacing=32 --gray"
+$render --scene=room --size=1024x1024 --f=180 --fov=210 $detect --output=$out/detect_room.png \
+        --ground-truth=$out/detect_room.yml.gz
+$render --scene=corridor --size=1024x1024 --f=160 --fov=210 $detect \
+        --output=$out/detect_corridor.png --ground-truth=$out/detect_corridor.yml.gz
+$render --scene=ceiling --size=1024x1024 --f=200 $detect --output=$out/detect_ceiling.png \
+        --ground-truth=$out/detect_ceiling.yml.gz
+$render --scene=grid --pose=1 --size=640x480 --f=115 $detect --output=$out/detect_grid.png \
+        --ground-truth=$out/detect_grid.yml.gz

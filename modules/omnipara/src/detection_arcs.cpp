@@ -10,7 +10,7 @@
 // arc obeys the invariant r^2 - d^2 = 4 f^2. On each chain RANSAC finds the longest run of
 // consecutive points near one curve, keeps it as an arc and goes on with the rest of the
 // chain on either side. Arcs are then merged greedily, longest first, when they lie on one
-// curve, with the same side dark; with intrinsics the line images also collect the short
+// curve, with the same side dark (unless an arc's dark side changes along it); with intrinsics the line images also collect the short
 // pieces that lie on them.
 #include <algorithm>
 #include <cmath>
@@ -438,15 +438,17 @@ std::vector<Points2d> findLineImages(const EdgeMap& edges,
             for (int i : probes)
                 if (model.distance(curve, i) > 3 * rmsLimit)
                     return false;
-            if (polarity == 0 || model.polarity(curve, idx) != polarity)
+            // The two sides of a bar lie close: they must not merge. Arcs whose dark side
+            // changes (a checkerboard's line across its corners) merge with either.
+            const int other = model.polarity(curve, idx);
+            if (polarity != 0 && other != 0 && other != polarity)
                 return false;
             if (model.rms(curve, idx) > rmsLimit)
                 return false;
             std::vector<int> joint = group;
             joint.insert(joint.end(), idx.begin(), idx.end());
             Curve jointCurve;
-            if (!model.fit(joint, jointCurve) || model.rms(jointCurve, joint) > jointLimit ||
-                model.polarity(jointCurve, joint) == 0)
+            if (!model.fit(joint, jointCurve) || model.rms(jointCurve, joint) > jointLimit)
                 return false;
             group = std::move(joint);
             curve = jointCurve;

@@ -168,7 +168,7 @@ void splitAtCorners(const EdgeMap& edges, const std::vector<int>& chain, double 
 /// Joins chains whose ends face each other across at most maxGap pixels: each end's
 /// outward tangent (over its last six points) points at the other end, the two tangents are
 /// opposite within 20 degrees, the other end lies near the tangent line, and the gradients
-/// agree. Closest pairs first; no chain is joined into a loop.
+/// agree (the same side dark: allowing either side joined the sides of crossing bars). Closest pairs first; no chain is joined into a loop.
 void bridgeGaps(const EdgeMap& edges, std::vector<std::vector<int>>& chains, int maxGap)
 {
     const int n = static_cast<int>(chains.size());

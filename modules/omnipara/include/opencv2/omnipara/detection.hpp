@@ -16,7 +16,7 @@ image; the defaults suit 8-bit images of 256 to 1280 pixels a side. */
 struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
 {
     CV_WRAP LineImageDetectorParams()
-        : blurSigma(1.0),
+        : blurSigma(0),
           lowThreshold(20),
           highThreshold(50),
           maskMargin(3),
@@ -36,7 +36,9 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     }
 
     /** @brief Standard deviation in pixels of the Gaussian smoothing before the gradient;
-    0 smooths nothing. */
+    0 (the default) smooths nothing but the 3x3 Sobel kernel does. Smoothing moves the edges of
+    thin bars and grout lines apart (on renders it biased f by 0.3 % at 1 px), so raise it only
+    for noisy pictures. */
     CV_PROP_RW double blurSigma;
     /** @brief Hysteresis thresholds of the edges (cv::Canny with the L2 norm of the 3x3
     Sobel gradient of the smoothed 8-bit grey image): pixels above highThreshold start an
@@ -101,8 +103,10 @@ over triples of points):
    inliers refitted (fitCircle); with K, each chain's pieces fitted as line images
    (fitLineImage, eq. 9). Arcs that are too short, too wiggly, too small a circle, or bordered
    by a dark region (the rim, the lens disc) are dropped.
-4. Merging: arcs that belong to one circle (one line image with K) are joined; with K, every
-   line image then collects the edge points of short arcs and of other chains that lie within
+4. Merging: arcs that belong to one circle (one line image with K) are joined when their dark
+   sides agree (the two sides of a thin bar stay apart; an arc whose dark side changes along
+   it, a checkerboard's line, joins either); with K, every line image then collects the edge
+   points of short arcs and of other chains that lie within
    inlierThreshold of it, so short pieces grow.
 
 A picture calibrates in two passes: detectLineImages without K, calibrateParacatadioptric
