@@ -263,14 +263,15 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
                     bool mirrorBoundary, int width)
 {
     const double scale = width > 0 ? static_cast<double>(width) / image.cols : 1.0;
-    cv::Mat canvas;
+    // Grey and dimmed, so that the drawing stands out.
+    cv::Mat grey, canvas;
     if (image.channels() == 1)
-        cv::cvtColor(image, canvas, cv::COLOR_GRAY2BGR);
+        grey = image;
     else
-        canvas = image.clone();
+        cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(grey, canvas, cv::COLOR_GRAY2BGR);
     if (scale != 1.0)
         cv::resize(canvas, canvas, cv::Size(), scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-    // Dimmed, so that the drawing stands out.
     canvas.convertTo(canvas, -1, 0.6, 0);
     const int thick = std::max(1, static_cast<int>(std::lround(canvas.cols / 800.0)));
     const cv::Scalar green(0, 230, 0), red(0, 0, 255), yellow(0, 230, 255), cyan(255, 230, 0),
@@ -286,10 +287,12 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
         for (int k = 0; k < p64.rows; ++k)
             reach = std::max(reach, cv::norm(p64.at<cv::Point2d>(k) - cv::Point2d(K(0, 2), K(1, 2))));
     }
+    cv::Mat fits = canvas.clone();
     for (size_t i = 0; i < picture.lines.size(); ++i)
         if (picture.inlier.empty() || picture.inlier[i])
-            drawRays(canvas, greatCircle(op::fitLineImage(picture.lines[i], K)), K, scale, yellow, 1,
+            drawRays(fits, greatCircle(op::fitLineImage(picture.lines[i], K)), K, scale, yellow, 1,
                      1.03 * reach);
+    cv::addWeighted(canvas, 0.45, fits, 0.55, 0, canvas);  // the fits half transparent
     for (size_t i = 0; i < picture.lines.size(); ++i)
     {
         const bool kept = picture.inlier.empty() || picture.inlier[i];
@@ -324,7 +327,7 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
             ? "rim (magenta), center and 2f horizon (cyan)"
             : "kept " + std::to_string(picture.kept) + " (green), rejected " +
                       std::to_string(picture.found - picture.kept) +
-                      " (red), fitted line images (yellow), center and 2f horizon (cyan)";
+                      " (red), fits (yellow), center, 2f (cyan)";
     cv::putText(canvas, legend, cv::Point(8, static_cast<int>(20 * fontScale / 0.5)),
                 cv::FONT_HERSHEY_SIMPLEX, fontScale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
     return canvas;

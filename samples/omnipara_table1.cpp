@@ -19,7 +19,8 @@
 // would). Rows: the center and f with their deviations; the RMS distance of the corners of each
 // grid line (rows, columns and both diagonals, at least 3 corners) to the line image fitted to
 // them with the column's intrinsics (fitLineImage); the RMS distance of the projected corners
-// with the column's intrinsics held fixed and the six poses optimised.
+// with the column's intrinsics held fixed and the six poses optimised; the same two rows again
+// with the exact corner pixels, free of the measurement's own error.
 #include <cmath>
 #include <cstdio>
 #include <fstream>

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Calibrates each of the four real pictures of ../shared/real/ (README there) with
 # omnipara_calibrate --image, then each camera from both of its pictures, and writes the
-# overlays (480 px wide) to docs/figures/. Build first (build/bin/omnipara_calibrate).
+# overlays (640 px wide) to docs/figures/. Build first (build/bin/omnipara_calibrate).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 real=${OMNIPARA_REAL_DIR:-../shared/real}
@@ -10,13 +10,13 @@ out=build/real
 mkdir -p "$out" docs/figures
 for name in img_para_002 img_para_005; do
   $calibrate --image=$real/$name.png --output=$out/$name.yml \
-      --overlay=docs/figures/$name.png --overlay-width=480
+      --overlay=docs/figures/$name.png --overlay-width=640
 done
 # The 1024x768 pictures come with a mask of the mirror's disc: its black pixels (zero when
 # read) are the usable ones.
 for name in paracat_1024x768_01 paracat_1024x768_02; do
   $calibrate --image=$real/$name.jpg --mask=$real/$name.pbm --invert-mask --output=$out/$name.yml \
-      --overlay=docs/figures/$name.png --overlay-width=480
+      --overlay=docs/figures/$name.png --overlay-width=640
 done
 # Both pictures of the first camera pooled (one --mask serves every --image, so the masked camera
 # is calibrated picture by picture only).
