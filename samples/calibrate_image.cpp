@@ -249,7 +249,17 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
         std::vector<cv::Mat> pool2 = detectAll(greys, mask, &result.K, options.detector, againOwner, again);
         cv::Matx33d K2;
         cv::Mat sd2, inliers2;
-        const double rms2 = calibrate(pool2, options.flags, K2, sd2, inliers2);
+        double rms2 = 0;
+        try
+        {
+            rms2 = calibrate(pool2, options.flags, K2, sd2, inliers2);
+        }
+        catch (const std::exception& e)
+        {
+            // The first pass stands; say why the second did not.
+            std::printf("second pass failed, the first pass's estimate is kept: %s\n", e.what());
+            return result;
+        }
         result.K = K2;
         result.stdDeviations = sd2;
         result.rms = rms2;
