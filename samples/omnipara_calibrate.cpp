@@ -5,7 +5,8 @@
 //                      --output=camera.yml
 //   omnipara_calibrate --image=IMAGE [--image=IMAGE ...] [--mask=MASK] [--invert-mask]
 //                      [--method=ml|mirror-boundary --fov=DEG] [--passes=2]
-//                      --output=camera.yml [--overlay=OUT.png] [--overlay-width=PX]
+//                      [--edge-blur=SIGMA] --output=camera.yml [--overlay=OUT.png]
+//                      [--overlay-width=PX]
 //
 // FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
 // matrices, one per line image. When it also holds `true_camera_matrix` (as the files of
@@ -42,7 +43,9 @@ const char* const kKeys =
         "{fov            | 0           | with --method=mirror-boundary: the field of view in degrees }"
         "{passes         | 2           | with --image: 2 detects again with the first estimate }"
         "{overlay        |             | with --image: the overlay image to write (PATH_i.EXT for several images) }"
-        "{overlay-width  | 0           | with --overlay: its width in pixels (0: the image's) }";
+        "{overlay-width  | 0           | with --overlay: its width in pixels (0: the image's) }"
+        "{edge-blur      | -1          | with --image: LineImageDetectorParams::blurSigma, the smoothing "
+        "before the edges in pixels (negative: the detector's default) }";
 
 int gArgc = 0;
 char** gArgv = nullptr;
@@ -76,6 +79,9 @@ int runImages(const cv::CommandLineParser& parser)
     options.output = parser.get<std::string>("output");
     options.overlay = parser.get<std::string>("overlay");
     options.overlayWidth = parser.get<int>("overlay-width");
+    const double edgeBlur = parser.get<double>("edge-blur");
+    if (edgeBlur >= 0)
+        options.detector.blurSigma = edgeBlur;
     if (!parser.check())
         throw std::runtime_error("a number option is malformed (see --help)");
     if (parser.has("points"))

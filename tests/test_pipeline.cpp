@@ -418,6 +418,19 @@ TEST(OmniparaCalibrateImage, MirrorBoundaryMethodNeedsTheFieldOfView)
     EXPECT_EQ(cv::imread(tempPath("rim.png")).size(), cv::Size(128, 128));
 }
 
+TEST(OmniparaCalibrateImage, EdgeBlurReachesTheDetector)
+{
+    // --edge-blur sets LineImageDetectorParams::blurSigma: other edges, other line images.
+    const std::string image = kData + "/render/ceiling.png", camera = tempPath("blur_camera.yml");
+    const SampleRun byDefault = runCalibrate("--image=" + image + " --output=" + camera);
+    const SampleRun sharp = runCalibrate("--image=" + image + " --edge-blur=0 --output=" + camera);
+    ASSERT_EQ(byDefault.status, 0) << byDefault.err;
+    ASSERT_EQ(sharp.status, 0) << sharp.err;
+    const auto found = [](const std::string& out) { return out.substr(0, out.find(" kept")); };
+    EXPECT_NE(found(byDefault.out), found(sharp.out)) << byDefault.out << sharp.out;
+    expectOneLineError(runCalibrate("--image=" + image + " --edge-blur=x --output=" + camera), "malformed");
+}
+
 TEST(OmniparaCalibrateImage, FailsWithOneLineOnBadInput)
 {
     const std::string camera = tempPath("never.yml"), image = kData + "/render/grid.png";
