@@ -409,6 +409,49 @@ int run(const cv::CommandLineParser& parser)
                     cv::norm(stdDev) * 180 / CV_PI);
     std::printf("rms distance of the points to their line images: %.4f px\n", rms);
 
+    // The sets on the plane, measured in it: their directions from the vanishing points, the
+    // angles between them, and each line's offset across its direction (in units of the
+    // plane's distance, from the foot of the perpendicular): a line in the plane with
+    // direction u at offset s along w = N x u has n ~ w + s N, so s = (n . N) / (n . w).
+    std::vector<int> labelOrder;
+    for (int j = 0; j < static_cast<int>(groups.total()); ++j)
+        if (groups.at<int>(j) >= 0 &&
+            std::find(labelOrder.begin(), labelOrder.end(), groups.at<int>(j)) == labelOrder.end())
+            labelOrder.push_back(groups.at<int>(j));
+    std::sort(labelOrder.begin(), labelOrder.end());
+    std::vector<cv::Vec3d> dirs;
+    for (size_t s = 0; s < labelOrder.size(); ++s)
+    {
+        cv::Mat ray;
+        op::backprojectPoints(cv::Mat(1, 1, CV_64FC2, cv::Scalar(vps.at<cv::Vec2d>(2 * static_cast<int>(s))[0],
+                                                                 vps.at<cv::Vec2d>(2 * static_cast<int>(s))[1])), ray, K);
+        dirs.push_back(ray.at<cv::Vec3d>(0));
+    }
+    for (size_t a = 0; a < dirs.size(); ++a)
+        for (size_t b = a + 1; b < dirs.size(); ++b)
+        {
+            const double c = std::abs(dirs[a].dot(dirs[b]));
+            std::printf("angle between sets %d and %d on the plane: %.3f deg\n", labelOrder[a],
+                        labelOrder[b], std::acos(std::min(1.0, c)) * 180 / CV_PI);
+        }
+    for (size_t s = 0; s < dirs.size(); ++s)
+    {
+        const cv::Vec3d w = N.cross(dirs[s]);
+        std::vector<double> offsets;
+        for (int j = 0; j < static_cast<int>(groups.total()); ++j)
+            if (groups.at<int>(j) == labelOrder[s])
+            {
+                const cv::Vec3d n = op::fitLineImage(lines[j], K);
+                offsets.push_back(n.dot(N) / n.dot(w));
+            }
+        std::sort(offsets.begin(), offsets.end());
+        std::string list;
+        for (double o : offsets)
+            list += cv::format(" %.4f", o);
+        std::printf("set %d offsets across its direction (plane distances):%s\n", labelOrder[s],
+                    list.c_str());
+    }
+
     const double scale = (size.width / 2.0) / std::tan(fov / 2 * CV_PI / 180);
     cv::Mat map1, map2, newK, R;
     op::initRectifyMaps(K, normal, size, scale, CV_16SC2, map1, map2, angle, offset, 360, newK, R);
