@@ -18,7 +18,8 @@ if(OMNIPARA_BUILD_RENDERER)
 endif()
 target_compile_definitions(omnipara_tests PRIVATE
   OMNIPARA_SAMPLES_DIR="$<TARGET_FILE_DIR:omnipara_calibrate>"
-  OMNIPARA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  OMNIPARA_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  OMNIPARA_REAL_DIR="${PROJECT_SOURCE_DIR}/../shared/real")
 include(GoogleTest)
 gtest_discover_tests(omnipara_tests)
 

@@ -873,4 +873,63 @@ TEST(OmniparaRectify, FailsWithOneLineOnBadInput)
     std::remove(one.c_str());
 }
 
+TEST(RectifyRealPictures, CorridorCeilingTilesMeetAtRightAngles)
+{
+    // C. Mei's corridor pictures (../shared/real/, not part of the repository): calibrated from
+    // their own line images, the ceiling's two families of tile joints rectified. The joints
+    // are perpendicular; the estimate does not use it.
+    const std::string dir = OMNIPARA_REAL_DIR;
+    for (const std::string name : {"img_para_002.png", "img_para_005.png"})
+    {
+        const cv::Mat gray = cv::imread(dir + "/" + name, cv::IMREAD_GRAYSCALE);
+        if (gray.empty())
+            GTEST_SKIP() << dir << "/" << name << " is not there";
+        SCOPED_TRACE(name);
+        const int flags = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW | op::CALIB_ROBUST;
+        const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
+        std::vector<cv::Mat> lines;
+        op::detectLineImages(gray, cv::noArray(), lines);
+        cv::Matx33d K;
+        op::calibrateParacatadioptric(lines, K, flags, criteria);
+        op::detectLineImages(gray, cv::noArray(), lines, K);
+        op::calibrateParacatadioptric(lines, K, flags, criteria);
+
+        cv::Mat groups, directions;
+        const int count = op::groupParallelLineImages(lines, K, groups, directions);
+        ASSERT_GE(count, 2);
+        // The ceiling's families: the two largest sets whose direction is across the mirror
+        // axis (the camera stands upright; the largest set of all is the vertical edges).
+        std::vector<int> chosen;
+        for (int g = 0; g < count && chosen.size() < 2; ++g)
+            if (std::abs(directions.at<cv::Vec3d>(g)[2]) < 0.2)
+                chosen.push_back(g);
+        ASSERT_EQ(chosen.size(), 2u);
+        for (int j = 0; j < static_cast<int>(groups.total()); ++j)
+        {
+            int& label = groups.at<int>(j);
+            if (label != chosen[0] && label != chosen[1])
+                label = -1;
+        }
+        cv::Mat normal, stdDev, vps;
+        op::estimatePlaneOrientation(lines, groups, K, normal, stdDev, vps);
+        // The families' directions on the plane, from their vanishing points.
+        cv::Mat rays;
+        op::backprojectPoints(vps, rays, K);
+        const double angle = angleDeg(rays.at<cv::Vec3d>(0), rays.at<cv::Vec3d>(2));
+        EXPECT_NEAR(std::min(angle, 180 - angle), 90, 0.5);
+        // The same measured in the rectified view, from the line images' points.
+        cv::Mat newK, R, map1, map2;
+        op::initRectifyMaps(K, normal, cv::Size(800, 800), 107, CV_32FC1, map1, map2, 0,
+                            cv::Point2d(), 360, newK, R);
+        std::vector<int> g(groups.begin<int>(), groups.end<int>());
+        const double viewAngle = rectifiedAngle(lines, g, chosen[0], chosen[1], K,
+                                                cv::Matx33d(R), cv::Matx33d(newK));
+        EXPECT_NEAR(viewAngle, 90, 0.5);
+        std::printf("[ info     ] %s: normal %.3f deg from the mirror axis (std %.3f deg), tile "
+                    "joints at %.3f deg (vanishing points), %.3f deg (rectified points)\n",
+                    name.c_str(), std::acos(std::abs(normal.at<double>(2))) * 180 / CV_PI,
+                    cv::norm(stdDev) * 180 / CV_PI, std::min(angle, 180 - angle), viewAngle);
+    }
+}
+
 }  // namespace
