@@ -873,6 +873,34 @@ TEST(OmniparaRectify, FailsWithOneLineOnBadInput)
     std::remove(one.c_str());
 }
 
+TEST(RectifyCeiling, DetectedLineImagesOfTheTiltedRender)
+{
+    // The whole chain from the picture: line images detected with the true camera, grouped
+    // automatically, the ceiling's normal, the families in the rectified view.
+    const CeilingLines truth = bundledTruth("ceiling_tilted");
+    ASSERT_GE(truth.lines.size(), 10u);
+    const cv::Mat picture = cv::imread(std::string(OMNIPARA_DATA_DIR) +
+                                       "/render/ceiling_tilted.png", cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(picture.empty());
+    std::vector<cv::Mat> lines;
+    op::detectLineImages(picture, cv::noArray(), lines, truth.K);
+    ASSERT_GE(lines.size(), 20u);
+    cv::Mat groups, normal, stdDev;
+    ASSERT_EQ(op::groupParallelLineImages(lines, truth.K, groups), 2);
+    op::estimatePlaneOrientation(lines, groups, truth.K, normal, stdDev);
+    const double error = angleDeg(toVec(normal), truth.N);
+    EXPECT_LT(error, 0.5);
+    cv::Mat newK, R, map1, map2;
+    op::initRectifyMaps(truth.K, normal, cv::Size(400, 400), 100, CV_32FC1, map1, map2, 0,
+                        cv::Point2d(), 360, newK, R);
+    std::vector<int> g(groups.begin<int>(), groups.end<int>());
+    const double angle = rectifiedAngle(lines, g, 0, 1, truth.K, cv::Matx33d(R), cv::Matx33d(newK));
+    EXPECT_NEAR(angle, 90, 0.5);
+    std::printf("[ info     ] ceiling_tilted.png, %zu detected line images: normal error %.4f deg "
+                "(predicted std %.4f deg), families at %.4f deg\n", lines.size(), error,
+                cv::norm(stdDev) * 180 / CV_PI, angle);
+}
+
 TEST(RectifyRealPictures, CorridorCeilingTilesMeetAtRightAngles)
 {
     // C. Mei's corridor pictures (../shared/real/, not part of the repository): calibrated from
