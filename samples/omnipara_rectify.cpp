@@ -29,11 +29,6 @@
 
 #include "sample_utils.hpp"
 
-// The line-image detector (detection.hpp) drives --image without --points.
-#if __has_include(<opencv2/omnipara/detection.hpp>)
-#define OMNIPARA_RECTIFY_DETECTS 1
-#endif
-
 namespace {
 
 namespace op = cv::omnipara;
@@ -301,7 +296,6 @@ int run(const cv::CommandLineParser& parser)
     cv::Size cameraSize;
     if (parser.has("calibrate"))
     {
-#ifdef OMNIPARA_RECTIFY_DETECTS
         // Two passes, as detection.hpp describes: circles without intrinsics, a robust
         // calibration, line images with it, a second calibration.
         cv::Mat gray;
@@ -323,9 +317,6 @@ int run(const cv::CommandLineParser& parser)
                     "%.3f), rms %.3f px; written to %s\n", cv::countNonZero(inliers),
                     found.size(), f, center.x, center.y, rmsCal, cameraPath.c_str());
         op::writeCameraFile(cameraPath, Kc, picture.size(), rmsCal, stdDev);
-#else
-        throw std::runtime_error("--calibrate needs the line-image detector, which this build lacks");
-#endif
     }
     op::readCameraFile(cameraPath, Kmat, cameraSize);
     const cv::Matx33d K(Kmat);
@@ -340,14 +331,10 @@ int run(const cv::CommandLineParser& parser)
         readPoints(pointsPath, lines, labels);
     else
     {
-#ifdef OMNIPARA_RECTIFY_DETECTS
         cv::Mat gray;
         cv::cvtColor(picture, gray, cv::COLOR_BGR2GRAY);
         op::detectLineImages(gray, cv::noArray(), lines, K);
         std::printf("%zu line images detected\n", lines.size());
-#else
-        throw std::runtime_error("--points is required: this build has no line-image detector");
-#endif
     }
     if (lines.empty())
         throw std::runtime_error("no line images to work with");
