@@ -80,6 +80,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             const double start = takeNear(in, -7, 7), span = takeNear(in, -7, 7);
             p = lineImagePoints(n, f, alpha, beta, c, count, start, span);
         }
+        if (count == 0)
+        {
+            lines.push_back(in.ConsumeBool() ? cv::Mat() : p);  // an empty line image
+            continue;
+        }
         if (noise > 0 && std::isfinite(noise))
         {
             cv::Mat e(p.size(), CV_64F);
@@ -87,7 +92,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             rng.fill(e, cv::RNG::NORMAL, 0, noise);
             p += e;
         }
-        if (count > 0)
         {
             // Spoil it: a repeated point, a special coordinate, or the points on one line.
             switch (in.ConsumeIntegralInRange<int>(0, 7))

@@ -58,8 +58,16 @@ inline cv::FileStorage openStorage(const std::string& path, const std::string& w
     {
         throw std::runtime_error(path + ": cannot parse as YAML, JSON or XML (" + e.err + ")");
     }
+    catch (const std::exception& e)  // OpenCV 4.6's parsers also throw std::length_error
+    {
+        throw std::runtime_error(path + ": cannot parse as YAML, JSON or XML (" + e.what() + ")");
+    }
     if (!fs.isOpened())
         throw std::runtime_error(path + ": cannot open the " + what);
+    // fs["key"] asserts a map at the top level ("isMap()" and nothing else).
+    if (!fs.root().isMap())
+        throw std::runtime_error(path + ": expected a map of keys at the top level of the " +
+                                 what + ", got " + describeNode(fs.root()));
     return fs;
 }
 

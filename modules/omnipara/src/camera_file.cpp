@@ -115,8 +115,17 @@ void readCameraFile(const String& filename, OutputArray K, Size& imageSize)
         CV_Error(Error::StsParseError, "cannot parse camera file " + filename +
                                        " as YAML, JSON or XML: " + e.err);
     }
+    catch (const std::exception& e)  // OpenCV 4.6's parsers also throw std::length_error
+    {
+        CV_Error(Error::StsParseError, "cannot parse camera file " + filename +
+                                       " as YAML, JSON or XML: " + e.what());
+    }
     if (!fs.isOpened())
         CV_Error(Error::StsError, "cannot open camera file: " + filename);
+    // fs["key"] asserts a map at the top level ("isMap()" and nothing else).
+    if (!fs.root().isMap())
+        refuse(filename, "expected a map of keys (camera_model, camera_matrix, ...) at the top "
+                         "level");
     const FileNode model = fs["camera_model"];
     if (!model.isString() || model.string() != kCameraModel)
         refuse(filename, "does not say camera_model: paracatadioptric");
