@@ -60,7 +60,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     std::vector<cv::Mat> lines;
     for (int l = 0; l < lineCount && in.remaining_bytes() > 0; ++l)
     {
-        const int count = in.ConsumeIntegralInRange<int>(0, 40);
+        // CALIB_ROBUST runs up to 500 closed forms: fewer points keep the harness fast (under
+        // ASan 12 lines of 40 points take seconds, which is work, not a hang).
+        const int count = in.ConsumeIntegralInRange<int>(
+                0, (flags & cv::omnipara::CALIB_ROBUST) ? 16 : 40);
         cv::Mat p;
         if (scene == 0)
         {

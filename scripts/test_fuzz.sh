@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs each libFuzzer harness of fuzz/ for a bounded time, from its seed corpus in
-# fuzz/corpus/<harness>/, and fails on any crash, sanitizer report, hang (-timeout), memory
-# blow-up (-rss_limit_mb, and -malloc_limit_mb for one allocation) or leak. The harnesses come
+# fuzz/corpus/<harness>/, and fails on any crash, sanitizer report, hang (-timeout: 30 s for
+# one input), memory blow-up (-rss_limit_mb, and -malloc_limit_mb for one allocation) or leak. The harnesses come
 # from the sanitizer build of scripts/test_sanitizers.sh.
 #
 #   bash scripts/test_fuzz.sh [BUILD_DIR]          (default build-sanitize)
@@ -26,7 +26,7 @@ failed=()
 for harness in "${harnesses[@]}"; do
   program="$root/$build/bin/$harness"
   [ -x "$program" ] || { echo "test_fuzz: $program is missing (run scripts/test_sanitizers.sh)"; exit 1; }
-  options=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512
+  options=(-max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -malloc_limit_mb=512
            -max_len=4096 -print_final_stats=1 -artifact_prefix="$artifacts/$harness-")
   case $harness in
     fuzz_camera_file|fuzz_points_file)
