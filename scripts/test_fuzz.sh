@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs each libFuzzer harness of fuzz/ for a bounded time, from its seed corpus in
 # fuzz/corpus/<harness>/, and fails on any crash, sanitizer report, hang (-timeout: 30 s for
-# one input), memory blow-up (-rss_limit_mb, and -malloc_limit_mb for one allocation) or leak. The harnesses come
-# from the sanitizer build of scripts/test_sanitizers.sh.
+# one input), memory blow-up (-rss_limit_mb, and -malloc_limit_mb for one allocation) or leak.
+# The harnesses come from the sanitizer build of scripts/test_sanitizers.sh.
 #
 #   bash scripts/test_fuzz.sh [BUILD_DIR]          (default build-sanitize)
 #   OMNIPARA_FUZZ_SECONDS=600 bash scripts/test_fuzz.sh     (longer runs; default 45 s each)
