@@ -686,7 +686,7 @@ TEST(RenderErrors, BadScenesAndSamplingThrow)
     r::GroundTruthOptions truth;
     truth.pointSpacing = 0;
     EXPECT_THROW(renderer.groundTruth(smallDevice(16, 4), r::Pose(), truth), cv::Exception);
-    EXPECT_THROW(r::Renderer(r::Scene()), cv::Exception);
+    EXPECT_THROW(r::Renderer{r::Scene()}, cv::Exception);  // {}: clang parses ()
     r::Scene scene;
     EXPECT_THROW(scene.addQuad(cv::Vec3d(0, 0, 0), cv::Vec3d(1, 0, 0), cv::Vec3d(1, 1, 0), r::Material(), "q"),
                  cv::Exception);
