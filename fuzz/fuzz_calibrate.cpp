@@ -25,9 +25,15 @@ cv::Mat lineImagePoints(const cv::Vec3d& n, double f, double alpha, double beta,
         const double t = start + span * (count > 1 ? double(i) / (count - 1) : 0.0);
         double x, y;  // in the frame K = diag(2f, 2f, 1), divided by 2f
         if (std::fabs(nz) > 1e-12)
-            x = n[0] / nz + std::cos(t) / std::fabs(nz), y = n[1] / nz + std::sin(t) / std::fabs(nz);
+        {
+            x = n[0] / nz + std::cos(t) / std::fabs(nz);
+            y = n[1] / nz + std::sin(t) / std::fabs(nz);
+        }
         else
-            x = -n[1] * t, y = n[0] * t;
+        {
+            x = -n[1] * t;
+            y = n[0] * t;
+        }
         p.at<double>(i, 0) = 2 * f * (alpha * x + beta * y) + c.x;
         p.at<double>(i, 1) = 2 * f * y / alpha + c.y;
     }

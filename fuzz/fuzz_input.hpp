@@ -165,7 +165,8 @@ inline cv::Mat takeRotation(FuzzedDataProvider& in)
     }
     default:
     {
-        const int rows = in.ConsumeIntegralInRange<int>(1, 4), cols = in.ConsumeIntegralInRange<int>(1, 4);
+        const int rows = in.ConsumeIntegralInRange<int>(1, 4);
+        const int cols = in.ConsumeIntegralInRange<int>(1, 4);
         cv::Mat R(rows, cols, CV_64F, cv::Scalar(takeDouble(in)));
         return asArray(in, R);
     }
@@ -181,7 +182,8 @@ inline cv::Size takeSize(FuzzedDataProvider& in, int maxArea)
                                    std::numeric_limits<int>::max(),
                                    std::numeric_limits<int>::min()};
     auto side = [&] {
-        return in.ConsumeBool() ? in.ConsumeIntegralInRange<int>(1, 64) : in.PickValueInArray(specials);
+        return in.ConsumeBool() ? in.ConsumeIntegralInRange<int>(1, 64)
+                                : in.PickValueInArray(specials);
     };
     cv::Size s(side(), side());
     const bool accepted = s.width >= 1 && s.height >= 1 && s.width <= 32767 && s.height <= 32767;

@@ -50,7 +50,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             const cv::Size mapSize = omnipara_fuzz::takeSize(in, 48 * 48);
             const int type1 = omnipara_fuzz::takeType(in);
             const int type2 = in.ConsumeBool() ? -1 : omnipara_fuzz::takeType(in);
-            const cv::Size size2 = in.ConsumeBool() ? mapSize : omnipara_fuzz::takeSize(in, 48 * 48);
+            const cv::Size size2 =
+                    in.ConsumeBool() ? mapSize : omnipara_fuzz::takeSize(in, 48 * 48);
             const cv::Mat map1 = takeMap(in, mapSize, type1, srcSize);
             const cv::Mat map2 = type2 < 0 ? cv::Mat() : takeMap(in, size2, type2, srcSize);
             unwarper = cv::omnipara::Unwarper::create(map1, map2, srcSize, srcType);

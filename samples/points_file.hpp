@@ -94,7 +94,8 @@ inline cv::Mat readMatrixNode(const cv::FileNode& node, const std::string& where
     while (digits < type.size() && std::isdigit(static_cast<unsigned char>(type[digits])))
         ++digits;
     const std::string letters = "ucwsifd";
-    const int channels = digits == 0 ? 1 : std::atoi(type.substr(0, std::min<size_t>(digits, 4)).c_str());
+    const int channels =
+            digits == 0 ? 1 : std::atoi(type.substr(0, std::min<size_t>(digits, 4)).c_str());
     if (type.size() != digits + 1 || letters.find(type[digits]) == std::string::npos ||
         channels < 1 || channels > 4)
         throw std::runtime_error(where + ": dt '" + type + "' is not a matrix type (one to "

@@ -303,8 +303,8 @@ TEST(PointsFileMessages, OmniparaCalibratePrintsTheEntryInOneLine)
     const ScratchPath file(".yml"), camera(".camera.yml");
     writeText(file.path, "%YAML:1.0\n---\nlines:\n   - [ 1, 2 ]\n");
     const ScratchPath err(".stderr");
-    const std::string command = std::string(OMNIPARA_SAMPLES_DIR) + "/omnipara_calibrate --points=" +
-                                file.path + " --output=" + camera.path + " 2>" + err.path +
+    const std::string command = std::string(OMNIPARA_SAMPLES_DIR) +
+                                "/omnipara_calibrate --points=" + file.path + " --output=" + camera.path + " 2>" + err.path +
                                 " >/dev/null </dev/null";
     EXPECT_NE(std::system(command.c_str()), 0);
     std::ifstream in(err.path);
