@@ -173,7 +173,7 @@ TEST(CameraFileMessages, IntegerCameraMatrixIsAcceptedAsDouble)
 TEST(CameraFileMessages, MultiChannelCameraMatrixIsRefused)
 {
     const ScratchPath file(".yml");
-    writeText(file.path, kCameraHead + matrixYaml("camera_matrix", 3, 3, "3d", kK));
+    writeText(file.path, kCameraHead + matrixYaml("camera_matrix", 3, 3, "\"3d\"", kK));
     const std::string message = cameraFileError(file.path);
     EXPECT_NE(message.find("`camera_matrix` has dt '3d'"), std::string::npos) << message;
 }
@@ -288,7 +288,7 @@ TEST(PointsFileMessages, IntegerAndTwoChannelMatricesAreReadAsDouble)
     const ScratchPath file(".yml");
     writeText(file.path, "%YAML:1.0\n---\nlines:\n" +
                                  lineYaml(3, 2, "i", "1, 2, 3, 4, 5, 6") +
-                                 lineYaml(3, 1, "2f", "1, 2, 3, 4, 5, 6"));
+                                 lineYaml(3, 1, "\"2f\"", "1, 2, 3, 4, 5, 6"));
     const cv::FileStorage fs = omnipara_samples::openStorage(file.path, "points file");
     const std::vector<cv::Mat> lines = omnipara_samples::readLines(fs, file.path);
     ASSERT_EQ(lines.size(), 2u);
