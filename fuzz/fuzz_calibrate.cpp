@@ -25,9 +25,15 @@ cv::Mat lineImagePoints(const cv::Vec3d& n, double f, double alpha, double beta,
         const double t = start + span * (count > 1 ? double(i) / (count - 1) : 0.0);
         double x, y;  // in the frame K = diag(2f, 2f, 1), divided by 2f
         if (std::fabs(nz) > 1e-12)
-            x = n[0] / nz + std::cos(t) / std::fabs(nz), y = n[1] / nz + std::sin(t) / std::fabs(nz);
+        {
+            x = n[0] / nz + std::cos(t) / std::fabs(nz);
+            y = n[1] / nz + std::sin(t) / std::fabs(nz);
+        }
         else
-            x = -n[1] * t, y = n[0] * t;
+        {
+            x = -n[1] * t;
+            y = n[0] * t;
+        }
         p.at<double>(i, 0) = 2 * f * (alpha * x + beta * y) + c.x;
         p.at<double>(i, 1) = 2 * f * y / alpha + c.y;
     }
@@ -60,7 +66,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     std::vector<cv::Mat> lines;
     for (int l = 0; l < lineCount && in.remaining_bytes() > 0; ++l)
     {
-        const int count = in.ConsumeIntegralInRange<int>(0, 40);
+        // CALIB_ROBUST runs up to 500 closed forms: fewer points keep the harness fast (under
+        // ASan 12 lines of 40 points take seconds, which is work, not a hang).
+        const int count = in.ConsumeIntegralInRange<int>(
+                0, (flags & cv::omnipara::CALIB_ROBUST) ? 16 : 40);
         cv::Mat p;
         if (scene == 0)
         {
@@ -80,6 +89,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             const double start = takeNear(in, -7, 7), span = takeNear(in, -7, 7);
             p = lineImagePoints(n, f, alpha, beta, c, count, start, span);
         }
+        if (count == 0)
+        {
+            lines.push_back(in.ConsumeBool() ? cv::Mat() : p);  // an empty line image
+            continue;
+        }
         if (noise > 0 && std::isfinite(noise))
         {
             cv::Mat e(p.size(), CV_64F);
@@ -87,7 +101,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             rng.fill(e, cv::RNG::NORMAL, 0, noise);
             p += e;
         }
-        if (count > 0)
         {
             // Spoil it: a repeated point, a special coordinate, or the points on one line.
             switch (in.ConsumeIntegralInRange<int>(0, 7))

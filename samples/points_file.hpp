@@ -58,8 +58,16 @@ inline cv::FileStorage openStorage(const std::string& path, const std::string& w
     {
         throw std::runtime_error(path + ": cannot parse as YAML, JSON or XML (" + e.err + ")");
     }
+    catch (const std::exception& e)  // OpenCV 4.6's parsers also throw std::length_error
+    {
+        throw std::runtime_error(path + ": cannot parse as YAML, JSON or XML (" + e.what() + ")");
+    }
     if (!fs.isOpened())
         throw std::runtime_error(path + ": cannot open the " + what);
+    // fs["key"] asserts a map at the top level ("isMap()" and nothing else).
+    if (!fs.root().isMap())
+        throw std::runtime_error(path + ": expected a map of keys at the top level of the " +
+                                 what + ", got " + describeNode(fs.root()));
     return fs;
 }
 
@@ -86,7 +94,8 @@ inline cv::Mat readMatrixNode(const cv::FileNode& node, const std::string& where
     while (digits < type.size() && std::isdigit(static_cast<unsigned char>(type[digits])))
         ++digits;
     const std::string letters = "ucwsifd";
-    const int channels = digits == 0 ? 1 : std::atoi(type.substr(0, std::min<size_t>(digits, 4)).c_str());
+    const int channels =
+            digits == 0 ? 1 : std::atoi(type.substr(0, std::min<size_t>(digits, 4)).c_str());
     if (type.size() != digits + 1 || letters.find(type[digits]) == std::string::npos ||
         channels < 1 || channels > 4)
         throw std::runtime_error(where + ": dt '" + type + "' is not a matrix type (one to "
