@@ -85,7 +85,7 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
     options.paper = (flags & CALIB_PAPER_ALGEBRAIC) != 0;
     if (flags & CALIB_USE_INTRINSIC_GUESS)
     {
-        const detail::Intrinsics guess = detail::Intrinsics::fromCameraMatrix(K);
+        const detail::Intrinsics guess = detail::Intrinsics::fromCameraMatrix(K, "calibrateParacatadioptric");
         options.fixed.aspect = guess.aspect;
         options.fixed.skew = guess.skew;
     }
@@ -127,7 +127,10 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
     std::vector<double> errors(n);
     for (int i = 0, k = 0; i < n; ++i)
         errors[i] = refine && inliers[i] ? exact[k++] : detail::lineImageRms(sets[i], intrinsics);
-    Mat(intrinsics.cameraMatrix()).copyTo(K);
+    // CV_64F, or the type of a fixed-type K (a Matx33f), which cannot become CV_64F.
+    const int kType = K.fixedType() && (K.depth() == CV_32F || K.depth() == CV_64F) ? K.type()
+                                                                                    : CV_64F;
+    Mat(intrinsics.cameraMatrix()).convertTo(K, kType);
 
     double sum2 = 0;
     size_t count = 0;
@@ -157,7 +160,7 @@ void computeCramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, InputArr
     if (flags & ~(CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW))
         CV_Error(Error::StsBadFlag, "computeCramerRaoBound: only CALIB_FIX_ASPECT_RATIO and "
                                     "CALIB_FIX_SKEW apply");
-    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K);
+    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K, "computeCramerRaoBound");
     const std::vector<Points2d> sets =
             readLineImages(noiseFreeLineImagePoints, 2, "computeCramerRaoBound");
     detail::FreeIntrinsics free;

@@ -31,7 +31,7 @@ Matx33d composeCameraMatrix(double f, Point2d center, double aspect, double skew
 
 void decomposeCameraMatrix(InputArray K, double& f, Point2d& center, double& aspect, double& skew)
 {
-    const detail::Intrinsics in = detail::Intrinsics::fromCameraMatrix(K);
+    const detail::Intrinsics in = detail::Intrinsics::fromCameraMatrix(K, "decomposeCameraMatrix");
     f = in.f;
     center = Point2d(in.center.x(), in.center.y());
     aspect = in.aspect;
@@ -41,7 +41,7 @@ void decomposeCameraMatrix(InputArray K, double& f, Point2d& center, double& asp
 void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray K,
                    OutputArray jacobian, OutputArray validMask)
 {
-    const Model::Params params = detail::Intrinsics::fromCameraMatrix(K).params();
+    const Model::Params params = detail::Intrinsics::fromCameraMatrix(K, "projectPoints").params();
     const std::vector<Eigen::Vector3d> X = detail::readPoints3d(objectPoints, "projectPoints");
     const int n = static_cast<int>(X.size());
     const int depth = objectPoints.depth();
@@ -84,7 +84,7 @@ void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray 
 
 void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K)
 {
-    const Model::Params params = detail::Intrinsics::fromCameraMatrix(K).params();
+    const Model::Params params = detail::Intrinsics::fromCameraMatrix(K, "backprojectPoints").params();
     const detail::Points2d pixels = detail::readPoints2d(imagePoints, "backprojectPoints");
     const int n = static_cast<int>(pixels.size());
     Mat out(n, 1, CV_64FC3);

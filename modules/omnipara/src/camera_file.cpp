@@ -2,30 +2,86 @@
 // LICENSE file found in the top-level directory of this distribution.
 #include "precomp.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
 #include "input_arrays.hpp"
 
 namespace cv {
 namespace omnipara {
 
 namespace {
+
 const char* const kCameraModel = "paracatadioptric";
+
+/// Writes `text` to a new file beside `path`, then renames it over `path`: a failed write (a
+/// full disk, a missing directory) throws, naming the file and the reason, and leaves what
+/// was at `path` untouched.
+void replaceFile(const std::string& path, const std::string& text, const char* caller)
+{
+    static std::atomic<unsigned> counter(0);
+    const std::string temp = cv::format("%s.tmp%d_%u", path.c_str(), static_cast<int>(::getpid()),
+                                        counter++);
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0)
+        CV_Error(Error::StsError, cv::format("%s: cannot write %s: %s", caller, path.c_str(),
+                                             std::strerror(errno)));
+    size_t done = 0;
+    int error = 0;
+    while (done < text.size() && error == 0)
+    {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n < 0 && errno != EINTR)
+            error = errno;
+        else if (n > 0)
+            done += static_cast<size_t>(n);
+    }
+    if (error == 0 && ::fsync(fd) != 0 && errno != EINVAL)
+        error = errno;
+    if (::close(fd) != 0 && error == 0)
+        error = errno;
+    if (error == 0 && std::rename(temp.c_str(), path.c_str()) != 0)
+        error = errno;
+    if (error != 0)
+    {
+        ::unlink(temp.c_str());
+        CV_Error(Error::StsError, cv::format("%s: cannot write %s: %s", caller, path.c_str(),
+                                             std::strerror(error)));
+    }
 }
+
+bool endsWith(const std::string& s, const std::string& suffix)
+{
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
 
 void writeCameraFile(const String& filename, InputArray K, Size imageSize, double rms,
                      InputArray stdDeviations)
 {
-    const detail::Intrinsics in = detail::Intrinsics::fromCameraMatrix(K);
+    const detail::Intrinsics in = detail::Intrinsics::fromCameraMatrix(K, "writeCameraFile");
     Mat deviations;
     if (!stdDeviations.empty())
     {
         if (stdDeviations.total() != 5 || stdDeviations.channels() != 1)
             CV_Error(Error::StsBadSize, "writeCameraFile: stdDeviations must have 5 elements "
                                         "(f, cx, cy, aspect ratio, skew)");
-        stdDeviations.getMat().reshape(1, 5).convertTo(deviations, CV_64F);
+        const Mat m = stdDeviations.getMat();
+        (m.isContinuous() ? m : m.clone()).reshape(1, 5).convertTo(deviations, CV_64F);
     }
-    FileStorage fs(filename, FileStorage::WRITE);
+    // In memory first (the extension still picks the format), then to the file in one piece;
+    // a compressed file (.gz) is written by FileStorage itself.
+    const bool compressed = endsWith(filename, ".gz");
+    FileStorage fs(filename, FileStorage::WRITE | (compressed ? 0 : FileStorage::MEMORY));
     if (!fs.isOpened())
-        CV_Error(Error::StsError, "cannot open camera file for writing: " + filename);
+        CV_Error(Error::StsError, "writeCameraFile: cannot open camera file for writing: " +
+                                  filename);
     fs << "camera_model" << kCameraModel;
     if (!imageSize.empty())
         fs << "image_width" << imageSize.width << "image_height" << imageSize.height;
@@ -39,6 +95,8 @@ void writeCameraFile(const String& filename, InputArray K, Size imageSize, doubl
     // The same camera for cv::omnidir: the unified model with xi = 1 and no distortion.
     fs << "xi" << 1.0;
     fs << "distortion_coefficients" << Mat::zeros(1, 4, CV_64F);
+    if (!compressed)
+        replaceFile(filename, fs.releaseAndGetString(), "writeCameraFile");
 }
 
 void readCameraFile(const String& filename, OutputArray K, Size& imageSize)
@@ -63,7 +121,7 @@ void readCameraFile(const String& filename, OutputArray K, Size& imageSize)
     if (k.rows != 3 || k.cols != 3)
         CV_Error(Error::StsParseError, "camera file " + filename + " has no 3x3 camera_matrix");
     // Validates the form of K and gives a message that names what is wrong.
-    detail::Intrinsics::fromCameraMatrix(k);
+    detail::Intrinsics::fromCameraMatrix(k, "readCameraFile: camera file " + filename);
     k.convertTo(K, CV_64F);
     imageSize = Size();
     const FileNode w = fs["image_width"], h = fs["image_height"];

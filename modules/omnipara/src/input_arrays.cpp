@@ -23,7 +23,8 @@ Mat pointsAsRows(InputArray points, int dims, const std::string& what)
     if (m.channels() == 1 && m.cols == dims && m.dims == 2)
         rows = m;
     else if (m.channels() == dims && (m.cols == 1 || m.rows == 1) && m.dims == 2)
-        rows = m.reshape(1, static_cast<int>(m.total()));
+        // reshape needs continuous data: a column of a wider multi-channel matrix is not.
+        rows = (m.isContinuous() ? m : m.clone()).reshape(1, static_cast<int>(m.total()));
     else
         CV_Error(Error::StsBadSize, cv::format("%s: points must be Nx%d single-channel or Nx1 "
                                                "%d-channel, got %dx%d with %d channels",
@@ -56,20 +57,24 @@ std::vector<Eigen::Vector3d> readPoints3d(InputArray points, const std::string& 
     return out;
 }
 
-Intrinsics Intrinsics::fromCameraMatrix(InputArray K)
+Intrinsics Intrinsics::fromCameraMatrix(InputArray K, const std::string& what)
 {
     const Mat k = K.getMat();
-    if (k.rows != 3 || k.cols != 3 || k.channels() != 1 ||
+    if (k.dims != 2 || k.rows != 3 || k.cols != 3 || k.channels() != 1 ||
         (k.depth() != CV_32F && k.depth() != CV_64F))
-        CV_Error(Error::StsBadArg, "camera matrix K must be 3x3 single-channel CV_32F or CV_64F");
+        CV_Error(Error::StsBadArg, cv::format("%s: camera matrix K must be 3x3 single-channel "
+                                              "CV_32F or CV_64F, got %dx%d %s", what.c_str(),
+                                              k.rows, k.cols, typeToString(k.type()).c_str()));
     Matx33d m;
     k.convertTo(m, CV_64F);
     if (!cv::checkRange(m, true))
-        CV_Error(Error::StsBadArg, "camera matrix K contains NaN or Inf");
+        CV_Error(Error::StsBadArg, what + ": camera matrix K contains NaN or Inf");
     if (m(1, 0) != 0 || m(2, 0) != 0 || m(2, 1) != 0 || m(2, 2) != 1)
-        CV_Error(Error::StsBadArg, "camera matrix K must have K(1,0) = 0 and last row (0, 0, 1)");
+        CV_Error(Error::StsBadArg, what + ": camera matrix K must have K(1,0) = 0 and last row "
+                                          "(0, 0, 1)");
     if (!(m(0, 0) > 0) || !(m(1, 1) > 0))
-        CV_Error(Error::StsBadArg, "camera matrix K must have positive K(0,0) and K(1,1)");
+        CV_Error(Error::StsBadArg, what + ": camera matrix K must have positive K(0,0) and "
+                                          "K(1,1)");
     Intrinsics in;
     in.f = 0.5 * std::sqrt(m(0, 0) * m(1, 1));
     in.center = Eigen::Vector2d(m(0, 2), m(1, 2));

@@ -29,8 +29,9 @@ struct Intrinsics
     double aspect = 1;  ///< a = alpha^2
     double skew = 0;    ///< beta
 
-    /// Throws unless K has the form above with positive, finite f and aspect.
-    static Intrinsics fromCameraMatrix(InputArray K);
+    /// Throws unless K has the form above with positive, finite f and aspect; `what` (the
+    /// public function) opens the message.
+    static Intrinsics fromCameraMatrix(InputArray K, const std::string& what);
     Matx33d cameraMatrix() const;
 
     /// (f, cx, cy, a, beta), the order of ParacatadioptricModel.

@@ -127,7 +127,7 @@ double lineImageSumOfSquares(const std::vector<Points2d>& sets, const Intrinsics
 
 Vec3d fitLineImage(InputArray points, InputArray K)
 {
-    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K);
+    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K, "fitLineImage");
     const detail::Points2d p = detail::readPoints2d(points, "fitLineImage");
     if (p.size() < 2)
         CV_Error(Error::StsBadArg, cv::format("fitLineImage: need at least 2 points, got %d",
@@ -147,7 +147,7 @@ Matx33d lineImageConic(const Vec3d& normal, InputArray K)
     if (!(n.norm() > 0) || !std::isfinite(n.norm()))
         CV_Error(Error::StsBadArg, "lineImageConic: the normal must be finite and not zero");
     Eigen::Matrix3d Kinv;
-    cv2eigen(Matx33d(detail::Intrinsics::fromCameraMatrix(K).cameraMatrix()), Kinv);
+    cv2eigen(Matx33d(detail::Intrinsics::fromCameraMatrix(K, "lineImageConic").cameraMatrix()), Kinv);
     Kinv = Kinv.inverse().eval();
     // m~ = K^-1 q~, so C_pixel = K^-T C_m K^-1.
     Eigen::Matrix3d C = Kinv.transpose() * detail::normalizedConic(n.normalized()) * Kinv;
@@ -162,7 +162,7 @@ Vec3d lineImageNormal(const Matx33d& conic, InputArray K)
     if (!cv::checkRange(conic, true))
         CV_Error(Error::StsBadArg, "lineImageNormal: the conic contains NaN or Inf");
     Eigen::Matrix3d Kmat, C;
-    cv2eigen(Matx33d(detail::Intrinsics::fromCameraMatrix(K).cameraMatrix()), Kmat);
+    cv2eigen(Matx33d(detail::Intrinsics::fromCameraMatrix(K, "lineImageNormal").cameraMatrix()), Kmat);
     cv2eigen(conic, C);
     const Eigen::Matrix3d Cm = Kmat.transpose() * C * Kmat;
     // Least squares on the entries of normalizedConic(n): n_z from the diagonal, n_x and n_y
@@ -178,7 +178,7 @@ Vec3d lineImageNormal(const Matx33d& conic, InputArray K)
 double lineImageDistances(InputArray points, const Vec3d& normal, InputArray K,
                           OutputArray distances)
 {
-    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K);
+    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K, "lineImageDistances");
     const Eigen::Vector3d n(normal[0], normal[1], normal[2]);
     if (!(n.norm() > 0) || !std::isfinite(n.norm()))
         CV_Error(Error::StsBadArg, "lineImageDistances: the normal must be finite and not zero");

@@ -18,6 +18,8 @@ using Model = detail::ParacatadioptricModel<double>;
 /// room for what is drawn.
 const int kMaxDraws = 100000;
 
+const double kMaxPoints = 67108864;  // 2^26
+
 double degrees(double d)
 {
     return d * CV_PI / 180;
@@ -27,6 +29,12 @@ void checkParams(const SimulationParams& p)
 {
     CV_CheckGE(p.numLines, 1, "simulateLineImages: numLines");
     CV_CheckGE(p.pointsPerLine, 1, "simulateLineImages: pointsPerLine");
+    // An absurd scene is refused before its points are allocated (2^26 points: 1 GiB with the
+    // noise-free copy).
+    if (static_cast<double>(p.numLines) * p.pointsPerLine > kMaxPoints)
+        CV_Error(Error::StsBadSize, cv::format("simulateLineImages: numLines x pointsPerLine must "
+                                               "be at most %.0f points, got %d x %d",
+                                               kMaxPoints, p.numLines, p.pointsPerLine));
     if (!(p.focalLength > 0) || !(p.aspectRatio > 0) || !(p.centerRange >= 0) ||
         !(p.noiseSigma >= 0) || !std::isfinite(p.skew))
         CV_Error(Error::StsOutOfRange, "simulateLineImages: focalLength and aspectRatio must be "

@@ -97,8 +97,9 @@ public:
         const Mat m1 = map1.getMat(), m2 = map2.getMat();
         if (m1.empty())
             CV_Error(Error::StsBadArg, "Unwarper::create: map1 is empty");
-        if (m1.dims != 2 || m1.cols > 32767 || m1.rows > 32767)
-            CV_Error(Error::StsBadSize, "Unwarper::create: maps must be 2D with sides below 32768");
+        if (m1.dims != 2)
+            CV_Error(Error::StsBadSize, "Unwarper::create: maps must be 2D");
+        detail::checkViewSize(m1.size(), "Unwarper::create", "map1");
         dstSize_ = m1.size();
         const int t1 = m1.type();
         const bool floatPair = t1 == CV_32FC1, floatXY = t1 == CV_32FC2, fixed = t1 == CV_16SC2;
@@ -271,6 +272,8 @@ void initUnwarpMaps(InputArray K, InputArray D, double xi, InputArray R, InputAr
         CV_Error(Error::StsUnsupportedFormat,
                  cv::format("%s: m1type must be CV_32FC1, CV_32FC2 or CV_16SC2, got %s", caller,
                             typeToString(m1type).c_str()));
+    // The maps are allocated whole: a size that is absurd for them is refused first.
+    detail::checkViewSize(size, caller, "the maps' size", detail::kMaxMapPixels);
     detail::ViewCamera camera(K, D, xi, newK, size, view, fieldOfView, caller);
     camera.setRotation(detail::readRotation(R, caller));
 
@@ -312,9 +315,7 @@ void initUnwarpMaps(InputArray K, InputArray D, double xi, InputArray R, InputAr
 
 Matx33d perspectiveViewMatrix(Size size, double horizontalFov)
 {
-    if (size.width < 1 || size.height < 1)
-        CV_Error(Error::StsBadSize, cv::format("perspectiveViewMatrix: the size must be positive, "
-                                               "got %dx%d", size.width, size.height));
+    detail::checkViewSize(size, "perspectiveViewMatrix", "the size");
     if (!(horizontalFov > 0 && horizontalFov < 180))
         CV_Error(Error::StsOutOfRange, cv::format("perspectiveViewMatrix: horizontalFov must be "
                                                   "in (0, 180) degrees, got %g", horizontalFov));
@@ -324,7 +325,8 @@ Matx33d perspectiveViewMatrix(Size size, double horizontalFov)
 
 Matx33d panoramaViewMatrix(Size size, double minElevation, double maxElevation)
 {
-    if (size.width < 1 || size.height < 2)
+    detail::checkViewSize(size, "panoramaViewMatrix", "the size");
+    if (size.height < 2)
         CV_Error(Error::StsBadSize, cv::format("panoramaViewMatrix: the size must be at least 1x2, "
                                                "got %dx%d", size.width, size.height));
     if (!(minElevation > -90 && maxElevation < 90 && minElevation < maxElevation))

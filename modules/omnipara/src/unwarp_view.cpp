@@ -31,6 +31,15 @@ Matx33d readMatrix3x3(InputArray A, const char* caller, const char* name)
     return out;
 }
 
+/// The `count` values of a vector in any layout (row, column, channels, not continuous), as
+/// one continuous column of CV_64F.
+Mat valuesAsColumn(const Mat& m, int count)
+{
+    Mat column;
+    (m.isContinuous() ? m : m.clone()).reshape(1, count).convertTo(column, CV_64F);
+    return column;
+}
+
 /// Rodrigues' formula: the rotation by |r| about r.
 Matx33d rotationFromVector(const Vec3d& r)
 {
@@ -55,10 +64,7 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
                                               "VIEW_CYLINDRICAL, VIEW_LONGLAT or "
                                               "VIEW_STEREOGRAPHIC)", caller, view));
     g.view = view;
-    if (size.width < 1 || size.height < 1 || size.width > 32767 || size.height > 32767)
-        CV_Error(Error::StsBadSize, cv::format("%s: the view's size must have sides in "
-                                               "[1, 32767], got %dx%d",
-                                               caller, size.width, size.height));
+    checkViewSize(size, caller, "the view's size");
     g.width = size.width;
 
     const Matx33d k = readMatrix3x3(K, caller, "camera matrix K");
@@ -77,8 +83,7 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
                                                   "(k1, k2, p1, p2), CV_32F or CV_64F, or be "
                                                   "empty; got %d values",
                                                   caller, static_cast<int>(d.total() * d.channels())));
-        Vec4d coeffs;
-        d.reshape(1, 4).convertTo(coeffs, CV_64F);
+        const Vec4d coeffs(valuesAsColumn(d, 4));
         if (!cv::checkRange(coeffs, true))
             CV_Error(Error::StsBadArg, cv::format("%s: distortion D contains NaN or Inf", caller));
         g.k1 = coeffs[0], g.k2 = coeffs[1], g.p1 = coeffs[2], g.p2 = coeffs[3];
@@ -129,6 +134,18 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
     }
 }
 
+void checkViewSize(Size size, const char* caller, const char* what, double maxPixels)
+{
+    if (size.width < 1 || size.height < 1 || size.width > kMaxViewSide ||
+        size.height > kMaxViewSide)
+        CV_Error(Error::StsBadSize, cv::format("%s: %s must have sides in [1, %d], got %dx%d",
+                                               caller, what, kMaxViewSide, size.width,
+                                               size.height));
+    if (static_cast<double>(size.width) * size.height > maxPixels)
+        CV_Error(Error::StsBadSize, cv::format("%s: %s must have at most %.0f pixels, got %dx%d",
+                                               caller, what, maxPixels, size.width, size.height));
+}
+
 void ViewCamera::setRotation(const Matx33d& R)
 {
     const Matx33d Rinv = R.inv();
@@ -146,8 +163,7 @@ Matx33d readRotation(InputArray R, const char* caller)
     Matx33d out;
     if (m.total() * m.channels() == 3)
     {
-        Vec3d rvec;
-        m.reshape(1, 3).convertTo(rvec, CV_64F);
+        const Vec3d rvec(valuesAsColumn(m, 3));
         if (!cv::checkRange(rvec, true))
             CV_Error(Error::StsBadArg, cv::format("%s: R contains NaN or Inf", caller));
         return rotationFromVector(rvec);

@@ -39,6 +39,20 @@ private:
     std::vector<float> tablesF_;
 };
 
+/// The largest views and maps: sides within the range of CV_16SC2 maps (32767), so that an
+/// absurd size is refused before anything is allocated; and maps (allocated whole by
+/// initUnwarpMaps, where views compute their rows on the fly) of at most 2^27 pixels, 1 GiB
+/// of CV_32FC1 maps.
+const int kMaxViewSide = 32767;
+const double kMaxMapPixels = 134217728;  // 2^27
+
+/// Throws, naming `caller` and `what` (the argument), unless `size` has sides in
+/// [1, kMaxViewSide] and at most maxPixels pixels. The one check of the sizes of views and maps:
+/// initUnwarpMaps (with kMaxMapPixels), Unwarper::create and createView, perspectiveViewMatrix
+/// and panoramaViewMatrix.
+void checkViewSize(Size size, const char* caller, const char* what,
+                   double maxPixels = static_cast<double>(kMaxViewSide) * kMaxViewSide);
+
 /// Reads R as initUnwarpMaps takes it: 3x3 or a Rodrigues 3-vector, CV_32F or CV_64F, or empty
 /// for the identity. Throws unless it is a rotation (orthonormal to 1e-6, determinant +1).
 Matx33d readRotation(InputArray R, const char* caller);

@@ -83,7 +83,8 @@ the lines' angles block by block.
 3 points, 5 when the aspect ratio or the skew is estimated; all coordinates finite; no point
 repeated within a line image.
 @param K Input/output camera matrix (see composeCameraMatrix). Read only with
-CALIB_USE_INTRINSIC_GUESS, for the parameters that are fixed; always written, 3x3 CV_64F.
+CALIB_USE_INTRINSIC_GUESS, for the parameters that are fixed; always written, 3x3 CV_64F
+(CV_32F into a fixed-type float matrix such as Matx33f).
 @param flags A combination of CalibrationFlags. The default estimates the mirror center and the
 focal length only, with aspect ratio 1 and skew 0.
 @param criteria Termination of the refinement: at most maxCount iterations (COUNT; 100 without

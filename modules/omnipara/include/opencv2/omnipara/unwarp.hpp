@@ -64,7 +64,8 @@ or CV_64F; empty for the identity. See viewRotation. A 3x3 matrix that is not a 
 (orthonormal within 1e-6, determinant +1) throws.
 @param newK Intrinsics of the view, 3x3 CV_32F or CV_64F, invertible, with last row (0, 0, 1)
 for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix and panoramaViewMatrix.
-@param size Size of the view, each side in [1, 32767] (the range of CV_16SC2 maps).
+@param size Size of the view, each side in [1, 32767] (the range of CV_16SC2 maps), and at
+most \f$2^{27}\f$ pixels (1 GiB of CV_32FC1 maps): a larger size throws before any allocation.
 @param m1type CV_32FC1 (map1 holds \f$u_s\f$, map2 \f$v_s\f$), CV_32FC2 (map1 holds both,
 map2 is released) or CV_16SC2 (map1 holds the integer parts and map2, CV_16UC1, the index of
 the 1/32-pixel fractions, as cv::convertMaps makes them).
@@ -82,7 +83,7 @@ CV_EXPORTS_W void initUnwarpMaps(InputArray K, InputArray D, double xi, InputArr
 /** @brief The intrinsics of a square-pixel perspective view of a given horizontal field of
 view, centered on its optical axis.
 
-@param size Size of the view.
+@param size Size of the view, each side in [1, 32767] as for initUnwarpMaps.
 @param horizontalFov Horizontal field of view in degrees, in (0, 180).
 @return \f$[[f, 0, (w - 1)/2], [0, f, (h - 1)/2], [0, 0, 1]]\f$ with
 \f$f = (w/2) / \tan(\mathrm{fov}/2)\f$, for VIEW_PERSPECTIVE.
@@ -99,7 +100,7 @@ radius \f$2f\f$). The panorama's top row is at maxElevation, its bottom row at m
 its columns cover the azimuths \f$[-\pi, \pi)\f$ with 0, the direction \f$+x\f$, at the middle
 column, increasing to the right; it is upright and not mirrored when \f$-z\f$ is up.
 
-@param size Size of the panorama.
+@param size Size of the panorama: at least 1x2, each side at most 32767.
 @param minElevation Elevation of the bottom row in degrees, in (-90, 90).
 @param maxElevation Elevation of the top row in degrees, in (minElevation, 90).
 @return \f$[[w / 2\pi, 0, w/2], [0, f_y, f_y \tan e_{max}], [0, 0, 1]]\f$ with

@@ -452,5 +452,168 @@ class UnwarpTest(unittest.TestCase):
         assert_raises_cv(self, "expected a 640x480", unwarper.apply, np.zeros((10, 10), np.uint8))
         assert_raises_cv(self, "horizontalFov must be", op.perspectiveViewMatrix, (10, 10), 180.0)
 
+class ContractsTest(unittest.TestCase):
+    """Every numpy layout of an argument gives exactly what the contiguous float64 one gives
+    (the same numbers: float32 data is compared with its float64 copy), and what cannot be used
+    raises cv2.error naming the function and what it expected."""
+    K = op.composeCameraMatrix(120.0, (320.0, 240.0), 1.1, 0.02)
+
+    @staticmethod
+    def float_exact(a):
+        """a rounded to float32, as float64: every layout then holds the same values."""
+        return np.asarray(a, dtype=np.float32).astype(np.float64)
+
+    @staticmethod
+    def point_layouts(points):
+        """Non-contiguous and float32 layouts beyond layouts(): steps in both axes, transposed
+        copies, a column of a wider (N, M, 2) array, row vectors."""
+        out = layouts(points)
+        n, c = points.shape
+        wide = np.zeros((n, 3, c))
+        wide[:, 1, :] = points
+        tripled = np.zeros((3 * n, 2 * c), np.float32)
+        tripled[::3, ::2] = points
+        out.update({
+            "transposed_twice": np.ascontiguousarray(points.T).T,
+            "row_vector": np.ascontiguousarray(points).reshape(1, -1, c),
+            "channel_column_of_wider": wide[:, 1:2, :],
+            "steps_in_both_axes": tripled[::3, ::2],
+            "float32_fortran": np.asfortranarray(points, dtype=np.float32),
+        })
+        return out
+
+    def points(self):
+        lines, _, _, _ = simulate(seed=4, numLines=6, pointsPerLine=12)
+        return [self.float_exact(m) for m in lines]
+
+    def test_the_layouts_are_what_they_say(self):
+        points = self.points()[0]
+        for name, a in self.point_layouts(points).items():
+            with self.subTest(layout=name):
+                if name not in ("float64", "float32", "channels", "row_vector"):
+                    self.assertFalse(a.flags["C_CONTIGUOUS"])
+                np.testing.assert_array_equal(a.reshape(-1, 2), points)
+
+    def test_fits_are_identical_for_every_layout(self):
+        points = self.points()[0]
+        circle = op.fitCircle(points)
+        normal = op.fitLineImage(points, self.K)
+        rms, distances = op.lineImageDistances(points, normal, self.K)
+        for name, a in self.point_layouts(points).items():
+            with self.subTest(layout=name):
+                np.testing.assert_array_equal(op.fitCircle(a), circle)
+                np.testing.assert_array_equal(op.fitLineImage(a, self.K), normal)
+                rms_a, distances_a = op.lineImageDistances(a, normal, self.K)
+                self.assertEqual(rms_a, rms)
+                np.testing.assert_array_equal(distances_a, distances)
+
+    def test_rays_are_identical_for_every_layout_in_the_depth_of_the_points(self):
+        points = self.points()[1]
+        rays = op.backprojectPoints(points, self.K).reshape(-1, 3)
+        for name, a in self.point_layouts(points).items():
+            with self.subTest(layout=name):
+                back = op.backprojectPoints(a, self.K)
+                self.assertEqual(back.dtype, a.dtype)
+                np.testing.assert_array_equal(back.reshape(-1, 3), rays.astype(a.dtype))
+
+    def test_calibration_is_identical_for_a_mixed_list_of_layouts(self):
+        lines = self.points()
+        criteria = (cv.TERM_CRITERIA_COUNT, 20, 0)
+        rms, K, deviations, errors, _ = op.calibrateParacatadioptric(lines, None, KNOWN_ASPECT,
+                                                                     criteria)
+        names = list(self.point_layouts(lines[0]))
+        mixed = [self.point_layouts(m)[names[i % len(names)]] for i, m in enumerate(lines)]
+        rms2, K2, deviations2, errors2, _ = op.calibrateParacatadioptric(mixed, None,
+                                                                         KNOWN_ASPECT, criteria)
+        self.assertEqual(rms2, rms)
+        np.testing.assert_array_equal(K2, K)
+        np.testing.assert_array_equal(deviations2, deviations)
+        np.testing.assert_array_equal(errors2, errors)
+
+    def test_camera_matrices_in_any_layout_are_the_same_camera(self):
+        points = self.points()[2]
+        K = np.asarray(self.K)
+        big = np.zeros((6, 7))
+        big[1:4, 2:5] = K
+        expected = op.fitLineImage(points, K)
+        for name, k in {"fortran": np.asfortranarray(K), "view": big[1:4, 2:5],
+                        "transposed_twice": np.ascontiguousarray(K.T).T}.items():
+            with self.subTest(layout=name):
+                self.assertFalse(k.flags["C_CONTIGUOUS"])
+                np.testing.assert_array_equal(op.fitLineImage(points, k), expected)
+        K32 = K.astype(np.float32)
+        np.testing.assert_array_equal(op.fitLineImage(points, K32),
+                                      op.fitLineImage(points, K32.astype(np.float64)))
+
+    def test_unwarp_arguments_in_any_layout_give_the_same_maps(self):
+        size = (64, 48)
+        newK = np.asarray(op.perspectiveViewMatrix(size, 100.0))
+        D = np.array([0.01, -0.002, 0.001, 0.0005])
+        rvec = np.array([0.3, -0.5, 0.2])
+        expected, _ = op.initUnwarpMaps(self.K, D, 1.0, rvec, newK, size, cv.CV_32FC2)
+        wide = np.zeros((4, 3))
+        wide[:, 1] = D
+        rwide = np.zeros((3, 3))
+        rwide[:, 2] = rvec
+        for name, (d, r, nk) in {
+                "columns_of_wider": (wide[:, 1:2], rwide[:, 2:3], np.asfortranarray(newK)),
+                "row_vectors": (D.reshape(1, 4), rvec.reshape(1, 3), newK),
+                "strided": (np.repeat(D, 2)[::2], np.repeat(rvec, 3)[::3], newK)}.items():
+            with self.subTest(layout=name):
+                maps, _ = op.initUnwarpMaps(self.K, d, 1.0, r, nk, size, cv.CV_32FC2)
+                np.testing.assert_array_equal(maps, expected)
+
+    def test_unwarper_takes_any_layout_of_maps_and_images(self):
+        size = (64, 48)
+        newK = op.perspectiveViewMatrix(size, 100.0)
+        map1, map2 = op.initUnwarpMaps(self.K, None, 1.0, op.viewRotation(10, 60, 0), newK,
+                                       size, cv.CV_32FC1)
+        src = UnwarpTest.smooth_image((640, 480))
+        expected = op.Unwarper.create(map1, map2, (640, 480), cv.CV_8UC3).apply(src)
+        for name, (m1, m2) in {"fortran": (np.asfortranarray(map1), np.asfortranarray(map2)),
+                               "views": (np.pad(map1, 2)[2:-2, 2:-2],
+                                         np.pad(map2, 2)[2:-2, 2:-2])}.items():
+            with self.subTest(maps=name):
+                self.assertFalse(m1.flags["C_CONTIGUOUS"])
+                dst = op.Unwarper.create(m1, m2, (640, 480), cv.CV_8UC3).apply(src)
+                np.testing.assert_array_equal(dst, expected)
+        unwarper = op.Unwarper.create(map1, map2, (640, 480), cv.CV_8UC3)
+        doubled = np.repeat(np.repeat(src, 2, axis=0), 2, axis=1)
+        for name, image in {"steps": doubled[::2, ::2], "flipped_twice": np.flipud(
+                                np.flipud(src).copy()),
+                            "transposed_twice": np.ascontiguousarray(
+                                src.transpose(1, 0, 2)).transpose(1, 0, 2)}.items():
+            with self.subTest(image=name):
+                self.assertFalse(image.flags["C_CONTIGUOUS"])
+                np.testing.assert_array_equal(unwarper.apply(image), expected)
+
+    def test_what_cannot_be_used_raises_naming_the_function(self):
+        points = self.points()[0]
+        assert_raises_cv(self, "fitLineImage: points must be Nx2", op.fitLineImage,
+                         np.ascontiguousarray(points.T), self.K)
+        assert_raises_cv(self, "fitLineImage: camera matrix K must be 3x3", op.fitLineImage,
+                         points, np.eye(4))
+        bad = np.array(self.K)
+        bad[0, 2] = np.nan
+        assert_raises_cv(self, "backprojectPoints: camera matrix K contains NaN or Inf",
+                         op.backprojectPoints, points, bad)
+        assert_raises_cv(self, "calibrateParacatadioptric: line image 1", 
+                         op.calibrateParacatadioptric,
+                         [points, points.astype(np.int32), points], None)
+        assert_raises_cv(self, "initUnwarpMaps: the maps' size must have sides in",
+                         op.initUnwarpMaps, self.K, None, 1.0, None, np.eye(3),
+                         (100000, 100000), cv.CV_32FC1)
+        assert_raises_cv(self, "perspectiveViewMatrix: the size must have sides in",
+                         op.perspectiveViewMatrix, (40000, 30000), 90.0)
+        assert_raises_cv(self, "initUnwarpMaps: the maps' size must have at most",
+                         op.initUnwarpMaps, self.K, None, 1.0, None, np.eye(3),
+                         (32767, 32767), cv.CV_32FC1)
+        unwarper = op.Unwarper.create(*op.initUnwarpMaps(
+            self.K, None, 1.0, None, op.perspectiveViewMatrix((8, 8), 90.0), (8, 8),
+            cv.CV_32FC1), (640, 480), cv.CV_8UC3)
+        assert_raises_cv(self, "Unwarper::apply: expected a 640x480 CV_8UC3 image, got 640x480 "
+                         "CV_32FC3", unwarper.apply, np.zeros((480, 640, 3), np.float32))
+
+
 if __name__ == "__main__":
     unittest.main()
