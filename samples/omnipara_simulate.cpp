@@ -49,9 +49,8 @@ int run(const cv::CommandLineParser& parser)
     cv::Mat K, normals;
     cv::omnipara::simulateLineImages(params, lines, K, normals);
 
-    cv::FileStorage fs(outputPath, cv::FileStorage::WRITE);
-    if (!fs.isOpened())
-        throw std::runtime_error(outputPath + ": cannot open for writing");
+    // In memory, then written whole: a failed write leaves what was at outputPath untouched.
+    cv::FileStorage fs = omnipara_samples::memoryStorageFor(outputPath);
     fs << "lines" << "[";
     for (const cv::Mat& m : lines)
         fs << m;
@@ -59,6 +58,7 @@ int run(const cv::CommandLineParser& parser)
     fs << "true_camera_matrix" << K << "true_normals" << normals;
     fs << "noise_sigma" << params.noiseSigma << "field_of_view" << params.fieldOfView;
     fs << "seed" << params.seed;
+    omnipara_samples::writeFileReplacing(outputPath, fs.releaseAndGetString());
     std::printf("%d line images of %d points written to %s\n", params.numLines,
                 params.pointsPerLine, outputPath.c_str());
     return 0;

@@ -17,6 +17,11 @@
 // With one view the output is PATH; with several, view i of kind K goes to PATH's stem + "_i_K"
 // + its extension (out.avi: out_0_perspective.avi, out_1_panorama.avi), and so do the files of
 // --save-maps and --save-ffmpeg-maps.
+//
+// A failed run overwrites nothing: images and map files are written to a temporary file beside
+// the output and renamed over it once complete; a video is renamed once it is closed and holds
+// every frame. The frames of a video whose run fails half-way (a full disk, a broken input)
+// are kept at STEM.partial.EXT; an image sequence keeps the images written, each whole.
 #include <unistd.h>
 
 #include <cerrno>
@@ -26,6 +31,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -320,36 +326,165 @@ std::string fourccName(int fourcc)
     return s;
 }
 
-cv::VideoWriter openVideoWriter(const std::string& path, double fps, cv::Size size, bool color)
+/// Encodes `image` by the extension of `path` and writes it whole (see writeFileReplacing).
+void writeImage(const std::string& path, const cv::Mat& image, const std::vector<int>& params = {})
 {
-    cv::VideoWriter writer;
-    if (isSequencePattern(path))
+    std::vector<uchar> bytes;
+    bool encoded = false;
+    try
     {
-        if (!writer.open(path, cv::CAP_IMAGES, 0, fps, size, color))
-            throw std::runtime_error("cannot open the image sequence " + path + " for writing");
-        return writer;
+        encoded = cv::imencode(std::filesystem::path(path).extension().string(), image, bytes,
+                               params);
     }
-    const std::vector<int> fourccs = fourccsFor(path);
-    if (fourccs.empty())
-        throw std::runtime_error("unsupported video extension of " + path + " (known: .avi, "
-                                 ".mkv, .mp4, .mov, or an image sequence such as frame_%04d.png)");
-    std::string tried;
-    for (int fourcc : fourccs)
+    catch (const cv::Exception&)
     {
-        if (writer.open(path, fourcc, fps, size, color))
-            return writer;
-        tried += (tried.empty() ? "" : ", ") + fourccName(fourcc);
     }
-    throw std::runtime_error("cannot open " + path + " for writing with codec " + tried +
-                             " (not in this OpenCV's video backends?)");
+    if (!encoded)
+        throw std::runtime_error("cannot write " + path + ": cannot encode the image");
+    omnipara_samples::writeFileReplacing(path, std::string(bytes.begin(), bytes.end()));
 }
+
+/// Whether a finished video file holds `frames` frames: its index says so and the last one
+/// decodes (a muxer that could not write everything may still have rewritten its header).
+bool holdsFrames(const std::string& path, int frames)
+{
+    cv::VideoCapture capture(path);
+    if (!capture.isOpened() || capture.get(cv::CAP_PROP_FRAME_COUNT) != frames)
+        return false;
+    cv::Mat last;
+    return frames == 0 ||
+           (capture.set(cv::CAP_PROP_POS_FRAMES, frames - 1) && capture.read(last) &&
+            !last.empty() && capture.get(cv::CAP_PROP_POS_FRAMES) == frames);
+}
+
+/// Whether at least one frame of path decodes.
+bool hasReadableFrame(const std::string& path)
+{
+    cv::VideoCapture capture(path);
+    cv::Mat frame;
+    return capture.isOpened() && capture.read(frame) && !frame.empty();
+}
+
+/// One view's video output. A video file is written to a temporary file beside the output and
+/// renamed to it once it is complete and holds every frame, so a failed run leaves what was at
+/// the output untouched; the frames of a run that fails half-way are kept, in a closed and
+/// readable file, at STEM.partial.EXT. An image sequence is written frame by frame, each image
+/// whole.
+class VideoOutput
+{
+public:
+    VideoOutput(const std::string& path, double fps, cv::Size size, bool color) : path_(path)
+    {
+        if (isSequencePattern(path))
+        {
+            sequence_ = true;
+            return;
+        }
+        const std::vector<int> fourccs = fourccsFor(path);
+        if (fourccs.empty())
+            throw std::runtime_error("unsupported video extension of " + path + " (known: .avi, "
+                                     ".mkv, .mp4, .mov, or an image sequence such as "
+                                     "frame_%04d.png)");
+        temp_ = omnipara_samples::temporaryPathFor(path, "partial");
+        std::string tried;
+        for (int fourcc : fourccs)
+        {
+            if (writer_.open(temp_, fourcc, fps, size, color))
+                return;
+            tried += (tried.empty() ? "" : ", ") + fourccName(fourcc);
+        }
+        std::remove(temp_.c_str());
+        throw std::runtime_error("cannot open " + path + " for writing with codec " + tried +
+                                 " (not in this OpenCV's video backends?)");
+    }
+    VideoOutput(const VideoOutput&) = delete;
+    VideoOutput& operator=(const VideoOutput&) = delete;
+    ~VideoOutput()
+    {
+        if (!temp_.empty())
+        {
+            writer_.release();
+            std::remove(temp_.c_str());
+        }
+    }
+
+    void write(const cv::Mat& frame)
+    {
+        if (sequence_)
+            writeImage(cv::format(path_.c_str(), frames_), frame);
+        else
+            writer_.write(frame);
+        ++frames_;
+    }
+
+    /// Closes the video and renames it to the output; throws when the file does not hold
+    /// every frame (the disk filled up, a write failed).
+    void finish()
+    {
+        if (sequence_ || temp_.empty())
+            return;
+        writer_.release();
+        if (!holdsFrames(temp_, frames_))
+        {
+            const std::string kept = keepPartial("what fitted in the file is in");
+            throw std::runtime_error(cv::format("cannot write %s: the video file is incomplete "
+                                                "(disk full?) after %d frames%s", path_.c_str(),
+                                                frames_, kept.c_str()));
+        }
+        if (std::rename(temp_.c_str(), path_.c_str()) != 0)
+        {
+            const int error = errno;
+            std::remove(temp_.c_str());
+            temp_.clear();
+            throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(error));
+        }
+        temp_.clear();
+    }
+
+    /// After a failure: closes the video and keeps the frames written so far at
+    /// STEM.partial.EXT; returns the words to add to the error ("" when nothing is kept).
+    std::string abandon()
+    {
+        if (sequence_)
+            return frames_ > 0 ? cv::format("; %d frames written to %s", frames_, path_.c_str())
+                               : std::string();
+        if (temp_.empty())
+            return "";
+        writer_.release();
+        return keepPartial("the frames written so far are in");
+    }
+
+private:
+    /// Moves a video with a readable frame to STEM.partial.EXT and returns "; NOTE PATH";
+    /// removes any other.
+    std::string keepPartial(const char* note)
+    {
+        std::string kept;
+        if (frames_ > 0 && hasReadableFrame(temp_))
+        {
+            const std::filesystem::path p(path_);
+            const std::string partial =
+                    (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string()))
+                            .string();
+            if (std::rename(temp_.c_str(), partial.c_str()) == 0)
+                kept = cv::format("; %s %s", note, partial.c_str());
+        }
+        std::remove(temp_.c_str());
+        temp_.clear();
+        return kept;
+    }
+
+    std::string path_, temp_;
+    bool sequence_ = false;
+    cv::VideoWriter writer_;
+    int frames_ = 0;
+};
 
 void saveMaps(const std::string& path, const cv::Mat& mapX, const cv::Mat& mapY)
 {
-    cv::FileStorage fs(path, cv::FileStorage::WRITE);
-    if (!fs.isOpened())
-        throw std::runtime_error("cannot write " + path);
+    cv::FileStorage fs = omnipara_samples::memoryStorageFor(path);
     fs << "map_x" << mapX << "map_y" << mapY;
+    omnipara_samples::writeFileReplacing(path, fs.releaseAndGetString());
 }
 
 /// ffmpeg's remap filter takes two 16-bit gray images of the output's size: the source column
@@ -372,8 +507,7 @@ void saveFfmpegMaps(const std::string& prefix, const cv::Mat& mapX, const cv::Ma
                                     std::make_pair(prefix + "_ymap.pgm", ymap)})
     {
         checkWritable(name);
-        if (!cv::imwrite(name, map, binary))
-            throw std::runtime_error("cannot write " + name);
+        writeImage(name, map, binary);
     }
 }
 
@@ -407,9 +541,16 @@ Input openInput(const std::string& name)
         if (!isSequencePattern(name) && cv::haveImageReader(name))
         {
             in.still = true;
-            in.first = cv::imread(name, cv::IMREAD_UNCHANGED);
-            if (in.first.empty())
-                throw std::runtime_error("cannot decode the image " + name);
+            // The decoders print what is wrong (a truncated JPEG still decodes, with a gray
+            // bottom, after "Premature end of JPEG file"): a complaint is a damaged image.
+            const std::string complaint = omnipara_samples::firstLine(
+                    omnipara_samples::capturingStderr([&] {
+                        in.first = cv::imread(name, cv::IMREAD_UNCHANGED);
+                    }));
+            if (in.first.empty() || complaint.find("Premature end") != std::string::npos ||
+                complaint.find("Corrupt") != std::string::npos)
+                throw std::runtime_error("cannot decode the image " + name +
+                                         (complaint.empty() ? "" : ": " + complaint));
             if (in.first.depth() != CV_8U || in.first.channels() == 2)
                 throw std::runtime_error(name + ": only 8-bit gray, BGR or BGRA images are handled");
             return in;
@@ -505,7 +646,7 @@ struct View
     ViewSpec spec;
     std::string output;
     cv::Ptr<op::Unwarper> unwarper;
-    cv::VideoWriter writer;
+    std::unique_ptr<VideoOutput> writer;
     cv::Mat frame;
 };
 
@@ -530,7 +671,7 @@ int run(const cv::CommandLineParser& parser)
         throw std::runtime_error("--fov must be in (0, 360] degrees");
     std::vector<View> views;
     for (const ViewSpec& spec : viewSpecs())
-        views.push_back({spec, "", nullptr, cv::VideoWriter(), cv::Mat()});
+        views.push_back({spec, "", nullptr, nullptr, cv::Mat()});
 
     cv::Mat K;
     cv::Size cameraSize;
@@ -611,8 +752,7 @@ int run(const cv::CommandLineParser& parser)
         for (View& view : views)
         {
             view.unwarper->apply(input.first, view.frame);
-            if (!cv::imwrite(view.output, view.frame))
-                throw std::runtime_error("cannot write " + view.output);
+            writeImage(view.output, view.frame);
             std::printf("%s\n", view.output.c_str());
         }
         return 0;
@@ -620,47 +760,80 @@ int run(const cv::CommandLineParser& parser)
 
     const bool color = input.first.channels() != 1;
     for (View& view : views)
-        view.writer = openVideoWriter(view.output, input.fps, view.spec.size, color);
+        view.writer = std::make_unique<VideoOutput>(view.output, input.fps, view.spec.size, color);
 
     // index: the input frame's position (skipped frames included), which sets its time.
     int index = 0, written = 0, skipped = 0;
     const int kMaxRetries = 8;
     Progress progress(input.frameCount);
-    cv::Mat frame = input.first;
-    bool ended = false;
-    while (!ended && !gInterrupted)
-    {
-        if (frame.size() != srcSize || frame.type() != srcType)
-            throw std::runtime_error(inputName + ": frame " + std::to_string(index) +
-                                     " changes the size or type of the frames");
-        const double t = index / input.fps;
+    // A failure half-way closes every video and keeps the frames written so far.
+    auto abandonAll = [&](const std::string& message) {
+        progress.finish();
+        std::string kept;
         for (View& view : views)
+            kept += view.writer->abandon();
+        return std::runtime_error(message + kept);
+    };
+    try
+    {
+        cv::Mat frame = input.first;
+        bool ended = false;
+        while (!ended && !gInterrupted)
         {
-            if (view.spec.yawRate != 0)
-                view.unwarper->setRotation(viewGeometry(view.spec, view.spec.yaw + view.spec.yawRate * t).R);
-            view.unwarper->apply(frame, view.frame);
-            view.writer.write(view.frame);
-        }
-        ++written;
-        progress.update(written);
-
-        // A read that fails is a frame that did not decode if a later one does, else the end.
-        int failures = 0;
-        while (!(input.capture.read(frame) && !frame.empty()))
-            if (++failures > kMaxRetries || gInterrupted)
+            if (frame.size() != srcSize || frame.type() != srcType)
+                throw std::runtime_error(inputName + ": frame " + std::to_string(index) +
+                                         " changes the size or type of the frames");
+            const double t = index / input.fps;
+            for (View& view : views)
             {
-                ended = true;
-                break;
+                if (view.spec.yawRate != 0)
+                    view.unwarper->setRotation(
+                            viewGeometry(view.spec, view.spec.yaw + view.spec.yawRate * t).R);
+                view.unwarper->apply(frame, view.frame);
+                view.writer->write(view.frame);
             }
-        if (!ended)
-        {
-            skipped += failures;
-            index += failures + 1;
+            ++written;
+            progress.update(written);
+
+            // A read that fails is a frame that did not decode if a later one does, else the
+            // end.
+            int failures = 0;
+            while (!(input.capture.read(frame) && !frame.empty()))
+                if (++failures > kMaxRetries || gInterrupted)
+                {
+                    ended = true;
+                    break;
+                }
+            if (!ended)
+            {
+                skipped += failures;
+                index += failures + 1;
+            }
         }
     }
-    for (View& view : views)
-        view.writer.release();
+    catch (const cv::Exception& e)
+    {
+        throw abandonAll(e.err);
+    }
+    catch (const std::exception& e)
+    {
+        throw abandonAll(e.what());
+    }
+    // An interrupted run keeps its frames at the outputs: the user chose to stop.
+    // Every video is finished, even after one that fails.
     progress.finish();
+    std::string failure;
+    for (View& view : views)
+        try
+        {
+            view.writer->finish();
+        }
+        catch (const std::exception& e)
+        {
+            failure += (failure.empty() ? "" : "; ") + std::string(e.what());
+        }
+    if (!failure.empty())
+        throw std::runtime_error(failure);
 
     std::string outputs;
     for (const View& view : views)

@@ -1,13 +1,20 @@
 // Helpers shared by the sample programs: the seeds of the simulated trials, the statistics of
 // their errors and the grouping of their failures (omnipara_experiments, omnipara_accuracy),
-// and the check of the command line (all of them). Header-only; the samples are single files otherwise.
+// the check of the command line (all of them), and the writing of output files that a failure
+// cannot leave half-written. Header-only; the samples are single files otherwise.
 #ifndef OMNIPARA_SAMPLES_SAMPLE_UTILS_HPP
 #define OMNIPARA_SAMPLES_SAMPLE_UTILS_HPP
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -114,6 +121,109 @@ inline void rejectUnknownOptions(int argc, char** argv, const char* keys)
             throw std::runtime_error("unknown option '" + std::string(argv[i]) +
                                      "' (see --help)");
     }
+}
+
+/// A path beside `path` for the file that becomes `path` once it is complete: same directory
+/// (so that the rename does not cross file systems) and same extension (which picks the format
+/// or container). Unique to this process.
+inline std::string temporaryPathFor(const std::string& path, const std::string& tag = "tmp")
+{
+    const std::filesystem::path p(path);
+    const std::string name = "." + p.stem().string() + "." + tag + std::to_string(::getpid()) +
+                             p.extension().string();
+    return (p.parent_path() / name).string();
+}
+
+/// Writes `bytes` to a temporary file beside `path`, then renames it over `path`. Throws
+/// "cannot write PATH: reason" (a full disk, a missing or read-only directory) and leaves what
+/// was at `path` untouched.
+inline void writeFileReplacing(const std::string& path, const std::string& bytes)
+{
+    const std::string temp = temporaryPathFor(path);
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0)
+        throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    size_t done = 0;
+    int error = 0;
+    while (done < bytes.size() && error == 0)
+    {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno != EINTR)
+            error = errno;
+        else if (n > 0)
+            done += static_cast<size_t>(n);
+    }
+    if (error == 0 && ::fsync(fd) != 0 && errno != EINVAL)
+        error = errno;
+    if (::close(fd) != 0 && error == 0)
+        error = errno;
+    if (error == 0 && std::rename(temp.c_str(), path.c_str()) != 0)
+        error = errno;
+    if (error != 0)
+    {
+        ::unlink(temp.c_str());
+        throw std::runtime_error("cannot write " + path + ": " + std::strerror(error));
+    }
+}
+
+/// A cv::FileStorage written in memory (the extension of `path` picks YAML, JSON or XML);
+/// writeFileReplacing(path, storage.releaseAndGetString()) then writes it.
+inline cv::FileStorage memoryStorageFor(const std::string& path)
+{
+    cv::FileStorage fs(path, cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    if (!fs.isOpened())
+        throw std::runtime_error("cannot write " + path + ": not a YAML, JSON or XML file name");
+    return fs;
+}
+
+/// Runs f with the process's stderr (fd 2) captured, and returns what was written there: the
+/// image libraries print their complaints ("Premature end of JPEG file") instead of
+/// returning them.
+template <class F>
+std::string capturingStderr(F f)
+{
+    std::fflush(stderr);
+    std::FILE* capture = std::tmpfile();
+    const int saved = capture ? ::dup(STDERR_FILENO) : -1;
+    if (saved < 0)
+    {
+        if (capture)
+            std::fclose(capture);
+        f();
+        return "";
+    }
+    ::dup2(::fileno(capture), STDERR_FILENO);
+    try
+    {
+        f();
+    }
+    catch (...)
+    {
+        std::fflush(stderr);
+        ::dup2(saved, STDERR_FILENO);
+        ::close(saved);
+        std::fclose(capture);
+        throw;
+    }
+    std::fflush(stderr);
+    ::dup2(saved, STDERR_FILENO);
+    ::close(saved);
+    std::string text;
+    std::rewind(capture);
+    char buffer[512];
+    for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, capture)) > 0;)
+        text.append(buffer, n);
+    std::fclose(capture);
+    return text;
+}
+
+/// The first line of text, without its newline.
+inline std::string firstLine(const std::string& text)
+{
+    const size_t start = text.find_first_not_of("\r\n \t");
+    if (start == std::string::npos)
+        return "";
+    return text.substr(start, text.find_first_of("\r\n", start) - start);
 }
 
 /// The main of every sample: --help prints the usage; an unknown option, a cv::Exception or
