@@ -81,7 +81,7 @@ void detectLineImages(InputArray image, InputArray mask, OutputArrayOfArrays lin
     detail::Intrinsics intrinsics;
     const bool haveK = !K.empty();
     if (haveK)
-        intrinsics = detail::Intrinsics::fromCameraMatrix(K);  // throws on a bad matrix
+        intrinsics = detail::Intrinsics::fromCameraMatrix(K, "detectLineImages");
     checkParams(params);
 
     const detail::EdgeMap edges = detail::detectEdges(grey, usable, params);

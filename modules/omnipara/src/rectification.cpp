@@ -337,7 +337,7 @@ int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K, Ou
                                        "least 3 (any two line images share a pair of points)");
     if (params.maxGroups < 0)
         CV_Error(Error::StsOutOfRange, "groupParallelLineImages: params.maxGroups is negative");
-    const Intrinsics intrinsics = Intrinsics::fromCameraMatrix(K);
+    const Intrinsics intrinsics = Intrinsics::fromCameraMatrix(K, "groupParallelLineImages");
     const std::vector<Points2d> sets = readSets(lineImagePoints, 2, fn);
     const int L = static_cast<int>(sets.size());
     std::vector<Vector3d> n(L);
@@ -438,7 +438,7 @@ double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray g
     if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
         CV_Error(Error::StsOutOfRange, "estimatePlaneOrientation: criteria.maxCount is negative");
     const bool refineMl = !(flags & PLANE_CLOSED_FORM);
-    const Intrinsics intrinsics = Intrinsics::fromCameraMatrix(K);
+    const Intrinsics intrinsics = Intrinsics::fromCameraMatrix(K, "estimatePlaneOrientation");
     const std::vector<Points2d> sets = readSets(lineImagePoints, 3, fn);
     const int L = static_cast<int>(sets.size());
 
