@@ -39,6 +39,12 @@ if(OMNIPARA_BUILD_PERF)
   add_executable(omnipara_perf_unwarp samples/bench/perf_unwarp.cpp)
   target_link_libraries(omnipara_perf_unwarp PRIVATE opencv_omnipara opencv_core opencv_imgproc
                                                      opencv_ccalib benchmark::benchmark)
+  find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
+  add_executable(omnipara_perf_detect samples/bench/perf_detect.cpp)
+  target_link_libraries(omnipara_perf_detect PRIVATE opencv_omnipara opencv_core opencv_imgproc
+                                                     opencv_imgcodecs benchmark::benchmark)
+  target_compile_definitions(omnipara_perf_detect PRIVATE
+                             OMNIPARA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   if(OMNIPARA_BUILD_RENDERER)
     add_executable(omnipara_perf_render samples/bench/perf_render.cpp)
     target_link_libraries(omnipara_perf_render PRIVATE omnipara_renderer benchmark::benchmark)

@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 # cv::omnidir (opencv_ccalib, Debian's libopencv-contrib-dev) is the reference for the model.
-find_package(OpenCV 4 REQUIRED COMPONENTS core ccalib)
+find_package(OpenCV 4 REQUIRED COMPONENTS core ccalib imgcodecs)
 
 file(GLOB omnipara_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(NOT OMNIPARA_BUILD_RENDERER)
@@ -8,7 +8,7 @@ if(NOT OMNIPARA_BUILD_RENDERER)
 endif()
 add_executable(omnipara_tests ${omnipara_test_sources})
 target_link_libraries(omnipara_tests PRIVATE opencv_omnipara opencv_core opencv_ccalib
-                                             opencv_imgproc opencv_calib3d
+                                             opencv_imgproc opencv_calib3d opencv_imgcodecs
                                              GTest::gtest GTest::gtest_main)
 target_compile_options(omnipara_tests PRIVATE -Wall -Wextra)
 if(OMNIPARA_BUILD_RENDERER)

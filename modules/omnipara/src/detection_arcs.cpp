@@ -264,7 +264,8 @@ private:
         const int n = static_cast<int>(piece.size());
         const int k = model_.sampleSize();
         std::pair<int, int> best(0, 0);
-        for (int it = 0; it < params_.ransacIterations; ++it)
+        int iterations = params_.ransacIterations;
+        for (int it = 0; it < iterations; ++it)
         {
             // Samples spread along a random stretch of the chain: points of one arc are
             // consecutive, and spread points pin the curve better than close ones.
@@ -287,6 +288,13 @@ private:
                 bestCurve = c;
                 if (best.second - best.first == n)
                     break;
+                // The usual adaptive bound: enough samples to draw one within the best run
+                // with probability 0.99.
+                const double w = static_cast<double>(best.second - best.first) / n;
+                const double miss = 1 - std::pow(w, k);
+                if (miss > 0 && miss < 1)
+                    iterations = std::min(iterations,
+                                          static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))));
             }
         }
         return best;
@@ -432,6 +440,7 @@ std::vector<Points2d> findLineImages(const EdgeMap& edges,
         std::vector<int> group = kept[a].idx;
         Curve curve = kept[a].curve;
         int polarity = model.polarity(curve, group);
+        size_t fittedSize = group.size();
         auto tryJoin = [&](const std::vector<int>& idx, double rmsLimit, double jointLimit) {
             // Cheap rejection on three points first.
             const int probes[3] = {idx.front(), idx[idx.size() / 2], idx.back()};
@@ -443,8 +452,22 @@ std::vector<Points2d> findLineImages(const EdgeMap& edges,
             const int other = model.polarity(curve, idx);
             if (polarity != 0 && other != 0 && other != polarity)
                 return false;
-            if (model.rms(curve, idx) > rmsLimit)
+            const double rms = model.rms(curve, idx);
+            if (rms > rmsLimit)
                 return false;
+            // A short piece already on the curve joins without a refit; the curve is refitted
+            // when the group has grown by half since its last fit.
+            if (rms <= 0.7 * jointLimit && 4 * idx.size() <= group.size())
+            {
+                group.insert(group.end(), idx.begin(), idx.end());
+                Curve refitted;
+                if (2 * group.size() > 3 * fittedSize && model.fit(group, refitted))
+                {
+                    curve = refitted;
+                    fittedSize = group.size();
+                }
+                return true;
+            }
             std::vector<int> joint = group;
             joint.insert(joint.end(), idx.begin(), idx.end());
             Curve jointCurve;
@@ -452,6 +475,7 @@ std::vector<Points2d> findLineImages(const EdgeMap& edges,
                 return false;
             group = std::move(joint);
             curve = jointCurve;
+            fittedSize = group.size();
             polarity = model.polarity(curve, group);
             return true;
         };

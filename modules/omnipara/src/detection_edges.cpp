@@ -38,10 +38,13 @@ EdgeMap detectEdges(const Mat& grey, const Mat& usable, const LineImageDetectorP
 {
     EdgeMap out;
     out.grey = grey;
-    Mat smoothed = grey;
+    // Into a buffer of its own: the grey image may be the caller's.
+    Mat smoothed;
     if (params.blurSigma > 0)
         GaussianBlur(grey, smoothed, Size(), params.blurSigma, params.blurSigma,
                      BORDER_REPLICATE);
+    else
+        smoothed = grey;
     Mat_<short> dx, dy;
     Sobel(smoothed, dx, CV_16S, 1, 0, 3, 1, 0, BORDER_REPLICATE);
     Sobel(smoothed, dy, CV_16S, 0, 1, 3, 1, 0, BORDER_REPLICATE);

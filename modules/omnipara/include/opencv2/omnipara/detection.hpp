@@ -29,7 +29,7 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
           maxArcRms(0.5),
           mergeThreshold(1.5),
           minRadius(0),
-          darkLevel(50),
+          darkLevel(35),
           maxLineImages(100),
           seed(0)
     {
@@ -65,7 +65,7 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     sampled points of its chain when it lies this close to it. With K, the distance of points
     to a line image for growing it. > 0. */
     CV_PROP_RW double inlierThreshold;
-    /** @brief RANSAC triples drawn per chain (each run on what is left of a chain). >= 1. */
+    /** @brief RANSAC samples per piece of a chain at most (fewer once 99 % sure). >= 1. */
     CV_PROP_RW int ransacIterations;
     /** @brief Arcs whose RMS distance to their fitted circle (or, with K, to their fitted line
     image) exceeds this, in pixels, are dropped as wiggly texture or curves of another family.

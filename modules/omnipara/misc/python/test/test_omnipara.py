@@ -83,7 +83,7 @@ class ModuleTest(unittest.TestCase):
                      "fitLineImage", "lineImageConic", "lineImageNormal", "lineImageDistances",
                      "calibrateParacatadioptric", "computeCramerRaoBound",
                      "simulateLineImages", "initUnwarpMaps", "perspectiveViewMatrix",
-                     "panoramaViewMatrix", "viewRotation"]:
+                     "panoramaViewMatrix", "viewRotation", "detectLineImages"]:
             self.assertTrue(callable(getattr(op, name, None)), name)
 
 
@@ -451,6 +451,64 @@ class UnwarpTest(unittest.TestCase):
         assert_raises_cv(self, "no camera to turn", unwarper.setRotation, np.eye(3))
         assert_raises_cv(self, "expected a 640x480", unwarper.apply, np.zeros((10, 10), np.uint8))
         assert_raises_cv(self, "horizontalFov must be", op.perspectiveViewMatrix, (10, 10), 180.0)
+
+class DetectionTest(unittest.TestCase):
+    """detectLineImages and LineImageDetectorParams (detection.hpp) on a bundled render."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.image = cv.imread(os.path.join(DATA_DIR, "render", "detect_grid.png"),
+                              cv.IMREAD_GRAYSCALE)
+        fs = cv.FileStorage(os.path.join(DATA_DIR, "render", "detect_grid.yml.gz"),
+                            cv.FILE_STORAGE_READ)
+        cls.K = fs.getNode("camera_matrix").mat()
+
+    def test_params_are_read_and_written(self):
+        p = op.LineImageDetectorParams()
+        self.assertEqual(p.blurSigma, 0)
+        self.assertEqual((p.lowThreshold, p.highThreshold), (20, 50))
+        self.assertEqual(p.minArcLength, 25)
+        p.inlierThreshold = 0.75
+        p.maxLineImages = 7
+        self.assertEqual((p.inlierThreshold, p.maxLineImages), (0.75, 7))
+
+    def test_points_lie_on_true_line_images(self):
+        sets = op.detectLineImages(self.image, None)
+        self.assertGreaterEqual(len(sets), 30)
+        lengths = [len(s) for s in sets]
+        self.assertEqual(lengths, sorted(lengths, reverse=True))
+        good = 0
+        for s in sets:
+            self.assertEqual(s.dtype, np.float64)
+            self.assertEqual(s.shape[1:], (1, 2))
+            normal = op.fitLineImage(s, self.K)
+            rms = op.lineImageDistances(s, normal, self.K)[0]
+            good += rms < 0.5
+        self.assertGreaterEqual(good, 0.95 * len(sets))
+        # The robust calibration of the sets lands on the true camera.
+        _, K, _, _, inliers = op.calibrateParacatadioptric(sets, None, KNOWN_ASPECT | op.CALIB_ROBUST)
+        self.assertAlmostEqual(K[0, 0] / 2, self.K[0, 0] / 2, delta=0.005 * self.K[0, 0] / 2)
+        self.assertLess(np.hypot(K[0, 2] - self.K[0, 2], K[1, 2] - self.K[1, 2]), 1.0)
+
+    def test_with_k_and_params(self):
+        p = op.LineImageDetectorParams()
+        p.maxLineImages = 5
+        sets = op.detectLineImages(cv.cvtColor(self.image, cv.COLOR_GRAY2BGR), None, K=self.K,
+                                   params=p)
+        self.assertEqual(len(sets), 5)
+
+    def test_errors_are_raised_with_their_reason(self):
+        assert_raises_cv(self, "CV_8UC1 or CV_8UC3", op.detectLineImages,
+                         self.image.astype(np.float32), None)
+        assert_raises_cv(self, "the mask is", op.detectLineImages, self.image,
+                         np.zeros((10, 10), np.uint8))
+        bad = self.K.copy()
+        bad[0, 2] = np.nan
+        assert_raises_cv(self, "NaN", op.detectLineImages, self.image, None, K=bad)
+        p = op.LineImageDetectorParams()
+        p.minArcLength = 1
+        assert_raises_cv(self, "minArcLength", op.detectLineImages, self.image, None, params=p)
+
 
 if __name__ == "__main__":
     unittest.main()
