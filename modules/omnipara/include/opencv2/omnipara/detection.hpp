@@ -77,7 +77,7 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     CV_PROP_RW double mergeThreshold;
     /** @brief Circles of a smaller radius in pixels are dropped (small round objects, the
     camera's lens disc): every line image has radius at least 2f. 0 picks a tenth of the
-    image's smaller side without K, and 1.8 f with K. >= 0. */
+    image's smaller side without K, and f with K. >= 0. */
     CV_PROP_RW double minRadius;
     /** @brief Arcs whose dark side is darker than this grey level, 3 and 6 px off the edge,
     at four points in five are dropped as the mirror's rim, the black mount beyond it or the
