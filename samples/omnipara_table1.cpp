@@ -9,8 +9,8 @@
 //       their mean and standard deviation;
 //   (b) our method: line images detected in the six pictures (detectLineImages), pooled, and
 //       calibrated with CALIB_ROBUST, detected again with that K and calibrated again, with the
-//       calibration's standard deviations (omnipara_calibrate --image does the same); (b0) the
-//       same with LineImageDetectorParams::blurSigma = 0 (--edge-blur=0);
+//       calibration's standard deviations (omnipara_calibrate --image does the same); (b1) the
+//       same with LineImageDetectorParams::blurSigma = 1 (--edge-blur=1);
 //   (c) the paper's evaluation algorithm: the intrinsics and the six poses that minimise the
 //       distances of the projected grid corners to their measured pixels;
 //   (d) cv::omnidir::calibrate on the same corners with xi fixed at 1, no distortion, no skew;
@@ -435,9 +435,10 @@ void runSet(const std::string& prefix, int count, double fov)
                              r.stdDeviations.at<double>(2));
         columns.push_back(c);
     }
-    // (b) line images detected in the pictures, with the detector's defaults and, (b0), with no
-    // smoothing before the edges (the grid's thin bars are 2 to 3 px wide).
-    for (const double blur : {-1.0, 0.0})
+    // (b) line images detected in the pictures, with the detector's defaults (no smoothing
+    // before the edges) and, (b1), with 1 px of smoothing: the grid's thin bars are 2 to 3 px
+    // wide and smoothing moves their edges.
+    for (const double blur : {-1.0, 1.0})
     try
     {
         omnipara_samples::ImageCalibrationOptions o;
@@ -451,7 +452,7 @@ void runSet(const std::string& prefix, int count, double fov)
             found += p.found;
             kept += p.kept;
         }
-        columns.push_back({blur < 0 ? "(b) line images (ours)" : "(b0) ours, blurSigma 0", r.K, true,
+        columns.push_back({blur < 0 ? "(b) line images (ours)" : "(b1) ours, blurSigma 1", r.K, true,
                            cv::Vec3d(r.stdDeviations.at<double>(0), r.stdDeviations.at<double>(1),
                                      r.stdDeviations.at<double>(2)),
                            cv::format("%d line images detected in the %zu pictures, %d kept by "
