@@ -1,12 +1,18 @@
 // The library called from several threads at once: one Unwarper shared by threads applying it
 // to different frames, calibrations, maps, simulations and camera files concurrently, each
 // result equal to the one computed on a single thread. A stress test (several threads,
-// several rounds, OpenCV's own parallel_for_ inside each call); run under ThreadSanitizer it
-// also checks that the calls share no unsynchronised state.
+// several rounds, OpenCV's own parallel_for_ inside each call). Under a race detector
+// (ThreadSanitizer, valgrind's helgrind) it also checks that the calls share no unsynchronised
+// state; OMNIPARA_TEST_OPENCV_THREADS=1 then keeps OpenCV's own pool (TBB in Debian's build,
+// whose synchronisation such tools do not see) out of the way:
+//
+//   OMNIPARA_TEST_OPENCV_THREADS=1 valgrind --tool=helgrind build/bin/omnipara_tests
+//       --gtest_filter=Threads.* (on one line)
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <thread>
@@ -20,6 +26,19 @@ namespace {
 namespace op = cv::omnipara;
 
 const int kThreads = 4;
+
+/// Sets the threads of OpenCV's parallel_for_ from OMNIPARA_TEST_OPENCV_THREADS, when given.
+class OpenCVThreads : public ::testing::Environment
+{
+public:
+    void SetUp() override
+    {
+        if (const char* n = std::getenv("OMNIPARA_TEST_OPENCV_THREADS"))
+            cv::setNumThreads(std::atoi(n));
+    }
+};
+const ::testing::Environment* const kOpenCVThreads =
+        ::testing::AddGlobalTestEnvironment(new OpenCVThreads);
 
 /// Runs work(t) on kThreads threads at once, t = 0 .. kThreads - 1.
 void onThreads(const std::function<void(int)>& work)

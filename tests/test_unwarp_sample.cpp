@@ -1,6 +1,7 @@
 // omnipara_unwarp as a user at a shell runs it: its images and videos against cv::remap with
 // initUnwarpMaps' maps, the names of its outputs, its map files (cv::FileStorage and ffmpeg's
 // PGM), its handling of broken or interrupted input, and its one-line errors.
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -535,7 +536,16 @@ TEST(OmniparaUnwarpSample, InterruptClosesTheOutputCleanly)
         ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
     }
-    ::sleep(1);
+    // Interrupt once frames are being written (on a loaded machine the maps can take more
+    // than a second): the video grows in a temporary file beside the output until it closes.
+    const std::string partial = ::testing::TempDir() + "/.omnipara_unwarp_" +
+                                ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                                "_" + std::to_string(::getpid()) + "_out.partial" +
+                                std::to_string(pid) + ".avi";
+    struct stat info;
+    for (int waited = 0; waited < 600 && !(::stat(partial.c_str(), &info) == 0 &&
+                                           info.st_size > 100000); ++waited)
+        ::usleep(100000);
     ::kill(pid, SIGINT);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
