@@ -6,6 +6,7 @@
 #define OMNIPARA_SAMPLES_SAMPLE_UTILS_HPP
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -139,7 +140,11 @@ inline std::string temporaryPathFor(const std::string& path, const std::string& 
 /// was at `path` untouched.
 inline void writeFileReplacing(const std::string& path, const std::string& bytes)
 {
-    const std::string temp = temporaryPathFor(path);
+    // A symbolic link, a device or a pipe (/dev/stdout) is written in place: a rename would
+    // replace the link or the device node itself.
+    struct stat target;
+    const bool inPlace = ::lstat(path.c_str(), &target) == 0 && !S_ISREG(target.st_mode);
+    const std::string temp = inPlace ? path : temporaryPathFor(path);
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0)
         throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
@@ -153,15 +158,16 @@ inline void writeFileReplacing(const std::string& path, const std::string& bytes
         else if (n > 0)
             done += static_cast<size_t>(n);
     }
-    if (error == 0 && ::fsync(fd) != 0 && errno != EINVAL)
+    if (error == 0 && !inPlace && ::fsync(fd) != 0 && errno != EINVAL)
         error = errno;
     if (::close(fd) != 0 && error == 0)
         error = errno;
-    if (error == 0 && std::rename(temp.c_str(), path.c_str()) != 0)
+    if (error == 0 && !inPlace && std::rename(temp.c_str(), path.c_str()) != 0)
         error = errno;
     if (error != 0)
     {
-        ::unlink(temp.c_str());
+        if (!inPlace)
+            ::unlink(temp.c_str());
         throw std::runtime_error("cannot write " + path + ": " + std::strerror(error));
     }
 }

@@ -467,6 +467,30 @@ TEST_F(FailureTest, CalibrateReplacesTheOldCameraFileOnSuccess)
     EXPECT_EQ(written(), std::set<std::string>{"camera.json"});
 }
 
+TEST_F(FailureTest, CalibrateWritesThroughASymbolicLinkAndKeepsIt)
+{
+    // The rename of a whole-file write would replace the link itself.
+    const std::string points = std::string(OMNIPARA_DATA_DIR) + "/simulated_lines.yml";
+    const std::string target = dir_ + "/target.yml", link = path("camera.yml");
+    spit(target, "the old camera");
+    fs::create_symlink(target, link);
+    const SampleRun r = run("omnipara_calibrate", "--points=" + points + " --output=" + link);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(fs::is_symlink(link));
+    cv::Mat K;
+    cv::Size size;
+    EXPECT_NO_THROW(op::readCameraFile(target, K, size));
+    EXPECT_EQ(written(), std::set<std::string>{"camera.yml"});
+}
+
+TEST_F(FailureTest, SimulateWritesToStandardOutput)
+{
+    // A device is written in place, not replaced.
+    const SampleRun r = run("omnipara_simulate", "--lines=3 --points-per-line=4 --output=/dev/stdout");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("true_camera_matrix"), std::string::npos) << r.out;
+}
+
 TEST_F(FailureTest, SimulateOnAFullDiskLeavesTheOldFile)
 {
     const std::string out = path("scene.yml");

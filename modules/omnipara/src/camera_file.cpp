@@ -3,6 +3,7 @@
 #include "precomp.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -25,9 +26,15 @@ const char* const kCameraModel = "paracatadioptric";
 void replaceFile(const std::string& path, const std::string& text, const char* caller)
 {
     static std::atomic<unsigned> counter(0);
-    const std::string temp = cv::format("%s.tmp%d_%u", path.c_str(), static_cast<int>(::getpid()),
-                                        counter++);
-    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    // A symbolic link, a device or a pipe (/dev/stdout) is written in place: a rename would
+    // replace the link or the device node itself.
+    struct stat target;
+    const bool inPlace = ::lstat(path.c_str(), &target) == 0 && !S_ISREG(target.st_mode);
+    const std::string temp = inPlace ? path
+                                     : cv::format("%s.tmp%d_%u", path.c_str(),
+                                                  static_cast<int>(::getpid()), counter++);
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CLOEXEC |
+                                                (inPlace ? O_TRUNC : O_CREAT | O_EXCL), 0666);
     if (fd < 0)
         CV_Error(Error::StsError, cv::format("%s: cannot write %s: %s", caller, path.c_str(),
                                              std::strerror(errno)));
@@ -41,15 +48,16 @@ void replaceFile(const std::string& path, const std::string& text, const char* c
         else if (n > 0)
             done += static_cast<size_t>(n);
     }
-    if (error == 0 && ::fsync(fd) != 0 && errno != EINVAL)
+    if (error == 0 && !inPlace && ::fsync(fd) != 0 && errno != EINVAL)
         error = errno;
     if (::close(fd) != 0 && error == 0)
         error = errno;
-    if (error == 0 && std::rename(temp.c_str(), path.c_str()) != 0)
+    if (error == 0 && !inPlace && std::rename(temp.c_str(), path.c_str()) != 0)
         error = errno;
     if (error != 0)
     {
-        ::unlink(temp.c_str());
+        if (!inPlace)
+            ::unlink(temp.c_str());
         CV_Error(Error::StsError, cv::format("%s: cannot write %s: %s", caller, path.c_str(),
                                              std::strerror(error)));
     }
