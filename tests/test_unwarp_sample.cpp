@@ -1,6 +1,7 @@
 // omnipara_unwarp as a user at a shell runs it: its images and videos against cv::remap with
 // initUnwarpMaps' maps, the names of its outputs, its map files (cv::FileStorage and ffmpeg's
 // PGM), its handling of broken or interrupted input, and its one-line errors.
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -532,15 +533,15 @@ TEST(OmniparaUnwarpSample, InterruptClosesTheOutputCleanly)
         ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
     }
-    // Interrupt once some frames are out, not after a fixed time: under ctest -j on a loaded
-    // machine one second may not see the first frame (200 kB is past the header).
-    for (int waited = 0; waited < 600; ++waited)
-    {
-        std::ifstream file(out, std::ios::binary | std::ios::ate);
-        if (file && file.tellg() > 200000)
-            break;
+    // Interrupt once frames are being written, not after a fixed time: under ctest -j on a
+    // loaded machine the maps can take more than a second. The video grows in a temporary file
+    // beside the output (samples/sample_utils.hpp, temporaryPathFor) until it closes.
+    const std::string partial = out.substr(0, out.rfind('/')) + "/.out.partial" +
+                                std::to_string(pid) + ".avi";
+    struct stat info;
+    for (int waited = 0; waited < 600 && !(::stat(partial.c_str(), &info) == 0 &&
+                                           info.st_size > 100000); ++waited)
         ::usleep(100000);
-    }
     ::kill(pid, SIGINT);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
