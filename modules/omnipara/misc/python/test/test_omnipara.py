@@ -67,6 +67,49 @@ def assert_raises_cv(test, fragment, function, *args, **kwargs):
     test.assertIn(fragment, str(caught.exception))
 
 
+def read_grey_png(path):
+    """An 8-bit grey, non-interlaced PNG as a numpy array (the cv2 of the minimal build has no
+    imgcodecs): the IDAT stream inflated, each row's filter undone."""
+    import struct
+    import zlib
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat = 8, b""
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            assert (depth, colour, interlace) == (8, 0, 0), path
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = np.frombuffer(zlib.decompress(idat), np.uint8).reshape(height, width + 1)
+    out = np.zeros((height, width), np.int32)
+    for y in range(height):
+        kind, row = raw[y, 0], raw[y, 1:].astype(np.int32)
+        up = out[y - 1] if y > 0 else np.zeros(width, np.int32)
+        if kind == 0:
+            out[y] = row
+        elif kind == 2:
+            out[y] = (row + up) & 255
+        else:  # sub, average and Paeth depend on the left neighbour: pixel by pixel
+            for x in range(width):
+                left = out[y, x - 1] if x > 0 else 0
+                corner = up[x - 1] if x > 0 else 0
+                if kind == 1:
+                    predictor = left
+                elif kind == 3:
+                    predictor = (left + up[x]) // 2
+                else:
+                    estimate = left + up[x] - corner
+                    da, db, dc = abs(estimate - left), abs(estimate - up[x]), abs(estimate - corner)
+                    predictor = left if da <= db and da <= dc else (up[x] if db <= dc else corner)
+                out[y, x] = (row[x] + predictor) & 255
+    return out.astype(np.uint8)
+
+
 class ModuleTest(unittest.TestCase):
     def test_flags_keep_their_cpp_values(self):
         # calibration.hpp: powers of two, in this order; next to calib3d's flags of the same
@@ -457,8 +500,7 @@ class DetectionTest(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        cls.image = cv.imread(os.path.join(DATA_DIR, "render", "detect_grid.png"),
-                              cv.IMREAD_GRAYSCALE)
+        cls.image = read_grey_png(os.path.join(DATA_DIR, "render", "detect_grid.png"))
         fs = cv.FileStorage(os.path.join(DATA_DIR, "render", "detect_grid.yml.gz"),
                             cv.FILE_STORAGE_READ)
         cls.K = fs.getNode("camera_matrix").mat()
