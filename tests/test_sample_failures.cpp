@@ -211,7 +211,7 @@ TEST_F(FailureTest, UnwarpRefusesAnOmnidirCameraFile)
     ASSERT_TRUE(cv::imwrite(image, pattern(2)));
     expectOneLineError(run("omnipara_unwarp", "--camera=" + camera + " --input=" + image +
                                                   " --output=" + path("out.png") + kView),
-                       camera + " does not say camera_model: paracatadioptric");
+                       camera + ": does not say camera_model: paracatadioptric");
     EXPECT_TRUE(written().empty());
 }
 
