@@ -5,6 +5,9 @@
 # Python tests, and the installed tree used from another CMake project and from pkg-config.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache finds the objects of another checkout of the same sources (paths below here are
+# hashed relative to it).
+export CCACHE_BASEDIR="$PWD"
 stage() { echo; echo "=== test.sh: $* ==="; }
 
 stage "dependencies"

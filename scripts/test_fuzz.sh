@@ -17,7 +17,8 @@ build=${1:-build-sanitize}
 seconds=${OMNIPARA_FUZZ_SECONDS:-45}
 source scripts/sanitizer_env.sh
 
-harnesses=(fuzz_calibrate fuzz_camera_file fuzz_points_file fuzz_unwarp_maps fuzz_unwarper)
+harnesses=(fuzz_calibrate fuzz_camera_file fuzz_detect_line_images fuzz_points_file
+           fuzz_unwarp_maps fuzz_unwarper)
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 artifacts="$root/$build/fuzz-artifacts"
