@@ -27,7 +27,9 @@ export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 # Not run here, and why (each still runs in the standard build):
 # - RobustCalibration.KeepsEverythingOnCleanData: Huber against squares on one seeded scene
 #   within 0.5; clang -O1 lands at 0.521 (gcc -O3 below 0.5): a numeric margin, not a report.
-# - OmniparaUnwarpSample.InterruptClosesTheOutputCleanly: sends SIGINT one second after the
-#   start, before an instrumented omnipara_unwarp has installed its handler.
-excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|OmniparaUnwarpSample\.InterruptClosesTheOutputCleanly)$'
+# - Pipeline.CalibratesTheSixGridRendersOfTable1 and
+#   Pipeline.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector: six and seven whole
+#   detections and calibrations, five minutes each under the sanitizers, on the code paths that
+#   DetectOnRender, DetectOnRealPicture and the other Pipeline tests run here once.
+excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Pipeline\.CalibratesTheSixGridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector)$'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$excluded"
