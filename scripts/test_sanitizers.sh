@@ -27,9 +27,11 @@ export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 # Not run here, and why (each still runs in the standard build):
 # - RobustCalibration.KeepsEverythingOnCleanData: Huber against squares on one seeded scene
 #   within 0.5; clang -O1 lands at 0.521 (gcc -O3 below 0.5): a numeric margin, not a report.
-# - Pipeline.CalibratesTheSixGridRendersOfTable1 and
-#   Pipeline.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector: six and seven whole
-#   detections and calibrations, five minutes each under the sanitizers, on the code paths that
-#   DetectOnRender, DetectOnRealPicture and the other Pipeline tests run here once.
-excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Pipeline\.CalibratesTheSixGridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector)$'
+# - Four tests of whole pictures that take 5 to 10 minutes each under the sanitizers (40 s at
+#   most in the standard build) and repeat, on more or larger pictures, the code paths that
+#   DetectOnRender, DetectOnRealPicture and the other Pipeline, OmniparaCalibrateImage and
+#   rectification tests run here: Table 1's six grids, the real picture under seven detector
+#   settings, the CLI on a real picture with its overlay, and both real corridor pictures
+#   calibrated and rectified.
+excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Pipeline\.CalibratesTheSixGridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*)$'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$excluded"
