@@ -27,11 +27,12 @@ export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 # Not run here, and why (each still runs in the standard build):
 # - RobustCalibration.KeepsEverythingOnCleanData: Huber against squares on one seeded scene
 #   within 0.5; clang -O1 lands at 0.521 (gcc -O3 below 0.5): a numeric margin, not a report.
-# - Four tests of whole pictures that take 5 to 10 minutes each under the sanitizers (40 s at
-#   most in the standard build) and repeat, on more or larger pictures, the code paths that
-#   DetectOnRender, DetectOnRealPicture and the other Pipeline, OmniparaCalibrateImage and
-#   rectification tests run here: Table 1's six grids, the real picture under seven detector
-#   settings, the CLI on a real picture with its overlay, and both real corridor pictures
-#   calibrated and rectified.
-excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Pipeline\.CalibratesTheSixGridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*)$'
+# - Eight tests of whole pictures that take 3 to over 20 minutes each under the sanitizers (40 s
+#   at most in the standard build) and repeat, on more or larger pictures, the code paths that
+#   the lighter picture tests run here (DetectOnRender on the room and the grid, the other
+#   Pipeline, OmniparaCalibrateImage, OmniparaRectify and rectification tests): Table 1's six
+#   grids, the real picture under seven detector settings, the CLI on a real picture with its
+#   overlay, both real corridor pictures calibrated and rectified, the detector on the 1024 px
+#   corridor and ceiling renders, and on the two real pictures under parameter changes.
+excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Pipeline\.CalibratesTheSixGridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*)$'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$excluded"
