@@ -18,9 +18,17 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "sample_run.hpp"
+
 namespace {
 
 namespace op = cv::omnipara;
+
+using omnipara_test::expectOneLineError;
+using omnipara_test::runSample;
+using omnipara_test::SampleRun;
+using omnipara_test::slurp;
+using omnipara_test::tempPath;
 
 const std::string kData = OMNIPARA_DATA_DIR;
 const std::string kReal = std::string(OMNIPARA_DATA_DIR) + "/../../shared/real";
@@ -231,40 +239,10 @@ TEST(MirrorBoundary, BadInputThrowsWithItsReason)
 // ---------------------------------------------------------------------------------------------
 // The pipeline: detectLineImages, then the robust calibration, twice (omnipara_calibrate --image)
 
-struct SampleRun
-{
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-/// A path in the temporary directory of this process alone (ctest -j runs tests in parallel).
-std::string tempPath(const std::string& name)
-{
-    return ::testing::TempDir() + "/omnipara_pipeline_" + std::to_string(getpid()) + "_" + name;
-}
 
 SampleRun runCalibrate(const std::string& args)
 {
-    const std::string out = tempPath("stdout.txt"), err = tempPath("stderr.txt");
-    const std::string command = std::string(OMNIPARA_SAMPLES_DIR) + "/omnipara_calibrate " + args +
-                                " >" + out + " 2>" + err + " </dev/null";
-    const int status = std::system(command.c_str());
-    return {status, slurp(out), slurp(err)};
-}
-
-void expectOneLineError(const SampleRun& run, const std::string& what)
-{
-    EXPECT_NE(run.status, 0);
-    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
-    EXPECT_NE(run.err.find(what), std::string::npos) << run.err;
+    return runSample("omnipara_calibrate", args);
 }
 
 /// The two passes of the pipeline through the library: detection without K, robust

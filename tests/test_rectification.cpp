@@ -21,6 +21,8 @@
 
 #ifdef OMNIPARA_HAVE_RENDERER
 #include <omnipara/renderer.hpp>
+
+#include "sample_run.hpp"
 #endif
 
 namespace {
@@ -781,34 +783,14 @@ TEST(RectifyCeiling, RenderedPicturesRectifyToRightAngles)
     }
 }
 
-struct SampleRun
-{
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::string tempPath(const std::string& name)
-{
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    return ::testing::TempDir() + "/omnipara_" + std::to_string(getpid()) + "_" + info->name() +
-           "_" + name;
-}
+using omnipara_test::runSample;
+using omnipara_test::SampleRun;
+using omnipara_test::slurp;
+using omnipara_test::tempPath;
 
 SampleRun runRectify(const std::string& args)
 {
-    const std::string out = tempPath("stdout.txt"), err = tempPath("stderr.txt");
-    const std::string command = std::string(OMNIPARA_SAMPLES_DIR) + "/omnipara_rectify " + args +
-                                " >" + out + " 2>" + err + " </dev/null";
-    const int status = std::system(command.c_str());
-    return {status, slurp(out), slurp(err)};
+    return runSample("omnipara_rectify", args);
 }
 
 TEST(OmniparaRectify, WritesTheRectifiedImageAndTheStepsOfFigure5)

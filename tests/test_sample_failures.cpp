@@ -25,24 +25,15 @@
 #include <opencv2/omnipara.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "sample_run.hpp"
+
 namespace {
 
 namespace op = cv::omnipara;
 namespace fs = std::filesystem;
-
-struct SampleRun
-{
-    int status;  ///< the exit status, or -1 if the program did not exit normally
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using omnipara_test::expectOneLineError;
+using omnipara_test::SampleRun;
+using omnipara_test::slurp;
 
 void spit(const std::string& path, const std::string& bytes)
 {
@@ -99,13 +90,6 @@ protected:
 
     std::string dir_;
 };
-
-void expectOneLineError(const SampleRun& run, const std::string& what)
-{
-    EXPECT_NE(run.status, 0);
-    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
-    EXPECT_NE(run.err.find(what), std::string::npos) << run.err;
-}
 
 const cv::Size kSrcSize(160, 120);
 

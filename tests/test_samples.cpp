@@ -12,45 +12,17 @@
 #include <gtest/gtest.h>
 #include <opencv2/omnipara.hpp>
 
-#include "temp_dir.hpp"
+#include "sample_run.hpp"
 
 namespace {
 
 namespace op = cv::omnipara;
 
-struct SampleRun
-{
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-// Every test writes in a directory of its own (temp_dir.hpp).
+using omnipara_test::expectOneLineError;
+using omnipara_test::runSample;
+using omnipara_test::SampleRun;
+using omnipara_test::slurp;
 using omnipara_test::tempPath;
-
-/// Runs a sample from the build's bin/ with the given arguments.
-SampleRun runSample(const std::string& name, const std::string& args)
-{
-    const std::string out = tempPath("stdout.txt"), err = tempPath("stderr.txt");
-    const std::string command = std::string(OMNIPARA_SAMPLES_DIR) + "/" + name + " " + args +
-                                " >" + out + " 2>" + err + " </dev/null";
-    const int status = std::system(command.c_str());
-    return {status, slurp(out), slurp(err)};
-}
-
-void expectOneLineError(const SampleRun& run, const std::string& what)
-{
-    EXPECT_NE(run.status, 0);
-    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
-    EXPECT_NE(run.err.find(what), std::string::npos) << run.err;
-}
 
 TEST(OmniparaCalibrate, CalibratesASimulatedSceneIntoACameraFile)
 {

@@ -20,25 +20,11 @@
 #include <opencv2/omnipara.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "temp_dir.hpp"
+#include "sample_run.hpp"
 
 namespace {
 
 namespace op = cv::omnipara;
-
-struct SampleRun
-{
-    int status;  ///< the exit status, or -1 if the program did not exit normally
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 bool exists(const std::string& path)
 {
@@ -46,6 +32,10 @@ bool exists(const std::string& path)
 }
 
 // Every test writes in a directory of its own (temp_dir.hpp).
+using omnipara_test::expectOneLineError;
+using omnipara_test::runCommand;
+using omnipara_test::SampleRun;
+using omnipara_test::slurp;
 using omnipara_test::tempPath;
 
 std::string unwarpCommand(const std::string& args)
@@ -53,26 +43,10 @@ std::string unwarpCommand(const std::string& args)
     return std::string(OMNIPARA_SAMPLES_DIR) + "/omnipara_unwarp " + args;
 }
 
-/// Runs a shell command with its stdout and stderr captured.
-SampleRun runCommand(const std::string& command)
-{
-    const std::string out = tempPath("stdout.txt"), err = tempPath("stderr.txt");
-    const std::string redirected = command + " >" + out + " 2>" + err + " </dev/null";
-    const int status = std::system(redirected.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
-
 /// Runs omnipara_unwarp from the build's bin/.
 SampleRun runUnwarp(const std::string& args)
 {
     return runCommand(unwarpCommand(args));
-}
-
-void expectOneLineError(const SampleRun& run, const std::string& what)
-{
-    EXPECT_NE(run.status, 0);
-    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
-    EXPECT_NE(run.err.find(what), std::string::npos) << run.err;
 }
 
 // A small camera whose image is not square and whose mirror center is off the image center,
