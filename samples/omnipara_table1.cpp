@@ -1,16 +1,19 @@
 // omnipara_table1: the paper's Table 1 (section 4.2) on renders whose truth is known.
 //
-//   omnipara_table1 [--set=PREFIX ...] [--fov=180] [--count=6]
+//   omnipara_table1 [--set=PREFIX ...] [--fov=180] [--fov-error=1] [--count=6]
 //
 // A set is PREFIX_0 ... PREFIX_{count-1}: images (.png or .jpg) of the grid target with their
 // ground truth (.yml.gz, omnipara_render). The default sets are the bundled
 // data/render/table1/grid_clean and grid_noisy (scripts/make_render_data.sh). Columns:
 //   (a) the mirror boundary: detectMirrorBoundary and the field of view, one estimate a picture,
-//       their mean and standard deviation;
+//       their mean and standard deviation; (a1) the same with a nominal field of view --fov-error
+//       degrees off the true one (a maker's tolerance: on a render the rim lies exactly at the
+//       true fov / 2, which no real device gives);
 //   (b) our method: line images detected in the six pictures (detectLineImages), pooled, and
 //       calibrated with CALIB_ROBUST, detected again with that K and calibrated again, with the
-//       calibration's standard deviations (omnipara_calibrate --image does the same); (b1) the
-//       same with LineImageDetectorParams::blurSigma = 1 (--edge-blur=1);
+//       calibration's standard deviations (omnipara_calibrate --image does the same); (b0) the
+//       same without the correction of thin stripes (LineImageDetectorParams::stripeCorrection
+//       false); (b1) with LineImageDetectorParams::blurSigma = 1 (--edge-blur=1);
 //   (c) the paper's evaluation algorithm: the intrinsics and the six poses that minimise the
 //       distances of the projected grid corners to their measured pixels;
 //   (d) cv::omnidir::calibrate on the same corners with xi fixed at 1, no distortion, no skew;
@@ -48,6 +51,8 @@ const char* const kKeys =
         "{set            |     | PREFIX of a set of renders, repeatable (default: the bundled "
         "data/render/table1/grid_clean and grid_noisy) }"
         "{fov            | 180 | the field of view given to the mirror-boundary method, degrees }"
+        "{fov-error      | 1   | column (a1): the mirror-boundary method given fov plus this many "
+        "degrees, a maker's tolerance (0: no such column) }"
         "{count          | 6   | pictures in a set }";
 
 int gArgc = 0;
@@ -412,7 +417,7 @@ void printTable(const Set& set, const std::vector<Column>& columns)
                 corners, set.pictures.size(), std::sqrt(offset / corners));
 }
 
-void runSet(const std::string& prefix, int count, double fov)
+void runSet(const std::string& prefix, int count, double fov, double fovError)
 {
     const Set set = loadSet(prefix, count);
     std::vector<std::string> paths;
@@ -420,31 +425,47 @@ void runSet(const std::string& prefix, int count, double fov)
         paths.push_back(p.imagePath);
     std::vector<Column> columns;
 
-    // (a) the mirror boundary.
+    // (a) the mirror boundary with the true field of view, and (a1) with a nominal one that is
+    // off by --fov-error degrees: a real mirror's field of view is known only to its maker's
+    // tolerance, and its rim is seldom sharp.
+    std::vector<double> errors = {0.0};
+    if (fovError != 0)
+        errors.push_back(fovError);
+    for (const double error : errors)
     {
         omnipara_samples::ImageCalibrationOptions o;
         o.images = paths;
         o.method = "mirror-boundary";
-        o.fov = fov;
+        o.fov = fov + error;
         const omnipara_samples::ImageCalibrationResult r = omnipara_samples::calibrateImages(o);
-        Column c{"(a) mirror boundary", r.K, !r.stdDeviations.empty(), cv::Vec3d(0, 0, 0),
-                 cv::format("rim and a field of view of %g degrees, mean and std over the %zu pictures", fov,
-                            paths.size())};
+        Column c{error == 0 ? "(a) mirror boundary" : cv::format("(a1) rim, fov %+g deg", error), r.K,
+                 !r.stdDeviations.empty(), cv::Vec3d(0, 0, 0),
+                 cv::format("rim and a field of view of %g degrees, mean and std over the %zu pictures",
+                            o.fov, paths.size())};
         if (c.hasSd)
             c.sd = cv::Vec3d(r.stdDeviations.at<double>(0), r.stdDeviations.at<double>(1),
                              r.stdDeviations.at<double>(2));
         columns.push_back(c);
     }
     // (b) line images detected in the pictures, with the detector's defaults (no smoothing
-    // before the edges) and, (b1), with 1 px of smoothing: the grid's thin bars are 2 to 3 px
-    // wide and smoothing moves their edges.
-    for (const double blur : {-1.0, 1.0})
+    // before the edges, thin stripes corrected); (b0) without the correction of thin stripes
+    // (LineImageDetectorParams::stripeCorrection = false, the detector before it); (b1) with
+    // 1 px of smoothing: the grid's thin bars are 1 to 3 px wide and smoothing moves their edges.
+    struct Variant
+    {
+        const char* name;
+        double blur;
+        bool stripeCorrection;
+    };
+    for (const Variant& v : {Variant{"(b) line images (ours)", 0, true},
+                             Variant{"(b0) ours, no stripe correction", 0, false},
+                             Variant{"(b1) ours, blurSigma 1", 1, true}})
     try
     {
         omnipara_samples::ImageCalibrationOptions o;
         o.images = paths;
-        if (blur >= 0)
-            o.detector.blurSigma = blur;
+        o.detector.blurSigma = v.blur;
+        o.detector.stripeCorrection = v.stripeCorrection;
         const omnipara_samples::ImageCalibrationResult r = omnipara_samples::calibrateImages(o);
         int found = 0, kept = 0;
         for (const omnipara_samples::PictureResult& p : r.pictures)
@@ -452,7 +473,7 @@ void runSet(const std::string& prefix, int count, double fov)
             found += p.found;
             kept += p.kept;
         }
-        columns.push_back({blur < 0 ? "(b) line images (ours)" : "(b1) ours, blurSigma 1", r.K, true,
+        columns.push_back({v.name, r.K, true,
                            cv::Vec3d(r.stdDeviations.at<double>(0), r.stdDeviations.at<double>(1),
                                      r.stdDeviations.at<double>(2)),
                            cv::format("%d line images detected in the %zu pictures, %d kept by "
@@ -461,7 +482,7 @@ void runSet(const std::string& prefix, int count, double fov)
     }
     catch (const std::exception& e)
     {
-        std::printf("(b) with blurSigma %g failed: %s\n", blur, e.what());
+        std::printf("%s failed: %s\n", v.name, e.what());
     }
     // (c) the evaluation algorithm, from the mirror boundary's estimate.
     const PoseFit evaluation = fitPoses(set.pictures, columns.front().K, true);
@@ -503,6 +524,7 @@ void runSet(const std::string& prefix, int count, double fov)
 int run(const cv::CommandLineParser& parser)
 {
     const double fov = parser.get<double>("fov");
+    const double fovError = parser.get<double>("fov-error");
     const int count = parser.get<int>("count");
     if (!parser.check() || count < 1)
         throw std::runtime_error("--fov and --count take numbers (see --help)");
@@ -518,7 +540,7 @@ int run(const cv::CommandLineParser& parser)
         sets = {std::string(OMNIPARA_DATA_DIR) + "/render/table1/grid_clean",
                 std::string(OMNIPARA_DATA_DIR) + "/render/table1/grid_noisy"};
     for (const std::string& s : sets)
-        runSet(s, count, fov);
+        runSet(s, count, fov, fovError);
     return 0;
 }
 

@@ -505,6 +505,105 @@ TEST(DetectLineImages, RejectsParametersOutOfRange)
     expectThrow([](op::LineImageDetectorParams& p) { p.minRadius = -1; }, "minRadius");
     expectThrow([](op::LineImageDetectorParams& p) { p.darkLevel = std::nan(""); }, "darkLevel");
     expectThrow([](op::LineImageDetectorParams& p) { p.maxLineImages = -1; }, "maxLineImages");
+    expectThrow([](op::LineImageDetectorParams& p) { p.imageBlurSigma = std::nan(""); }, "imageBlurSigma");
+    expectThrow([](op::LineImageDetectorParams& p) { p.imageBlurSigma = 51; }, "imageBlurSigma");
+}
+
+// ---------------------------------------------------------------------------------------
+// Thin stripes: the two edges of a bar 1 to 3 px wide push each other's gradient peak away.
+
+/// The median over the detected sets of |mean signed distance| to the true edge nearest them
+/// (sets within 1 px RMS of one): a systematic offset of whole edges, which is what biases the
+/// calibration, while the noise of single points averages out along a set.
+double medianEdgeOffset(const std::string& image, const std::string& truth,
+                        const op::LineImageDetectorParams& params, size_t* matched)
+{
+    const Scene scene = loadScene(image, truth);
+    std::vector<cv::Mat> sets;
+    op::detectLineImages(scene.image, cv::noArray(), sets, cv::noArray(), params);
+    std::vector<double> offsets;
+    for (const cv::Mat& set : sets)
+    {
+        double best = std::numeric_limits<double>::infinity(), mean = 0;
+        for (const cv::Vec3d& n : scene.normals)
+        {
+            cv::Mat d;
+            const double rms = op::lineImageDistances(set, n, scene.K, d);
+            if (rms < best)
+            {
+                best = rms;
+                mean = cv::mean(d)[0];
+            }
+        }
+        if (best < 1.0)
+            offsets.push_back(std::abs(mean));
+    }
+    *matched = offsets.size();
+    if (offsets.empty())
+        return std::numeric_limits<double>::infinity();
+    std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+    return offsets[offsets.size() / 2];
+}
+
+struct StripeExpectation
+{
+    const char* image;
+    const char* truth;
+    double maxCorrected;  // px, median |mean offset| of a set with the correction
+};
+
+void PrintTo(const StripeExpectation& e, std::ostream* os) { *os << e.image; }
+
+class StripeCorrection : public ::testing::TestWithParam<StripeExpectation>
+{
+};
+
+/// The grid renders of Table 1 (bars 1 to 5 px wide): with stripeCorrection, whole sets sit
+/// on their true edges; without it, they sit several times farther off.
+TEST_P(StripeCorrection, PutsTheEdgesOfThinBarsOnTheirTrueEdges)
+{
+    const StripeExpectation e = GetParam();
+    op::LineImageDetectorParams corrected, uncorrected;
+    uncorrected.stripeCorrection = false;
+    size_t nCorrected = 0, nUncorrected = 0;
+    const double with = medianEdgeOffset(e.image, e.truth, corrected, &nCorrected);
+    const double without = medianEdgeOffset(e.image, e.truth, uncorrected, &nUncorrected);
+    std::cout << e.image << ": median offset of a set " << with << " px (" << nCorrected
+              << " sets), without the correction " << without << " px (" << nUncorrected << ")\n";
+    EXPECT_GE(nCorrected, 20u);
+    EXPECT_LE(with, e.maxCorrected);
+    EXPECT_GE(without, 2.5 * with);
+}
+
+// Measured (with / without the correction): grid_clean_2 0.077 / 0.241 px, grid_noisy_2
+// 0.108 / 0.339 px (pose 2 sees many bars under 1.5 px, whose edges stay out by up to 0.3 px),
+// detect_grid 0.021 / 0.102 px. The bounds are 1.5 times that.
+INSTANTIATE_TEST_SUITE_P(
+        Renders, StripeCorrection,
+        ::testing::Values(StripeExpectation{"table1/grid_clean_2.png", "table1/grid_clean_2.yml.gz", 0.115},
+                          StripeExpectation{"table1/grid_noisy_2.jpg", "table1/grid_noisy_2.yml.gz", 0.16},
+                          StripeExpectation{"detect_grid.png", "detect_grid.yml.gz", 0.032}),
+        [](const ::testing::TestParamInfo<StripeExpectation>& info) {
+            std::string name = info.param.image;
+            name = name.substr(name.find('/') + 1);
+            return name.substr(0, name.find('.'));
+        });
+
+/// The correction needs the picture's blur; given, it is not estimated, and a wrong one moves
+/// the edges.
+TEST(StripeCorrection, UsesTheGivenBlurOfThePicture)
+{
+    op::LineImageDetectorParams estimated, sharp, blurred;
+    sharp.imageBlurSigma = 0;
+    blurred.imageBlurSigma = 1.5;
+    size_t n = 0;
+    const double e = medianEdgeOffset("table1/grid_noisy_2.jpg", "table1/grid_noisy_2.yml.gz", estimated, &n);
+    const double s = medianEdgeOffset("table1/grid_noisy_2.jpg", "table1/grid_noisy_2.yml.gz", sharp, &n);
+    const double b = medianEdgeOffset("table1/grid_noisy_2.jpg", "table1/grid_noisy_2.yml.gz", blurred, &n);
+    std::cout << "median offset of a set: blur estimated " << e << " px, taken as 0 " << s
+              << " px, as 1.5 " << b << " px\n";
+    EXPECT_LT(e, s);
+    EXPECT_LT(e, b);
 }
 
 }  // namespace

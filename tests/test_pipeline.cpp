@@ -288,19 +288,31 @@ void expectNearTruth(const cv::Matx33d& K, const Render& truth, double centerTol
     EXPECT_LT(std::abs(f - truth.f), relativeFTolerance * truth.f) << what << ": f = " << f;
 }
 
-TEST(Pipeline, CalibratesTheSixGridRendersOfTable1)
+void expectTable1SetNearTruth(const std::string& set, const std::string& extension,
+                              double centerTolerance, double relativeFTolerance)
 {
     std::vector<cv::Mat> images;
     for (int i = 0; i < 6; ++i)
-        images.push_back(loadRender("table1/grid_clean_" + std::to_string(i)).image);
+        images.push_back(loadRender("table1/" + set + "_" + std::to_string(i), extension).image);
     const Render truth = loadRender("table1/grid_clean_0");
     const PipelineResult r = calibratePictures(images, cv::Mat());
     EXPECT_GE(r.found, 30u);
     EXPECT_GE(cv::countNonZero(r.inliers), 20);
-    // The issue's target is 0.5 px and 0.3 %: f meets it (-0.07 %), the center does not yet
-    // (0.64 px; the detected edges lie up to 0.6 px off the true ones; README, "Table 1 on
-    // renders"). This bound holds the pipeline to what it reaches.
-    expectNearTruth(r.K, truth, 1.0, 0.003, "grid_clean");
+    expectNearTruth(r.K, truth, centerTolerance, relativeFTolerance, set);
+}
+
+// The issue's targets are 0.5 px and 0.3 % on the clean renders, 1 px and 0.5 % on the noisy
+// ones (noise, blur and JPEG). Measured: clean 0.037 px and -0.014 %, noisy 0.060 px and
+// -0.007 % (0.61 px and 1.21 px before thin stripes were corrected; README, "Table 1 on
+// renders"). The bounds fail a result 1.5 times worse.
+TEST(Pipeline, CalibratesTheSixGridRendersOfTable1)
+{
+    expectTable1SetNearTruth("grid_clean", ".png", 0.055, 0.0002);
+}
+
+TEST(Pipeline, CalibratesTheSixNoisyGridRendersOfTable1)
+{
+    expectTable1SetNearTruth("grid_noisy", ".jpg", 0.09, 0.0001);
 }
 
 TEST(Pipeline, CalibratesTheCeilingRenderFromOnePicture)

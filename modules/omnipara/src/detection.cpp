@@ -41,6 +41,9 @@ void checkParams(const LineImageDetectorParams& p)
         CV_Error(Error::StsOutOfRange, "LineImageDetectorParams::minRadius must be >= 0");
     if (std::isnan(p.darkLevel))
         CV_Error(Error::StsOutOfRange, "LineImageDetectorParams::darkLevel must not be NaN");
+    if (std::isnan(p.imageBlurSigma) || !(p.imageBlurSigma <= 50))
+        CV_Error(Error::StsOutOfRange,
+                 "LineImageDetectorParams::imageBlurSigma must be at most 50 (negative: estimated)");
     if (p.maxLineImages < 0)
         CV_Error(Error::StsOutOfRange, "LineImageDetectorParams::maxLineImages must be >= 0");
 }

@@ -31,7 +31,9 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
           minRadius(0),
           darkLevel(35),
           maxLineImages(100),
-          seed(0)
+          seed(0),
+          stripeCorrection(true),
+          imageBlurSigma(-1)
     {
     }
 
@@ -87,6 +89,20 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     CV_PROP_RW int maxLineImages;
     /** @brief Seed of RANSAC's random triples: the result is deterministic for a seed. */
     CV_PROP_RW int seed;
+    /** @brief Corrects the edges of thin stripes (true, the default). Across a stripe a few
+    pixels wide (a bar, a grout line, a wire) the gradients of its two edges overlap and push
+    the peaks of the gradient magnitude apart: by 0.5 px per side for a dark bar 1 px wide, still
+    0.1 px at 2 px, up to 4.5 px away. Each edge point then moves towards the edge of the other
+    polarity straight across it by the mean shift that the detector's own simulation of such a
+    stripe gives for the measured distance (with this blur of the picture and blurSigma). Stripes
+    narrower than about 1.5 px, whose edges no detector can tell apart from a fainter stripe,
+    are moved as much as one 1.5 px wide. */
+    CV_PROP_RW bool stripeCorrection;
+    /** @brief The blur that the picture already has (optics, defocus, demosaicing, JPEG), as
+    the standard deviation in pixels of a Gaussian, for stripeCorrection. Negative (the
+    default) estimates it from the picture's isolated edges near a pixel axis; 0 takes the
+    picture as sharp. At most 50. */
+    CV_PROP_RW double imageBlurSigma;
 };
 
 /** @brief Extracts the images of straight 3D lines from a paracatadioptric picture: point sets

@@ -857,6 +857,35 @@ class DetectionTest(unittest.TestCase):
         p.maxLineImages = 7
         self.assertEqual((p.inlierThreshold, p.maxLineImages), (0.75, 7))
 
+    def test_stripe_correction_params(self):
+        p = op.LineImageDetectorParams()
+        self.assertEqual((p.stripeCorrection, p.imageBlurSigma), (True, -1))
+        p.stripeCorrection = False
+        p.imageBlurSigma = 0.5
+        self.assertEqual((p.stripeCorrection, p.imageBlurSigma), (False, 0.5))
+        # Without the correction the edges of the grid's thin bars sit farther from their true
+        # line images: the sets' mean signed offsets grow.
+        fs = cv.FileStorage(os.path.join(DATA_DIR, "render", "detect_grid.yml.gz"),
+                            cv.FILE_STORAGE_READ)
+        edges = fs.getNode("edges")
+        normals = [edges.at(i).getNode("normal").mat().ravel() for i in range(edges.size())
+                   if not edges.at(i).getNode("points").empty()]
+
+        def median_offset(params):
+            offsets = []
+            for s in op.detectLineImages(self.image, None, params=params):
+                best = min((op.lineImageDistances(s, n, self.K) for n in normals),
+                           key=lambda r: r[0])
+                if best[0] < 1.0:
+                    offsets.append(abs(float(np.mean(best[1]))))
+            return float(np.median(offsets))
+
+        corrected = median_offset(op.LineImageDetectorParams())
+        self.assertLess(corrected, 0.035)
+        self.assertGreater(median_offset(p), 2.5 * corrected)
+        p.imageBlurSigma = 51
+        assert_raises_cv(self, "imageBlurSigma", op.detectLineImages, self.image, None, params=p)
+
     def test_points_lie_on_true_line_images(self):
         sets = op.detectLineImages(self.image, None)
         self.assertGreaterEqual(len(sets), 30)
