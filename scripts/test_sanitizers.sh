@@ -31,12 +31,12 @@ export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 #   start into a false basin of one seeded scene, which the floating point of gcc -O3 enters
 #   (a = 0.044, f = 671) and clang -O1's does not (a = 0.76, f = 146): a property of the
 #   rounding, not a report.
-# - Eight tests of whole pictures that take 3 to over 20 minutes each under the sanitizers (40 s
+# - Nine tests of whole pictures that take 3 to over 20 minutes each under the sanitizers (40 s
 #   at most in the standard build) and repeat, on more or larger pictures, the code paths that
 #   the lighter picture tests run here (DetectOnRender on the room and the grid, the other
 #   Pipeline, OmniparaCalibrateImage, OmniparaRectify and rectification tests): Table 1's six
-#   grids, the real picture under seven detector settings, the CLI on a real picture with its
+#   grids, clean and noisy, the real picture under seven detector settings, the CLI on a real picture with its
 #   overlay, both real corridor pictures calibrated and rectified, the detector on the 1024 px
 #   corridor and ceiling renders, and on the two real pictures under parameter changes.
-excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSixGridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*)$'
+excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSix(Noisy)?GridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*)$'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$excluded"
