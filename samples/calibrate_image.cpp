@@ -105,7 +105,7 @@ void drawRays(cv::Mat& canvas, const std::vector<cv::Vec3d>& rays, const cv::Mat
 {
     std::vector<cv::Point2d> pixels;
     cv::Mat valid;
-    op::projectPoints(rays, pixels, K, cv::noArray(), valid);
+    op::projectPoints(rays, pixels, K, cv::noArray(), 1.0, cv::noArray(), valid);
     const int shift = 4;
     const double w = canvas.cols / scale, h = canvas.rows / scale;
     const auto inside = [&](const cv::Point2d& p) {

@@ -318,7 +318,7 @@ double lineImageRms(const std::vector<Picture>& pictures, const cv::Matx33d& K)
                 continue;
             const cv::Vec3d n = op::fitLineImage(entry.second, K);
             cv::Mat d;
-            op::lineImageDistances(entry.second, n, K, d);
+            op::lineImageDistances(entry.second, n, K, cv::noArray(), 1.0, d);
             sum += d.dot(d);
             count += d.total();
         }

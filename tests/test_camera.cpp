@@ -213,7 +213,7 @@ TEST(ProjectPoints, MarksPointsThatDoNotProjectWithNaNAndZeroMask)
     const std::vector<bool> projects = {true, false, false, true, false, true};
     cv::Mat pixels, mask;
     ASSERT_NO_THROW(op::projectPoints(X, pixels, op::composeCameraMatrix(300, {320, 240}),
-                                      cv::noArray(), mask));
+                                      cv::noArray(), 1.0, cv::noArray(), mask));
     ASSERT_EQ(mask.type(), CV_8U);
     ASSERT_EQ(mask.total(), X.size());
     for (size_t i = 0; i < X.size(); ++i)
@@ -234,9 +234,9 @@ TEST(ProjectPoints, JacobianMatchesCentralDifferences)
         const Intrinsics in = randomIntrinsics(rng);
         const cv::Mat X = randomPoints(rng, 10);
         cv::Mat pixels, J;
-        op::projectPoints(X, pixels, in.K(), J);
+        op::projectPoints(X, pixels, in.K(), cv::noArray(), 1.0, J);
         ASSERT_EQ(J.type(), CV_64F);
-        ASSERT_EQ(J.size(), cv::Size(8, 2 * X.rows));
+        ASSERT_EQ(J.size(), cv::Size(13, 2 * X.rows));
         for (int i = 0; i < X.rows; ++i)
         {
             const cv::Vec3d Xi = X.at<cv::Vec3d>(i);
@@ -270,8 +270,8 @@ TEST(ProjectPoints, ZeroesJacobianRowsOfPointsThatDoNotProject)
 {
     const std::vector<cv::Vec3d> X = {{0, 0, -1}, {1, 2, 3}};
     cv::Mat pixels, J;
-    op::projectPoints(X, pixels, op::composeCameraMatrix(300, {320, 240}), J);
-    ASSERT_EQ(J.size(), cv::Size(8, 4));
+    op::projectPoints(X, pixels, op::composeCameraMatrix(300, {320, 240}), cv::noArray(), 1.0, J);
+    ASSERT_EQ(J.size(), cv::Size(13, 4));
     EXPECT_EQ(cv::countNonZero(J.rowRange(0, 2)), 0);
     EXPECT_GT(cv::countNonZero(J.rowRange(2, 4)), 0);
 }

@@ -150,11 +150,11 @@ TEST(Contracts, LineImageDistancesAreTheSameForEveryPointLayout)
     const cv::Mat P = canonicalPoints();
     const cv::Vec3d n(0.3, -0.2, 0.9);
     cv::Mat canonical;
-    const double rms = op::lineImageDistances(P, n, kK, canonical);
+    const double rms = op::lineImageDistances(P, n, kK, cv::noArray(), 1.0, canonical);
     for (const PointLayout& layout : acceptedLayouts(P))
     {
         cv::Mat d;
-        EXPECT_EQ(op::lineImageDistances(layout.points, n, kK, d), rms) << layout.name;
+        EXPECT_EQ(op::lineImageDistances(layout.points, n, kK, cv::noArray(), 1.0, d), rms) << layout.name;
         expectSameMat(d, canonical);
     }
 }
@@ -182,7 +182,7 @@ TEST(Contracts, ProjectPointsGivesTheSamePixelsForEveryPointLayout)
     X.convertTo(X, CV_32F);
     X.convertTo(X, CV_64F);
     cv::Mat canonical, J0;
-    op::projectPoints(X, canonical, kK, J0);
+    op::projectPoints(X, canonical, kK, cv::noArray(), 1.0, J0);
     cv::Mat wide(7, 5, CV_64F, cv::Scalar(3));
     X.copyTo(wide.colRange(2, 5));
     cv::Mat wide3(7, 2, CV_64FC3, cv::Scalar::all(3));
@@ -195,7 +195,7 @@ TEST(Contracts, ProjectPointsGivesTheSamePixelsForEveryPointLayout)
     for (const auto& layout : layouts)
     {
         cv::Mat pixels, J;
-        op::projectPoints(layout.second, pixels, kK, J);
+        op::projectPoints(layout.second, pixels, kK, cv::noArray(), 1.0, J);
         SCOPED_TRACE(layout.first);
         expectSameMat(pixels, canonical);
         expectSameMat(J, J0);
@@ -211,10 +211,10 @@ TEST(Contracts, EmptyPointArraysGiveEmptyOutputs)
     cv::Mat rays, pixels, J, mask, d;
     op::backprojectPoints(cv::Mat(0, 2, CV_64F), rays, kK);
     EXPECT_TRUE(rays.empty());
-    op::projectPoints(cv::Mat(), pixels, kK, J, mask);
+    op::projectPoints(cv::Mat(), pixels, kK, cv::noArray(), 1.0, J, mask);
     EXPECT_TRUE(pixels.empty());
     EXPECT_TRUE(mask.empty());
-    EXPECT_EQ(op::lineImageDistances(std::vector<cv::Point2f>(), cv::Vec3d(0, 0, 1), kK, d), 0);
+    EXPECT_EQ(op::lineImageDistances(std::vector<cv::Point2f>(), cv::Vec3d(0, 0, 1), kK, cv::noArray(), 1.0, d), 0);
     EXPECT_TRUE(d.empty());
 }
 

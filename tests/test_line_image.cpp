@@ -523,7 +523,7 @@ TEST(LineImageDistances, AreZeroOnTheLineImage)
         const cv::Vec3d n = randomUnitNormal(rng);
         const cv::Mat pixels = lineImagePoints(n, K, rng, 20);
         cv::Mat distances;
-        const double rms = op::lineImageDistances(pixels, n, K, distances);
+        const double rms = op::lineImageDistances(pixels, n, K, cv::noArray(), 1.0, distances);
         ASSERT_EQ(distances.type(), CV_64F);
         ASSERT_EQ(distances.size(), cv::Size(1, pixels.rows));
         // Pixel distances: relative to the magnitude of the pixel coordinates.
@@ -554,7 +554,7 @@ TEST(LineImageDistances, AreExactSignedRadialOffsetsForSquarePixels)
                                       (radius + deltas[i]) * cv::Vec2d(std::cos(t), std::sin(t));
         }
         cv::Mat distances;
-        op::lineImageDistances(pixels, n, K, distances);
+        op::lineImageDistances(pixels, n, K, cv::noArray(), 1.0, distances);
         for (int i = 0; i < pixels.rows; ++i)
             EXPECT_NEAR(distances.at<double>(i), deltas[i], kRelTol * radius)
                     << "delta " << deltas[i] << " radius " << radius;
@@ -569,8 +569,8 @@ TEST(LineImageDistances, DoNotDependOnSignOfNormal)
     cv::Mat pixels(10, 2, CV_64F);
     rng.fill(pixels, cv::RNG::UNIFORM, -1000, 1000);
     cv::Mat plus, minus;
-    op::lineImageDistances(pixels, n, K, plus);
-    op::lineImageDistances(pixels, -n, K, minus);
+    op::lineImageDistances(pixels, n, K, cv::noArray(), 1.0, plus);
+    op::lineImageDistances(pixels, -n, K, cv::noArray(), 1.0, minus);
     EXPECT_LE(cv::norm(plus - minus, cv::NORM_INF), kRelTol * cv::norm(plus, cv::NORM_INF));
 }
 
@@ -589,7 +589,7 @@ TEST(LineImageDistances, ReturnsRootMeanSquareOfDistances)
         sum2 += deltas[i] * deltas[i];
     }
     cv::Mat distances;
-    const double rms = op::lineImageDistances(pixels, n, K, distances);
+    const double rms = op::lineImageDistances(pixels, n, K, cv::noArray(), 1.0, distances);
     EXPECT_NEAR(rms, std::sqrt(cv::norm(distances, cv::NORM_L2SQR) / distances.total()),
                 1e-15 * rms);  // the same sum, to rounding
     EXPECT_NEAR(rms, std::sqrt(sum2 / deltas.size()), kRelTol * radius);

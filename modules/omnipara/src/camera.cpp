@@ -38,10 +38,10 @@ void decomposeCameraMatrix(InputArray K, double& f, Point2d& center, double& asp
     skew = in.skew;
 }
 
-void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray K,
-                   OutputArray jacobian, OutputArray validMask)
+void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray K, InputArray D,
+                   double xi, OutputArray jacobian, OutputArray validMask)
 {
-    const Model::Params params = detail::Intrinsics::fromCameraMatrix(K, "projectPoints").params();
+    const Model::Params params = detail::Intrinsics::fromCamera(K, D, xi, "projectPoints").params();
     const std::vector<Eigen::Vector3d> X = detail::readPoints3d(objectPoints, "projectPoints");
     const int n = static_cast<int>(X.size());
     const int depth = objectPoints.depth();
@@ -82,9 +82,10 @@ void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray 
         mask.copyTo(validMask);
 }
 
-void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K)
+void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K, InputArray D,
+                       double xi)
 {
-    const Model::Params params = detail::Intrinsics::fromCameraMatrix(K, "backprojectPoints").params();
+    const Model::Params params = detail::Intrinsics::fromCamera(K, D, xi, "backprojectPoints").params();
     const detail::Points2d pixels = detail::readPoints2d(imagePoints, "backprojectPoints");
     const int n = static_cast<int>(pixels.size());
     Mat out(n, 1, CV_64FC3);

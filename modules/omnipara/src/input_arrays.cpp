@@ -83,6 +83,38 @@ Intrinsics Intrinsics::fromCameraMatrix(InputArray K, const std::string& what)
     return in;
 }
 
+Intrinsics Intrinsics::fromCamera(InputArray K, InputArray D, double xi, const std::string& what)
+{
+    Intrinsics in = fromCameraMatrix(K, what);
+    if (!D.empty())
+    {
+        const Mat d = D.getMat();
+        if (d.total() * d.channels() != 4 || (d.depth() != CV_32F && d.depth() != CV_64F))
+            CV_Error(Error::StsBadArg, cv::format("%s: distortion D must hold 4 values (k1, k2, "
+                                                  "p1, p2), CV_32F or CV_64F, or be empty; got "
+                                                  "%d values of type %s", what.c_str(),
+                                                  static_cast<int>(d.total() * d.channels()),
+                                                  typeToString(d.type()).c_str()));
+        Mat values;
+        // reshape needs continuous data: a column of a wider multi-channel matrix is not.
+        (d.isContinuous() ? d : d.clone()).reshape(1, 4).convertTo(values, CV_64F);
+        for (int i = 0; i < 4; ++i)
+            in.distortion[i] = values.at<double>(i);
+        if (!in.distortion.allFinite())
+            CV_Error(Error::StsBadArg, what + ": distortion D contains NaN or Inf");
+    }
+    if (!(xi >= 0) || !std::isfinite(xi))
+        CV_Error(Error::StsOutOfRange, cv::format("%s: xi must be finite and >= 0, got %g",
+                                                  what.c_str(), xi));
+    in.xi = xi;
+    return in;
+}
+
+Mat Intrinsics::distortionCoefficients() const
+{
+    return (Mat_<double>(1, 4) << distortion[0], distortion[1], distortion[2], distortion[3]);
+}
+
 Matx33d Intrinsics::cameraMatrix() const
 {
     const double alpha = std::sqrt(aspect);
@@ -91,11 +123,21 @@ Matx33d Intrinsics::cameraMatrix() const
                    0, 0, 1);
 }
 
-Eigen::Matrix<double, 5, 1> Intrinsics::params() const
+Eigen::Matrix<double, 10, 1> Intrinsics::params() const
 {
-    Eigen::Matrix<double, 5, 1> p;
-    p << f, center.x(), center.y(), aspect, skew;
+    Eigen::Matrix<double, 10, 1> p;
+    p << f, center.x(), center.y(), aspect, skew, xi, distortion;
     return p;
+}
+
+void Intrinsics::setParams(const Eigen::Matrix<double, 10, 1>& p)
+{
+    f = p[0];
+    center = p.segment<2>(1);
+    aspect = p[3];
+    skew = p[4];
+    xi = p[5];
+    distortion = p.tail<4>();
 }
 
 Eigen::Matrix2d Intrinsics::affine() const

@@ -21,21 +21,34 @@ Points2d readPoints2d(InputArray points, const std::string& what);
 /// Reads 3D points from Nx3 single-channel or Nx1 / 1xN 3-channel CV_32F / CV_64F data.
 std::vector<Eigen::Vector3d> readPoints3d(InputArray points, const std::string& what);
 
-/// The intrinsics of eqs. 1 and 2: K = [[2 f alpha, 2 f beta, cx], [0, 2 f / alpha, cy], [0, 0, 1]].
+/// The intrinsics of eqs. 1 and 2, K = [[2 f alpha, 2 f beta, cx], [0, 2 f / alpha, cy],
+/// [0, 0, 1]], and the mirror parameter xi and lens distortion (k1, k2, p1, p2) of the
+/// unified model of cv::omnidir (see ParacatadioptricModel).
 struct Intrinsics
 {
     double f = 1;
     Eigen::Vector2d center = Eigen::Vector2d::Zero();
     double aspect = 1;  ///< a = alpha^2
     double skew = 0;    ///< beta
+    double xi = 1;
+    Eigen::Vector4d distortion = Eigen::Vector4d::Zero();  ///< k1, k2, p1, p2
 
     /// Throws unless K has the form above with positive, finite f and aspect; `what` (the
-    /// public function) opens the message.
+    /// public function) opens the message. xi = 1, no distortion.
     static Intrinsics fromCameraMatrix(InputArray K, const std::string& what);
+    /// fromCameraMatrix, with D empty (no distortion) or 4 finite values (k1, k2, p1, p2) in
+    /// any layout, CV_32F or CV_64F, and xi finite and >= 0.
+    static Intrinsics fromCamera(InputArray K, InputArray D, double xi, const std::string& what);
     Matx33d cameraMatrix() const;
+    /// The distortion as a 1x4 CV_64F row, as cv::omnidir passes it.
+    Mat distortionCoefficients() const;
+    /// xi = 1 and no distortion.
+    bool isIdeal() const { return xi == 1 && distortion.isZero(0); }
 
-    /// (f, cx, cy, a, beta), the order of ParacatadioptricModel.
-    Eigen::Matrix<double, 5, 1> params() const;
+    /// (f, cx, cy, a, beta, xi, k1, k2, p1, p2), the order of ParacatadioptricModel.
+    Eigen::Matrix<double, 10, 1> params() const;
+    /// Sets every field from params() order.
+    void setParams(const Eigen::Matrix<double, 10, 1>& p);
 
     /// The affine part of eq. 2, [[alpha, beta], [0, 1 / alpha]]: pixel = affine * u + center,
     /// where line images are circles in u.

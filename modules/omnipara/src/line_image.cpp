@@ -3,6 +3,7 @@
 #include "line_image.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "circle_fit.hpp"
 #include "paracatadioptric_model.hpp"
@@ -32,10 +33,84 @@ Eigen::Matrix3d normalizedConic(const Eigen::Vector3d& n)
     return C;
 }
 
+/// The ray of a pixel and the gradient in pixels of n . ray at it, for the unified model
+/// (xi != 1 or distortion), where the line image n . ray(pixel) = 0 is no conic.
+struct RayAndGradient
+{
+    Eigen::Vector3d ray;
+    Eigen::Vector2d gradient;  ///< d(n . ray)/d(pixel)
+    bool ok = false;
+};
+
+RayAndGradient rayAndGradient(const Model::Params& params, const Eigen::Vector2d& pixel,
+                              const Eigen::Vector3d& n)
+{
+    RayAndGradient out;
+    out.ray = Model::unproject(params, pixel);
+    Eigen::Vector2d reprojected;
+    Model::Mat23 dPixel_dX;
+    if (!out.ray.allFinite() || !Model::project(params, out.ray, reprojected, &dPixel_dX))
+        return out;
+    // On the unit sphere dX = B a for a tangent basis B, so d(pixel) = (J B) a and
+    // dX/d(pixel) = B (J B)^-1.
+    const Eigen::Vector3d b1 = out.ray.unitOrthogonal(), b2 = out.ray.cross(b1);
+    Eigen::Matrix<double, 3, 2> B;
+    B << b1, b2;
+    const Eigen::Matrix2d JB = dPixel_dX * B;
+    if (!(std::abs(JB.determinant()) > 0))
+        return out;
+    out.gradient = (n.transpose() * B * JB.inverse()).transpose();
+    out.ok = out.gradient.allFinite();
+    return out;
+}
+
+/// fitLineImage for the unified model: the plane through the viewpoint closest to the
+/// back-projected rays, each weighted by the inverse square of the gradient of n . ray in
+/// pixels (Sampson's approximation of the pixel distance), reweighted twice.
+Eigen::Vector3d fitLineImageUnified(const Points2d& pixels, const Intrinsics& intrinsics)
+{
+    const Model::Params params = intrinsics.params();
+    std::vector<Eigen::Vector3d> rays;
+    std::vector<Eigen::Vector2d> kept;
+    for (const Eigen::Vector2d& p : pixels)
+    {
+        const Eigen::Vector3d r = Model::unproject(params, p);
+        if (r.allFinite())
+        {
+            rays.push_back(r);
+            kept.push_back(p);
+        }
+    }
+    if (rays.size() < 2)
+        CV_Error(Error::StsBadArg, "fitLineImage: fewer than 2 of the points back-project "
+                                   "through the camera's distortion and xi");
+    std::vector<double> w(rays.size(), 1.0);
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    const int kReweightings = 2;
+    for (int pass = 0; pass <= kReweightings; ++pass)
+    {
+        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+        for (size_t j = 0; j < rays.size(); ++j)
+            S += w[j] * rays[j] * rays[j].transpose();
+        normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvectors().col(0);
+        if (pass == kReweightings)
+            break;
+        for (size_t j = 0; j < rays.size(); ++j)
+        {
+            const RayAndGradient rg = rayAndGradient(params, kept[j], normal);
+            const double g2 = rg.ok ? rg.gradient.squaredNorm() : 0;
+            w[j] = g2 > 1e-300 ? 1 / g2 : 1.0;
+        }
+    }
+    return canonicalNormal(normal);
+}
+
 }  // namespace
 
 Eigen::Vector3d fitLineImage(const Points2d& pixels, const Intrinsics& intrinsics)
 {
+    if (!intrinsics.isIdeal())
+        return fitLineImageUnified(pixels, intrinsics);
     const Model::Params params = intrinsics.params();
     const int n = static_cast<int>(pixels.size());
     std::vector<Eigen::Vector2d> m(n);
@@ -78,6 +153,21 @@ std::vector<double> lineImageDistances(const Points2d& pixels, const Eigen::Vect
                                        const Intrinsics& intrinsics)
 {
     const Eigen::Vector3d n = canonicalNormal(normal);
+    if (!intrinsics.isIdeal())
+    {
+        // To first order the signed distance is -(n . ray) / |d(n . ray)/d(pixel)|: the sign
+        // of the ideal case, where n . ray < 0 outside the circle. NaN where the pixel does
+        // not back-project.
+        const Model::Params params = intrinsics.params();
+        std::vector<double> d(pixels.size());
+        for (size_t j = 0; j < pixels.size(); ++j)
+        {
+            const RayAndGradient rg = rayAndGradient(params, pixels[j], n);
+            const double len = rg.ok ? rg.gradient.norm() : 0;
+            d[j] = len > 0 ? -n.dot(rg.ray) / len : std::numeric_limits<double>::quiet_NaN();
+        }
+        return d;
+    }
     const double f = intrinsics.f;
     const Eigen::Matrix2d T = intrinsics.affine();
     const Eigen::Matrix2d Tinv = T.inverse();
@@ -125,9 +215,9 @@ double lineImageSumOfSquares(const std::vector<Points2d>& sets, const Intrinsics
 
 }  // namespace detail
 
-Vec3d fitLineImage(InputArray points, InputArray K)
+Vec3d fitLineImage(InputArray points, InputArray K, InputArray D, double xi)
 {
-    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K, "fitLineImage");
+    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCamera(K, D, xi, "fitLineImage");
     const detail::Points2d p = detail::readPoints2d(points, "fitLineImage");
     if (p.size() < 2)
         CV_Error(Error::StsBadArg, cv::format("fitLineImage: need at least 2 points, got %d",
@@ -175,10 +265,10 @@ Vec3d lineImageNormal(const Matx33d& conic, InputArray K)
     return Vec3d(unit.x(), unit.y(), unit.z());
 }
 
-double lineImageDistances(InputArray points, const Vec3d& normal, InputArray K,
-                          OutputArray distances)
+double lineImageDistances(InputArray points, const Vec3d& normal, InputArray K, InputArray D,
+                          double xi, OutputArray distances)
 {
-    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K, "lineImageDistances");
+    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCamera(K, D, xi, "lineImageDistances");
     const Eigen::Vector3d n(normal[0], normal[1], normal[2]);
     if (!(n.norm() > 0) || !std::isfinite(n.norm()))
         CV_Error(Error::StsBadArg, "lineImageDistances: the normal must be finite and not zero");
@@ -187,6 +277,9 @@ double lineImageDistances(InputArray points, const Vec3d& normal, InputArray K,
     double sum2 = 0;
     for (double x : d)
         sum2 += x * x;
+    if (!std::isfinite(sum2))
+        CV_Error(Error::StsBadArg, "lineImageDistances: some points do not back-project through "
+                                   "the camera's distortion and xi");
     if (distances.needed())
         Mat(d, true).copyTo(distances);
     return d.empty() ? 0.0 : std::sqrt(sum2 / d.size());

@@ -69,7 +69,7 @@ struct Loss
 /// The sum of the losses, or infinity when some ray no longer projects.
 double totalCost(const LineImageBundle& b, const std::vector<Points2d>& sets, const Loss& loss)
 {
-    const Vec5 params = b.intrinsics.params();
+    const Model::Params params = b.intrinsics.params();
     double cost = 0;
     for (size_t i = 0; i < sets.size(); ++i)
         for (size_t j = 0; j < sets[i].size(); ++j)
@@ -115,7 +115,7 @@ struct ReducedSystem
 ReducedSystem linearize(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
                         const std::vector<int>& idx, const Loss& loss, double mu)
 {
-    const Vec5 params = bundle.intrinsics.params();
+    const Model::Params params = bundle.intrinsics.params();
     ReducedSystem sys;
     sys.k = static_cast<int>(idx.size());
     const int k = sys.k;
@@ -199,13 +199,10 @@ LineImageBundle step(const LineImageBundle& bundle, const ReducedSystem& sys,
     LineImageBundle next = bundle;
     if (!ok)
         return next;
-    Vec5 params = bundle.intrinsics.params();
+    Model::Params params = bundle.intrinsics.params();
     for (int m = 0; m < k; ++m)
         params[idx[m]] += dc[m];
-    next.intrinsics.f = params[0];
-    next.intrinsics.center = params.segment<2>(1);
-    next.intrinsics.aspect = params[3];
-    next.intrinsics.skew = params[4];
+    next.intrinsics.setParams(params);
     ok = params[0] > 0 && params[3] > 0;
 
     Vec5 dc5 = Vec5::Zero();
@@ -247,7 +244,7 @@ LineImageBundle LineImageBundle::initialize(const std::vector<Points2d>& sets,
 {
     LineImageBundle b;
     b.intrinsics = intrinsics;
-    const Vec5 params = intrinsics.params();
+    const Model::Params params = intrinsics.params();
     for (const Points2d& set : sets)
     {
         const Eigen::Matrix3d R = rotationWithNormal(fitLineImage(set, intrinsics));
@@ -316,7 +313,7 @@ RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& se
 
 std::vector<double> lineResidualRms(const LineImageBundle& bundle, const std::vector<Points2d>& sets)
 {
-    const Vec5 params = bundle.intrinsics.params();
+    const Model::Params params = bundle.intrinsics.params();
     std::vector<double> rms(sets.size(), 0.0);
     for (size_t i = 0; i < sets.size(); ++i)
     {
@@ -340,7 +337,7 @@ std::vector<double> leaveOneOutCosts(const LineImageBundle& bundle, const std::v
     loss.threshold = huberThreshold;
     const ReducedSystem sys = linearize(bundle, sets, idx, loss, 0);
     const int k = sys.k;
-    const Vec5 params = bundle.intrinsics.params();
+    const Model::Params params = bundle.intrinsics.params();
     std::vector<double> increase(sets.size());
     for (size_t i = 0; i < sets.size(); ++i)
     {

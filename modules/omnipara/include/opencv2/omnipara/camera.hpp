@@ -44,42 +44,61 @@ CV_EXPORTS_W void decomposeCameraMatrix(InputArray K, CV_OUT double& f, CV_OUT P
 
 /** @brief Projects 3D points or directions given in the camera frame to pixels.
 
-A point \f$X = (x, y, z)\f$ with \f$\rho = \|X\|\f$ projects through the parabolic mirror to
+The camera model is the unified model of `cv::omnidir` (Mei and Rives), whose default, xi = 1
+without distortion, is the paracatadioptric camera of the paper. A point
+\f$X = (x, y, z)\f$ with \f$\rho = \|X\|\f$ projects to
 \f[
-m = \frac{1}{z + \rho} \begin{pmatrix} x \\ y \end{pmatrix}, \qquad
-\begin{pmatrix} u \\ v \\ 1 \end{pmatrix} = K \begin{pmatrix} m \\ 1 \end{pmatrix},
+m = \frac{1}{z + \xi\rho} \begin{pmatrix} x \\ y \end{pmatrix}, \qquad
+d = m\,(1 + k_1 r^2 + k_2 r^4) + \begin{pmatrix} 2 p_1 m_x m_y + p_2 (r^2 + 2 m_x^2) \\
+p_1 (r^2 + 2 m_y^2) + 2 p_2 m_x m_y \end{pmatrix}, \qquad
+\begin{pmatrix} u \\ v \\ 1 \end{pmatrix} = K \begin{pmatrix} d \\ 1 \end{pmatrix},
 \f]
-which is eq. 1 of the paper with its \f$z\f$ axis reversed, and `cv::omnidir::projectPoints`
-with `xi = 1`, no rotation, no translation and no distortion. Only the direction of
-\f$X\f$ matters. The projection is defined everywhere except on the half axis
-\f$x = y = 0,\ z \le 0\f$ (the point behind the mirror's vertex, which images at infinity).
+with \f$r^2 = \|m\|^2\f$. At xi = 1 and no distortion this is eq. 1 of the paper with its
+\f$z\f$ axis reversed; in all cases it is `cv::omnidir::projectPoints` with no rotation and no
+translation. Only the direction of \f$X\f$ matters. A point projects where
+\f$z + \xi\rho > 0\f$: at xi = 1 everywhere except on the half axis \f$x = y = 0,\ z \le 0\f$
+(the point behind the mirror's vertex, which images at infinity).
 
 @param objectPoints N points: Nx3 single-channel, or Nx1 / 1xN 3-channel, CV_32F or CV_64F.
 @param imagePoints Output Nx1 2-channel array of pixels, of the depth of objectPoints. Points
 that do not project get NaN coordinates and a zero in validMask.
 @param K Camera matrix (see composeCameraMatrix).
-@param jacobian Optional output, 2N x 8 CV_64F: rows \f$2i, 2i+1\f$ are the derivatives of
-\f$(u_i, v_i)\f$ with respect to \f$(x_i, y_i, z_i, f, c_x, c_y, a, \beta)\f$. Rows of points
-that do not project are zero.
+@param D Lens distortion \f$(k_1, k_2, p_1, p_2)\f$ as `cv::omnidir` takes it (4 values in any
+layout, CV_32F or CV_64F), or empty for none.
+@param xi The mirror parameter \f$\xi\f$ of the unified model (finite, >= 0): 1 for a
+parabolic mirror seen through an orthographic lens.
+@param jacobian Optional output, 2N x 13 CV_64F: rows \f$2i, 2i+1\f$ are the derivatives of
+\f$(u_i, v_i)\f$ with respect to
+\f$(x_i, y_i, z_i, f, c_x, c_y, a, \beta, \xi, k_1, k_2, p_1, p_2)\f$. Rows of points that do
+not project are zero.
 @param validMask Optional output, Nx1 CV_8U: 255 where the point projects, 0 where not.
  */
 CV_EXPORTS_W void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray K,
+                                InputArray D = noArray(), double xi = 1.0,
                                 OutputArray jacobian = noArray(),
                                 OutputArray validMask = noArray());
 
 /** @brief Back-projects pixels to unit rays through the single viewpoint.
 
-The inverse of projectPoints: with \f$m\f$ from \f$K^{-1}(u, v, 1)^T\f$,
+The inverse of projectPoints: the distortion is inverted by Newton's method from
+\f$d = K^{-1}(u, v, 1)^T\f$, and then
 \f[
-X = \frac{1}{1 + \|m\|^2} \begin{pmatrix} 2 m \\ 1 - \|m\|^2 \end{pmatrix},
+X = \eta \begin{pmatrix} m \\ 1 \end{pmatrix} - \begin{pmatrix} 0 \\ 0 \\ \xi \end{pmatrix},
+\qquad \eta = \frac{\xi + \sqrt{1 + (1 - \xi^2)\|m\|^2}}{1 + \|m\|^2},
 \f]
-a unit vector. Every finite pixel back-projects.
+a unit vector; at xi = 1, \f$X = (2m, 1 - \|m\|^2) / (1 + \|m\|^2)\f$. Without distortion and
+with \f$\xi \le 1\f$ every finite pixel back-projects. A pixel whose distortion does not
+invert (beyond the radius where the distortion folds over) or, for \f$\xi > 1\f$, that lies
+outside the image of the sphere's outline gets a NaN ray.
 
 @param imagePoints N pixels: Nx2 single-channel or Nx1 / 1xN 2-channel, CV_32F or CV_64F.
 @param rays Output Nx1 3-channel array of unit vectors, of the depth of imagePoints.
 @param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion, as in projectPoints, or empty for none.
+@param xi The mirror parameter, as in projectPoints.
  */
-CV_EXPORTS_W void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K);
+CV_EXPORTS_W void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K,
+                                    InputArray D = noArray(), double xi = 1.0);
 
 /** @brief Writes a camera file with cv::FileStorage (YAML, JSON or XML by the extension).
 

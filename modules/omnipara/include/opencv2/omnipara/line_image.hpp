@@ -55,13 +55,21 @@ the residual above, each point weighted by the inverse square of its gradient in
 from the unweighted closed-form solution (the smallest eigenvector of a 3x3 scatter matrix,
 eq. 9 with the invariant imposed homogeneously) and reweights twice.
 
+For a camera with distortion or \f$\xi \ne 1\f$ the line image is no conic: the fit is then
+the plane through the viewpoint closest to the back-projected rays (see backprojectPoints),
+each ray weighted by the inverse square of the gradient of \f$n \cdot X\f$ in pixels (Sampson's
+approximation again), reweighted twice. Points that do not back-project are left out.
+
 @param points At least 2 distinct points: Nx2 single-channel or Nx1 / 1xN 2-channel, CV_32F
 or CV_64F. NaN or Inf throws.
 @param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion (k1, k2, p1, p2) as in projectPoints, or empty for none.
+@param xi The mirror parameter, as in projectPoints.
 @return The unit normal \f$n\f$ of the plane through the viewpoint, signed so that
 \f$n_z \ge 0\f$.
  */
-CV_EXPORTS_W Vec3d fitLineImage(InputArray points, InputArray K);
+CV_EXPORTS_W Vec3d fitLineImage(InputArray points, InputArray K, InputArray D = noArray(),
+                                double xi = 1.0);
 
 /** @brief The conic of a line image in pixel coordinates, from the normal of its plane
 (eq. 5).
@@ -92,15 +100,23 @@ CV_EXPORTS_W Vec3d lineImageNormal(const Matx33d& conic, InputArray K);
 
 Each distance is the geometric distance for aspect ratio 1 and skew 0 (exact, from the
 circle), and its first-order approximation for other intrinsics (the distance in the frame
-where the line image is a circle, scaled by the local stretch of the pixel grid).
+where the line image is a circle, scaled by the local stretch of the pixel grid). With
+distortion or \f$\xi \ne 1\f$ it is the first-order distance
+\f$-(n \cdot X) / \|\partial (n \cdot X) / \partial q\|\f$ of the back-projected ray \f$X\f$
+of each pixel \f$q\f$. The sign is positive outside the line image's circle (on the side of
+\f$n \cdot X < 0\f$).
 
 @param points N points: Nx2 single-channel or Nx1 / 1xN 2-channel, CV_32F or CV_64F.
 @param normal Normal of the plane of the line image (see fitLineImage).
 @param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion (k1, k2, p1, p2) as in projectPoints, or empty for none.
+@param xi The mirror parameter, as in projectPoints. A point that does not back-project
+throws.
 @param distances Optional output, Nx1 CV_64F signed distances.
 @return The RMS of the distances.
  */
 CV_EXPORTS_W double lineImageDistances(InputArray points, const Vec3d& normal, InputArray K,
+                                       InputArray D = noArray(), double xi = 1.0,
                                        OutputArray distances = noArray());
 
 //! @}

@@ -152,7 +152,7 @@ class CameraTest(unittest.TestCase):
         rays = random_directions(50)
         pixels, jacobian, valid = op.projectPoints(rays, self.K)
         self.assertEqual(pixels.shape, (50, 1, 2))
-        self.assertEqual(jacobian.shape, (100, 8))
+        self.assertEqual(jacobian.shape, (100, 13))
         self.assertTrue(np.all(valid == 255))
         back = op.backprojectPoints(pixels, self.K)
         self.assertEqual(back.shape, (50, 1, 3))
