@@ -49,3 +49,9 @@ $render --scene=ceiling --size=1024x1024 --f=200 $detect --output=$out/detect_ce
         --ground-truth=$out/detect_ceiling.yml.gz
 $render --scene=grid --pose=1 --size=640x480 --f=115 $detect --output=$out/detect_grid.png \
         --ground-truth=$out/detect_grid.yml.gz
+# The room through a lens with the distortion of a real device (about that of the first real
+# camera in ../shared/real), for the calibration of distortion (tests/test_distortion_pipeline.cpp);
+# its edge points 8 px apart, for the straightness of the unwarped edges.
+$render --scene=room --size=1024x1024 --f=180 --fov=210 --spp=4 --spacing=8 --gray \
+        --distortion=-0.06,0.005,0.001,-0.0005 --output=$out/detect_room_distorted.png \
+        --ground-truth=$out/detect_room_distorted.yml.gz

@@ -50,6 +50,12 @@ void checkParams(const LineImageDetectorParams& p)
 void detectLineImages(InputArray image, InputArray mask, OutputArrayOfArrays lineImagePoints,
                       InputArray K, const LineImageDetectorParams& params)
 {
+    detectLineImages(image, mask, lineImagePoints, K, noArray(), 1.0, params);
+}
+
+void detectLineImages(InputArray image, InputArray mask, OutputArrayOfArrays lineImagePoints,
+                      InputArray K, InputArray D, double xi, const LineImageDetectorParams& params)
+{
     if (image.empty())
         CV_Error(Error::StsBadArg, "detectLineImages: the image is empty");
     const int type = image.type();
@@ -81,7 +87,10 @@ void detectLineImages(InputArray image, InputArray mask, OutputArrayOfArrays lin
     detail::Intrinsics intrinsics;
     const bool haveK = !K.empty();
     if (haveK)
-        intrinsics = detail::Intrinsics::fromCameraMatrix(K, "detectLineImages");
+        intrinsics = detail::Intrinsics::fromCamera(K, D, xi, "detectLineImages");
+    else if (!D.empty() || xi != 1)
+        CV_Error(Error::StsBadArg, "detectLineImages: distortion D and xi need the camera "
+                                   "matrix K too");
     checkParams(params);
 
     const detail::EdgeMap edges = detail::detectEdges(grey, usable, params);

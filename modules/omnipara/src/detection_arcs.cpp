@@ -48,10 +48,15 @@ public:
         {
             const Eigen::Vector2d m = Model::normalize(p, edges.points[i]);
             const double m2 = m.squaredNorm();
-            rays_[i] = Eigen::Vector3d(2 * m.x(), 2 * m.y(), 1 - m2) / (1 + m2);
+            rays_[i] = Model::rayOfNormalized(p, m);
             // The projection is conformal (stereographic) for aspect 1 and skew 0: an angle
-            // of one radian spans f (1 + |m|^2) pixels there.
-            scale_[i] = intrinsics_->f * (1 + m2);
+            // of one radian spans f (1 + |m|^2) pixels there. With distortion or xi != 1 this
+            // is the scale of the ideal camera, close enough for thresholds. A pixel that does
+            // not back-project lies on no line image.
+            scale_[i] = rays_[i].allFinite() ? intrinsics_->f * (1 + m2)
+                                             : std::numeric_limits<double>::infinity();
+            if (!rays_[i].allFinite())
+                rays_[i] = Eigen::Vector3d::UnitZ();
         }
     }
 
@@ -62,7 +67,8 @@ public:
     double distance(const Curve& c, int i) const
     {
         if (constrained())
-            return std::abs(c.head<3>().dot(rays_[i])) * scale_[i];
+            return std::isfinite(scale_[i]) ? std::abs(c.head<3>().dot(rays_[i])) * scale_[i]
+                                            : std::numeric_limits<double>::infinity();
         return std::abs(circleDistance(c, edges_.points[i]));
     }
 

@@ -130,6 +130,24 @@ CV_EXPORTS_W void detectLineImages(InputArray image, InputArray mask,
                                    InputArray K = noArray(),
                                    const LineImageDetectorParams& params = LineImageDetectorParams());
 
+/** @overload
+
+For a rough camera with lens distortion or \f$\xi \ne 1\f$ (see projectPoints): the
+constrained fits of stages 3 and 4 follow its line images, which are then no circles.
+
+@param image As above.
+@param mask As above.
+@param lineImagePoints As above.
+@param K Rough camera matrix (not empty).
+@param D Its distortion (k1, k2, p1, p2), or empty for none.
+@param xi Its mirror parameter.
+@param params As above.
+ */
+CV_EXPORTS_W void detectLineImages(InputArray image, InputArray mask,
+                                   OutputArrayOfArrays lineImagePoints, InputArray K,
+                                   InputArray D, double xi,
+                                   const LineImageDetectorParams& params = LineImageDetectorParams());
+
 //! @}
 
 }  // namespace omnipara
