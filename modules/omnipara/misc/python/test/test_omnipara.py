@@ -895,5 +895,78 @@ class DetectionTest(unittest.TestCase):
         assert_raises_cv(self, "minArcLength", op.detectLineImages, self.image, None, params=p)
 
 
+class UnifiedModelTest(unittest.TestCase):
+    """The camera model with xi and cv::omnidir's distortion (camera.hpp, line_image.hpp)."""
+    K = op.composeCameraMatrix(180.0, (512.0, 500.0), 1.02, 0.01)
+    D = np.array([-0.06, 0.005, 0.001, -0.0005])
+    xi = 0.95
+
+    def unified(self, rays):
+        """The unified model of cv::omnidir, written out in numpy."""
+        x, y, z = rays.T
+        denom = z + self.xi * np.linalg.norm(rays, axis=1)
+        mx, my = x / denom, y / denom
+        k1, k2, p1, p2 = self.D
+        r2 = mx * mx + my * my
+        radial = 1 + k1 * r2 + k2 * r2 * r2
+        dx = mx * radial + 2 * p1 * mx * my + p2 * (r2 + 2 * mx * mx)
+        dy = my * radial + p1 * (r2 + 2 * my * my) + 2 * p2 * mx * my
+        K = np.asarray(self.K)
+        return np.stack([K[0, 0] * dx + K[0, 1] * dy + K[0, 2], K[1, 1] * dy + K[1, 2]], axis=1)
+
+    def test_projection_follows_the_unified_model(self):
+        rays = random_directions(100)
+        pixels, jacobian, valid = op.projectPoints(rays, self.K, self.D, self.xi)
+        np.testing.assert_allclose(pixels.reshape(-1, 2), self.unified(rays), rtol=1e-12)
+        self.assertEqual(jacobian.shape, (200, 13))
+        self.assertTrue(np.all(valid == 255))
+        ideal, _, _ = op.projectPoints(rays, self.K)
+        self.assertGreater(np.abs(ideal - pixels).max(), 1.0)
+
+    def test_backprojection_inverts_the_projection(self):
+        rays = random_directions(100)
+        pixels, _, _ = op.projectPoints(rays, self.K, D=self.D, xi=self.xi)
+        back = op.backprojectPoints(pixels, self.K, D=self.D, xi=self.xi)
+        np.testing.assert_allclose(back.reshape(-1, 3), rays, atol=1e-10)
+
+    def test_line_images_are_fitted_through_the_distortion(self):
+        n = np.array([0.3, -0.4, 0.8])
+        n /= np.linalg.norm(n)
+        e1 = np.array([0.0, 0, 1]) - n[2] * n
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        t = np.linspace(-1, 1, 40)[:, None]
+        rays = np.cos(t) * e1 + np.sin(t) * e2
+        pixels, _, _ = op.projectPoints(rays, self.K, self.D, self.xi)
+        np.testing.assert_allclose(op.fitLineImage(pixels, self.K, self.D, self.xi), n, atol=1e-9)
+        rms, distances = op.lineImageDistances(pixels, n, self.K, self.D, self.xi)
+        self.assertLess(rms, 1e-9)
+        self.assertEqual(distances.shape, (40, 1))
+        self.assertGreater(op.lineImageDistances(pixels, op.fitLineImage(pixels, self.K),
+                                                 self.K)[0], 0.05)
+
+    def test_detection_takes_the_rough_camera_with_its_distortion(self):
+        image = read_grey_png(os.path.join(DATA_DIR, "render", "detect_grid.png"))
+        fs = cv.FileStorage(os.path.join(DATA_DIR, "render", "detect_grid.yml.gz"),
+                            cv.FILE_STORAGE_READ)
+        K = fs.getNode("camera_matrix").mat()
+        p = op.LineImageDetectorParams()
+        p.maxLineImages = 10
+        ideal = op.detectLineImages(image, None, K=K, params=p)
+        explicit = op.detectLineImages(image, None, K, np.zeros(4), 1.0, params=p)
+        self.assertEqual(len(ideal), len(explicit))
+        for a, b in zip(ideal, explicit):
+            np.testing.assert_array_equal(a, b)
+        assert_raises_cv(self, "need the camera matrix", op.detectLineImages, image, None, None,
+                         self.D, 1.0)
+
+    def test_bad_distortion_and_xi_are_refused(self):
+        rays = random_directions(3)
+        assert_raises_cv(self, "4 values", op.projectPoints, rays, self.K, np.zeros(5), 1.0)
+        assert_raises_cv(self, "xi", op.projectPoints, rays, self.K, None, -1.0)
+        assert_raises_cv(self, "NaN", op.backprojectPoints, np.zeros((2, 2)), self.K,
+                         np.array([0, np.nan, 0, 0]), 1.0)
+
+
 if __name__ == "__main__":
     unittest.main()
