@@ -916,7 +916,7 @@ class UnifiedModelTest(unittest.TestCase):
 
     def test_projection_follows_the_unified_model(self):
         rays = random_directions(100)
-        pixels, jacobian, valid = op.projectPoints(rays, self.K, self.D, self.xi)
+        pixels, jacobian, valid = op.projectPoints(rays, self.K, D=self.D, xi=self.xi)
         np.testing.assert_allclose(pixels.reshape(-1, 2), self.unified(rays), rtol=1e-12)
         self.assertEqual(jacobian.shape, (200, 13))
         self.assertTrue(np.all(valid == 255))
@@ -937,7 +937,7 @@ class UnifiedModelTest(unittest.TestCase):
         e2 = np.cross(n, e1)
         t = np.linspace(-1, 1, 40)[:, None]
         rays = np.cos(t) * e1 + np.sin(t) * e2
-        pixels, _, _ = op.projectPoints(rays, self.K, self.D, self.xi)
+        pixels, _, _ = op.projectPoints(rays, self.K, D=self.D, xi=self.xi)
         np.testing.assert_allclose(op.fitLineImage(pixels, self.K, self.D, self.xi), n, atol=1e-9)
         rms, distances = op.lineImageDistances(pixels, n, self.K, self.D, self.xi)
         self.assertLess(rms, 1e-9)
@@ -962,10 +962,11 @@ class UnifiedModelTest(unittest.TestCase):
 
     def test_bad_distortion_and_xi_are_refused(self):
         rays = random_directions(3)
-        assert_raises_cv(self, "4 values", op.projectPoints, rays, self.K, np.zeros(5), 1.0)
-        assert_raises_cv(self, "xi", op.projectPoints, rays, self.K, None, -1.0)
+        # D and xi follow the outputs in Python's order of the optional arguments: by keyword.
+        assert_raises_cv(self, "4 values", op.projectPoints, rays, self.K, D=np.zeros(5))
+        assert_raises_cv(self, "xi", op.projectPoints, rays, self.K, xi=-1.0)
         assert_raises_cv(self, "NaN", op.backprojectPoints, np.zeros((2, 2)), self.K,
-                         np.array([0, np.nan, 0, 0]), 1.0)
+                         D=np.array([0, np.nan, 0, 0]))
 
 
 if __name__ == "__main__":
