@@ -18,8 +18,36 @@ namespace {
 
 using detail::Points2d;
 
+/// The flags that free a parameter beyond the ideal model's.
+const int kExtendedFlags = CALIB_ESTIMATE_XI | CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION;
 const int kKnownFlags = CALIB_USE_INTRINSIC_GUESS | CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW |
-                        CALIB_PAPER_ALGEBRAIC | CALIB_CLOSED_FORM | CALIB_ROBUST;
+                        CALIB_PAPER_ALGEBRAIC | CALIB_CLOSED_FORM | CALIB_ROBUST | kExtendedFlags;
+/// The free parameters' Fisher information, scaled to unit diagonal, is singular to working
+/// precision below this reciprocal condition number.
+const double kUnresolvedTolerance = 1e-12;
+
+detail::FreeIntrinsics freeIntrinsicsOf(int flags)
+{
+    detail::FreeIntrinsics free;
+    free.aspect = !(flags & CALIB_FIX_ASPECT_RATIO);
+    free.skew = !(flags & CALIB_FIX_SKEW);
+    free.xi = (flags & CALIB_ESTIMATE_XI) != 0;
+    free.radial = (flags & CALIB_RADIAL_DISTORTION) != 0;
+    free.tangential = (flags & CALIB_TANGENTIAL_DISTORTION) != 0;
+    return free;
+}
+
+/// Throws when the information does not determine the free parameters, naming them.
+void checkResolved(const Eigen::MatrixXd& information, const detail::FreeIntrinsics& free,
+                   const char* function, const char* data)
+{
+    const std::string unresolved = detail::unresolvedCombination(information, free,
+                                                                 kUnresolvedTolerance);
+    if (!unresolved.empty())
+        CV_Error(Error::StsBadArg, cv::format("%s: %s do not determine the combination of %s "
+                                              "(singular Fisher information): fix one of them",
+                                              function, data, unresolved.c_str()));
+}
 
 std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t minPoints,
                                      const char* function)
@@ -53,24 +81,40 @@ std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t 
     return sets;
 }
 
-void writeStdDeviations(const Eigen::Matrix<double, 5, 5>& covariance, OutputArray out)
+/// The square roots of the first `count` diagonal entries (5: the ideal model, 10: all).
+void writeStdDeviations(const detail::Covariance& covariance, int count, OutputArray out)
 {
-    Mat deviations(5, 1, CV_64F);
-    for (int k = 0; k < 5; ++k)
+    Mat deviations(count, 1, CV_64F);
+    for (int k = 0; k < count; ++k)
         deviations.at<double>(k) = std::sqrt(std::max(covariance(k, k), 0.0));
     deviations.copyTo(out);
 }
 
-}  // namespace
-
-double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutputArray K, int flags,
-                                 TermCriteria criteria, OutputArray stdDeviations,
-                                 OutputArray perLineErrors, OutputArray inlierMask)
+/// Both overloads of calibrateParacatadioptric; `distorted` says which, and with it D and xi
+/// are the guess's. Returns the RMS and the camera.
+double calibrate(InputArrayOfArrays lineImagePoints, InputOutputArray K, InputArray D, double xi,
+                 bool distorted, int flags, TermCriteria criteria, OutputArray stdDeviations,
+                 OutputArray perLineErrors, OutputArray inlierMask, detail::Intrinsics& camera)
 {
     if (flags & ~kKnownFlags)
         CV_Error(Error::StsBadFlag, cv::format("calibrateParacatadioptric: unknown flags 0x%x",
                                                flags & ~kKnownFlags));
+    if (!distorted && (flags & kExtendedFlags))
+        CV_Error(Error::StsBadFlag, "calibrateParacatadioptric: CALIB_ESTIMATE_XI, "
+                                    "CALIB_RADIAL_DISTORTION and CALIB_TANGENTIAL_DISTORTION need "
+                                    "the overload with the outputs D and xi");
+    // At xi = 1 and D = 0 a change of xi is to first order exactly one of f and k1, and
+    // nearly so elsewhere (at xi = 0.9, k1 = -0.06, 20 long line images of 40 points and 0.3 px
+    // give a bound of 1.0 on xi and 113 px on f): the line images do not determine them.
+    if ((flags & CALIB_ESTIMATE_XI) && (flags & CALIB_RADIAL_DISTORTION))
+        CV_Error(Error::StsBadFlag, "calibrateParacatadioptric: line images do not determine xi "
+                                    "together with the radial distortion (a change of xi is one "
+                                    "of f and k1): use CALIB_ESTIMATE_XI or "
+                                    "CALIB_RADIAL_DISTORTION, not both");
     const bool refine = !(flags & CALIB_CLOSED_FORM);
+    if (!refine && (flags & kExtendedFlags))
+        CV_Error(Error::StsBadFlag, "calibrateParacatadioptric: CALIB_CLOSED_FORM is the ideal "
+                                    "model's: it cannot estimate xi or the distortion");
     // The deviations come from the refinement. Without it the output is left empty rather
     // than refused: OpenCV's Python bindings pass a Mat for every output, so needed() is true
     // there whether the caller asked or not.
@@ -83,18 +127,25 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
     options.estimateAspect = !(flags & CALIB_FIX_ASPECT_RATIO);
     options.estimateSkew = !(flags & CALIB_FIX_SKEW);
     options.paper = (flags & CALIB_PAPER_ALGEBRAIC) != 0;
+    // The values of xi and the distortion where they are fixed, and their start where free.
+    detail::Intrinsics guess;
     if (flags & CALIB_USE_INTRINSIC_GUESS)
     {
-        const detail::Intrinsics guess = detail::Intrinsics::fromCameraMatrix(K, "calibrateParacatadioptric");
+        guess = distorted ? detail::Intrinsics::fromCamera(K, D, xi, "calibrateParacatadioptric")
+                          : detail::Intrinsics::fromCameraMatrix(K, "calibrateParacatadioptric");
         options.fixed.aspect = guess.aspect;
         options.fixed.skew = guess.skew;
+        if (!refine && !guess.isIdeal())
+            CV_Error(Error::StsBadArg, "calibrateParacatadioptric: CALIB_CLOSED_FORM is the ideal "
+                                       "model's: it needs xi = 1 and D = 0 in the guess");
     }
     const bool affine = options.estimateAspect || options.estimateSkew;
     const std::vector<Points2d> sets = readLineImages(lineImagePoints, affine ? 5 : 3,
                                                       "calibrateParacatadioptric");
     const int n = static_cast<int>(sets.size());
 
-    // Which line images to use: all of them, or those RANSAC finds consistent.
+    // Which line images to use: all of them, or those RANSAC finds consistent (with the ideal
+    // model's closed form).
     std::vector<bool> inliers(n, true);
     detail::InlierTest test;
     if (flags & CALIB_ROBUST)
@@ -105,23 +156,26 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
     }
     const std::vector<Points2d> used = detail::selected(sets, inliers);
     detail::Intrinsics intrinsics = detail::closedFormCalibration(used, options);
+    intrinsics.xi = guess.xi;
+    intrinsics.distortion = guess.distortion;
 
     // Distances to the refined line images of the inliers are the bundle's, exact; the others
     // are measured against the line images fitted with the final intrinsics.
     std::vector<double> exact;
     if (refine)
     {
-        detail::FreeIntrinsics free;
-        free.aspect = options.estimateAspect;
-        free.skew = options.estimateSkew;
+        const detail::FreeIntrinsics free = freeIntrinsicsOf(flags);
         const detail::MaskedRefinement refined =
                 (flags & CALIB_ROBUST)
                         ? detail::refineRobustly(sets, inliers, intrinsics, free, criteria, test)
                         : detail::refineMasked(sets, inliers, intrinsics, free, criteria);
+        if (free.extended())
+            checkResolved(refined.result.information, free, "calibrateParacatadioptric",
+                          "the line images");
         inliers = refined.inliers;
         intrinsics = refined.bundle.intrinsics;
         if (stdDeviations.needed())
-            writeStdDeviations(refined.result.covariance, stdDeviations);
+            writeStdDeviations(refined.result.covariance, distorted ? 10 : 5, stdDeviations);
         exact = detail::lineResidualRms(refined.bundle, detail::selected(sets, inliers));
     }
     std::vector<double> errors(n);
@@ -131,6 +185,7 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
     const int kType = K.fixedType() && (K.depth() == CV_32F || K.depth() == CV_64F) ? K.type()
                                                                                     : CV_64F;
     Mat(intrinsics.cameraMatrix()).convertTo(K, kType);
+    camera = intrinsics;
 
     double sum2 = 0;
     size_t count = 0;
@@ -152,31 +207,99 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
     return std::sqrt(sum2 / count);
 }
 
-void computeCramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, InputArray K, double sigma,
-                           int flags, OutputArray stdDeviations, OutputArray covariance)
+/// Both overloads of computeCramerRaoBound.
+void cramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, const detail::Intrinsics& intrinsics,
+                    double sigma, int flags, bool distorted, OutputArray stdDeviations,
+                    OutputArray covariance)
 {
-    if (!(sigma > 0) || !std::isfinite(sigma))
-        CV_Error(Error::StsOutOfRange, "computeCramerRaoBound: sigma must be positive and finite");
-    if (flags & ~(CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW))
-        CV_Error(Error::StsBadFlag, "computeCramerRaoBound: only CALIB_FIX_ASPECT_RATIO and "
-                                    "CALIB_FIX_SKEW apply");
-    const detail::Intrinsics intrinsics = detail::Intrinsics::fromCameraMatrix(K, "computeCramerRaoBound");
+    const detail::FreeIntrinsics free = freeIntrinsicsOf(flags);
     const std::vector<Points2d> sets =
             readLineImages(noiseFreeLineImagePoints, 2, "computeCramerRaoBound");
-    detail::FreeIntrinsics free;
-    free.aspect = !(flags & CALIB_FIX_ASPECT_RATIO);
-    free.skew = !(flags & CALIB_FIX_SKEW);
-    const Eigen::Matrix<double, 5, 5> bound = detail::cramerRaoBound(sets, intrinsics, sigma, free);
-    if (!bound.allFinite())
+    Eigen::MatrixXd information;
+    const detail::Covariance bound = detail::cramerRaoBound(sets, intrinsics, sigma, free, &information);
+    if (free.extended())
+        checkResolved(information, free, "computeCramerRaoBound", "the noise-free line images");
+    const int count = distorted ? 10 : 5;
+    if (!bound.topLeftCorner(count, count).allFinite())
         CV_Error(Error::StsBadArg, "computeCramerRaoBound: the scene does not determine the "
                                    "intrinsics (singular Fisher information)");
-    writeStdDeviations(bound, stdDeviations);
+    writeStdDeviations(bound, count, stdDeviations);
     if (covariance.needed())
     {
         Mat c;
-        eigen2cv(bound, c);
+        eigen2cv(Eigen::MatrixXd(bound.topLeftCorner(count, count)), c);
         c.copyTo(covariance);
     }
+}
+
+void checkSigma(double sigma)
+{
+    if (!(sigma > 0) || !std::isfinite(sigma))
+        CV_Error(Error::StsOutOfRange, "computeCramerRaoBound: sigma must be positive and finite");
+}
+
+}  // namespace
+
+double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutputArray K, int flags,
+                                 TermCriteria criteria, OutputArray stdDeviations,
+                                 OutputArray perLineErrors, OutputArray inlierMask)
+{
+    detail::Intrinsics camera;
+    return calibrate(lineImagePoints, K, noArray(), 1.0, false, flags, criteria, stdDeviations,
+                     perLineErrors, inlierMask, camera);
+}
+
+double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutputArray K,
+                                 InputOutputArray D, double& xi, int flags, TermCriteria criteria,
+                                 OutputArray stdDeviations, OutputArray perLineErrors,
+                                 OutputArray inlierMask)
+{
+    // An output that cannot hold 4 coefficients is refused before any work.
+    if (D.fixedSize() && D.total() * D.channels() != 4)
+        CV_Error(Error::StsBadArg, cv::format("calibrateParacatadioptric: distortion D must hold "
+                                              "4 values (k1, k2, p1, p2), got a fixed %dx%dx%d "
+                                              "output", D.rows(), D.cols(), D.channels()));
+    if (D.fixedType() && D.depth() != CV_32F && D.depth() != CV_64F)
+        CV_Error(Error::StsBadArg, "calibrateParacatadioptric: distortion D must be CV_32F or "
+                                   "CV_64F");
+    detail::Intrinsics camera;
+    const double rms = calibrate(lineImagePoints, K, D, xi, true, flags, criteria, stdDeviations,
+                                 perLineErrors, inlierMask, camera);
+    // CV_64F, or the type of a fixed-type D (a Vec4f).
+    const int dType = D.fixedType() && (D.depth() == CV_32F || D.depth() == CV_64F) ? D.depth()
+                                                                                    : CV_64F;
+    if (D.fixedType() && D.fixedSize())
+        Mat(camera.distortionCoefficients()).reshape(1, D.rows()).convertTo(D, dType);
+    else
+        camera.distortionCoefficients().convertTo(D, dType);
+    xi = camera.xi;
+    return rms;
+}
+
+void computeCramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, InputArray K, double sigma,
+                           int flags, OutputArray stdDeviations, OutputArray covariance)
+{
+    checkSigma(sigma);
+    if (flags & ~(CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW))
+        CV_Error(Error::StsBadFlag, "computeCramerRaoBound: only CALIB_FIX_ASPECT_RATIO and "
+                                    "CALIB_FIX_SKEW apply");
+    cramerRaoBound(noiseFreeLineImagePoints,
+                   detail::Intrinsics::fromCameraMatrix(K, "computeCramerRaoBound"), sigma, flags,
+                   false, stdDeviations, covariance);
+}
+
+void computeCramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, InputArray K, InputArray D,
+                           double xi, double sigma, int flags, OutputArray stdDeviations,
+                           OutputArray covariance)
+{
+    checkSigma(sigma);
+    if (flags & ~(CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW | kExtendedFlags))
+        CV_Error(Error::StsBadFlag, "computeCramerRaoBound: only CALIB_FIX_ASPECT_RATIO, "
+                                    "CALIB_FIX_SKEW, CALIB_ESTIMATE_XI, CALIB_RADIAL_DISTORTION "
+                                    "and CALIB_TANGENTIAL_DISTORTION apply");
+    cramerRaoBound(noiseFreeLineImagePoints,
+                   detail::Intrinsics::fromCamera(K, D, xi, "computeCramerRaoBound"), sigma, flags,
+                   true, stdDeviations, covariance);
 }
 
 }  // namespace omnipara

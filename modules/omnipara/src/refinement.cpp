@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "line_image.hpp"
@@ -17,22 +18,12 @@ namespace detail {
 namespace {
 
 using Model = ParacatadioptricModel<double>;
-using Vec5 = Eigen::Matrix<double, 5, 1>;
 
 /// Marquardt's damping at the start, relative to the diagonal of the normal equations.
 const double kInitialDamping = 1e-4;
-using Mat5 = Eigen::Matrix<double, 5, 5>;
 
-/// Positions of the free intrinsics in (f, cx, cy, a, beta).
-std::vector<int> freeIndices(const FreeIntrinsics& free)
-{
-    std::vector<int> idx = {0, 1, 2};
-    if (free.aspect)
-        idx.push_back(3);
-    if (free.skew)
-        idx.push_back(4);
-    return idx;
-}
+const char* const kParameterNames[Model::kNumParams] = {"f", "cx", "cy", "aspect ratio", "skew",
+                                                        "xi", "k1", "k2", "p1", "p2"};
 
 /// A rotation whose third column is n and whose first is the in-plane direction closest to
 /// the mirror axis.
@@ -82,55 +73,68 @@ double totalCost(const LineImageBundle& b, const std::vector<Points2d>& sets, co
     return cost;
 }
 
+// The blocks below are sized for N free parameters at most, of which the first k are used:
+// N = 5 when only the ideal model's parameters are free (the ideal model's speed, unchanged),
+// N = 10 otherwise.
+
 /// One point's share of the normal equations after its latent angle is eliminated.
+template <int N>
 struct PointBlock
 {
-    Vec5 vc;            ///< J_c^T w J_phi (first k entries)
-    Eigen::Vector2d vd; ///< J_d^T w J_phi
-    double gp = 0;      ///< J_phi^T w r
-    double hpp = 1;     ///< damped J_phi^T w J_phi
+    Eigen::Matrix<double, N, 1> vc;  ///< J_c^T w J_phi (first k entries)
+    Eigen::Vector2d vd;              ///< J_d^T w J_phi
+    double gp = 0;                   ///< J_phi^T w r
+    double hpp = 1;                  ///< damped J_phi^T w J_phi
 };
 
 /// One line's share after its two angles are eliminated, kept for the back-substitution.
+template <int N>
 struct LineBlock
 {
-    Eigen::Matrix<double, 5, 2> Hcd;
+    Eigen::Matrix<double, N, 2> Hcd;
     Eigen::Matrix2d HddInv;
     Eigen::Vector2d gd;
-    std::vector<PointBlock> points;
-    Mat5 S;  ///< the line's share of the reduced system
-    Vec5 b;
+    std::vector<PointBlock<N>> points;
+    Eigen::Matrix<double, N, N> S;  ///< the line's share of the reduced system
+    Eigen::Matrix<double, N, 1> b;
 };
 
 /// The Gauss-Newton system reduced to the free intrinsics, with Marquardt's damping mu on
 /// every diagonal block: S dc = -b.
+template <int N>
 struct ReducedSystem
 {
+    using VecN = Eigen::Matrix<double, N, 1>;
+    using MatN = Eigen::Matrix<double, N, N>;
     int k = 0;
-    Mat5 S = Mat5::Zero();
-    Vec5 b = Vec5::Zero();
-    std::vector<LineBlock> lines;
+    MatN S = MatN::Zero();
+    VecN b = VecN::Zero();
+    std::vector<LineBlock<N>> lines;
 };
 
-ReducedSystem linearize(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
-                        const std::vector<int>& idx, const Loss& loss, double mu)
+template <int N>
+ReducedSystem<N> linearize(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                           const std::vector<int>& idx, const Loss& loss, double mu)
 {
+    using VecN = Eigen::Matrix<double, N, 1>;
+    using MatN = Eigen::Matrix<double, N, N>;
     const Model::Params params = bundle.intrinsics.params();
-    ReducedSystem sys;
+    ReducedSystem<N> sys;
     sys.k = static_cast<int>(idx.size());
     const int k = sys.k;
-    Vec5 diagCC = Vec5::Zero();
+    CV_DbgAssert(k <= N);
+    VecN diagCC = VecN::Zero();
     sys.lines.resize(sets.size());
     for (size_t i = 0; i < sets.size(); ++i)
     {
         const Eigen::Matrix3d& R = bundle.rotations[i];
         const Eigen::Vector3d n = R.col(2);
-        LineBlock& line = sys.lines[i];
+        LineBlock<N>& line = sys.lines[i];
         line.points.resize(sets[i].size());
-        Mat5 Hcc = Mat5::Zero();
-        Eigen::Matrix<double, 5, 2> Hcd = Eigen::Matrix<double, 5, 2>::Zero();
+        MatN Hcc = MatN::Zero();
+        Eigen::Matrix<double, N, 2> Hcd = Eigen::Matrix<double, N, 2>::Zero();
         Eigen::Matrix2d Hdd = Eigen::Matrix2d::Zero();
-        Vec5 gc = Vec5::Zero();
+        VecN gc = VecN::Zero();
         Eigen::Vector2d gd = Eigen::Vector2d::Zero();
         Eigen::Vector2d diagDD = Eigen::Vector2d::Zero();
         for (size_t j = 0; j < sets[i].size(); ++j)
@@ -144,7 +148,7 @@ ReducedSystem linearize(const LineImageBundle& bundle, const std::vector<Points2
             const Eigen::Vector2d r = pixel - sets[i][j];
             const double w = loss.weight(r.norm());
 
-            Eigen::Matrix<double, 2, 5> Jc = Eigen::Matrix<double, 2, 5>::Zero();
+            Eigen::Matrix<double, 2, N> Jc = Eigen::Matrix<double, 2, N>::Zero();
             for (int m = 0; m < k; ++m)
                 Jc.col(m) = dP.col(idx[m]);
             // Rotating the plane by d about R e_x and R e_y moves the ray by n (d_x s - d_y c).
@@ -159,7 +163,7 @@ ReducedSystem linearize(const LineImageBundle& bundle, const std::vector<Points2
             gc += w * Jc.transpose() * r;
             gd += w * Jd.transpose() * r;
 
-            PointBlock& p = line.points[j];
+            PointBlock<N>& p = line.points[j];
             const double hpp = w * Jp.squaredNorm();
             p.hpp = std::max(hpp * (1 + mu), 1e-300);
             p.vc = w * Jc.transpose() * Jp;
@@ -188,8 +192,16 @@ ReducedSystem linearize(const LineImageBundle& bundle, const std::vector<Points2
     return sys;
 }
 
+/// Whether the parameters are a camera: f and the aspect ratio positive, xi not negative.
+bool isCamera(const Model::Params& params)
+{
+    return params[Model::kF] > 0 && params[Model::kAspect] > 0 && params[Model::kXi] >= 0 &&
+           params.allFinite();
+}
+
 /// Solves the reduced system and applies the step to a copy of the bundle.
-LineImageBundle step(const LineImageBundle& bundle, const ReducedSystem& sys,
+template <int N>
+LineImageBundle step(const LineImageBundle& bundle, const ReducedSystem<N>& sys,
                      const std::vector<int>& idx, bool& ok)
 {
     const int k = sys.k;
@@ -203,18 +215,18 @@ LineImageBundle step(const LineImageBundle& bundle, const ReducedSystem& sys,
     for (int m = 0; m < k; ++m)
         params[idx[m]] += dc[m];
     next.intrinsics.setParams(params);
-    ok = params[0] > 0 && params[3] > 0;
+    ok = isCamera(params);
 
-    Vec5 dc5 = Vec5::Zero();
-    dc5.head(k) = dc;
+    Eigen::Matrix<double, N, 1> dcN = Eigen::Matrix<double, N, 1>::Zero();
+    dcN.head(k) = dc;
     for (size_t i = 0; i < sys.lines.size(); ++i)
     {
-        const LineBlock& line = sys.lines[i];
-        const Eigen::Vector2d dd = -line.HddInv * (line.gd + line.Hcd.transpose() * dc5);
+        const LineBlock<N>& line = sys.lines[i];
+        const Eigen::Vector2d dd = -line.HddInv * (line.gd + line.Hcd.transpose() * dcN);
         for (size_t j = 0; j < line.points.size(); ++j)
         {
-            const PointBlock& p = line.points[j];
-            next.phi[i][j] -= (p.gp + p.vc.dot(dc5) + p.vd.dot(dd)) / p.hpp;
+            const PointBlock<N>& p = line.points[j];
+            next.phi[i][j] -= (p.gp + p.vc.dot(dcN) + p.vd.dot(dd)) / p.hpp;
         }
         const Eigen::Vector3d axis = bundle.rotations[i] * Eigen::Vector3d(dd.x(), dd.y(), 0);
         const double angle = axis.norm();
@@ -225,48 +237,32 @@ LineImageBundle step(const LineImageBundle& bundle, const ReducedSystem& sys,
     return next;
 }
 
-/// sigma^2 S^-1 in the layout of (f, cx, cy, a, beta).
-Mat5 covarianceOf(const ReducedSystem& sys, const std::vector<int>& idx, double sigma2)
+/// The free parameters' reduced normal matrix (the Fisher information up to sigma^2).
+template <int N>
+Eigen::MatrixXd informationOf(const ReducedSystem<N>& sys)
 {
-    const int k = sys.k;
-    const Eigen::MatrixXd inv = Eigen::MatrixXd(sys.S.topLeftCorner(k, k)).inverse();
-    Mat5 cov = Mat5::Zero();
+    return sys.S.topLeftCorner(sys.k, sys.k);
+}
+
+/// sigma^2 S^-1 in the layout of the 10 parameters.
+Covariance covarianceOf(const Eigen::MatrixXd& information, const std::vector<int>& idx,
+                        double sigma2)
+{
+    const int k = static_cast<int>(idx.size());
+    const Eigen::MatrixXd inv = information.inverse();
+    Covariance cov = Covariance::Zero();
     for (int a = 0; a < k; ++a)
         for (int b = 0; b < k; ++b)
             cov(idx[a], idx[b]) = sigma2 * inv(a, b);
     return cov;
 }
 
-}  // namespace
-
-LineImageBundle LineImageBundle::initialize(const std::vector<Points2d>& sets,
-                                            const Intrinsics& intrinsics)
+/// The Levenberg-Marquardt loop for N free parameters at most.
+template <int N>
+RefinementResult refineWith(LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                            const std::vector<int>& idx, const TermCriteria& criteria,
+                            const Loss& loss)
 {
-    LineImageBundle b;
-    b.intrinsics = intrinsics;
-    const Model::Params params = intrinsics.params();
-    for (const Points2d& set : sets)
-    {
-        const Eigen::Matrix3d R = rotationWithNormal(fitLineImage(set, intrinsics));
-        std::vector<double> phi(set.size());
-        for (size_t j = 0; j < set.size(); ++j)
-        {
-            const Eigen::Vector3d X = Model::unproject(params, set[j]);
-            phi[j] = std::atan2(X.dot(R.col(1)), X.dot(R.col(0)));
-        }
-        b.rotations.push_back(R);
-        b.phi.push_back(std::move(phi));
-    }
-    return b;
-}
-
-RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& sets,
-                        const FreeIntrinsics& free, const TermCriteria& criteria,
-                        double huberThreshold)
-{
-    const std::vector<int> idx = freeIndices(free);
-    Loss loss;
-    loss.threshold = huberThreshold;
     const int maxIterations = (criteria.type & TermCriteria::COUNT) ? criteria.maxCount : 100;
     const double epsilon = (criteria.type & TermCriteria::EPS) ? criteria.epsilon : 1e-12;
 
@@ -276,7 +272,7 @@ RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& se
     for (int it = 0; it < maxIterations && cost > 0; ++it)
     {
         bool ok = false;
-        const LineImageBundle next = step(bundle, linearize(bundle, sets, idx, loss, mu), idx, ok);
+        const LineImageBundle next = step<N>(bundle, linearize<N>(bundle, sets, idx, loss, mu), idx, ok);
         const double nextCost = ok ? totalCost(next, sets, loss) : std::numeric_limits<double>::infinity();
         if (nextCost < cost)
         {
@@ -306,9 +302,110 @@ RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& se
         points += set.size();
     const double dof = static_cast<double>(points) - 2.0 * sets.size() - idx.size();
     result.sigma = dof > 0 ? std::sqrt(cost / dof) : std::numeric_limits<double>::quiet_NaN();
-    result.covariance = covarianceOf(linearize(bundle, sets, idx, loss, 0), idx,
-                                     result.sigma * result.sigma);
+    result.information = informationOf(linearize<N>(bundle, sets, idx, loss, 0));
+    result.covariance = covarianceOf(result.information, idx, result.sigma * result.sigma);
     return result;
+}
+
+/// The free parameters' reduced normal matrix at the bundle, undamped.
+Eigen::MatrixXd informationAt(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                              const FreeIntrinsics& free, const Loss& loss)
+{
+    const std::vector<int> idx = free.indices();
+    return free.extended() ? informationOf(linearize<10>(bundle, sets, idx, loss, 0))
+                           : informationOf(linearize<5>(bundle, sets, idx, loss, 0));
+}
+
+/// The leave-one-out statistics of leaveOneOutCosts for N free parameters at most.
+template <int N>
+std::vector<double> leaveOneOutWith(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                                    const std::vector<int>& idx, const Loss& loss)
+{
+    const ReducedSystem<N> sys = linearize<N>(bundle, sets, idx, loss, 0);
+    const int k = sys.k;
+    const Model::Params params = bundle.intrinsics.params();
+    std::vector<double> increase(sets.size());
+    for (size_t i = 0; i < sets.size(); ++i)
+    {
+        double own = 0;
+        for (size_t j = 0; j < sets[i].size(); ++j)
+        {
+            Eigen::Vector2d pixel;
+            Model::project(params, rayOf(bundle.rotations[i], bundle.phi[i][j]), pixel);
+            own += loss.cost((pixel - sets[i][j]).norm());
+        }
+        // Without line i the others' gradient is -b_i; one Gauss-Newton step on their system
+        // S - S_i lowers their cost by b_i^T (S - S_i)^-1 b_i.
+        const LineBlock<N>& line = sys.lines[i];
+        const Eigen::MatrixXd others = (sys.S - line.S).topLeftCorner(k, k);
+        const Eigen::VectorXd bi = line.b.head(k);
+        increase[i] = own + bi.dot(others.ldlt().solve(bi));
+    }
+    return increase;
+}
+
+}  // namespace
+
+LineImageBundle LineImageBundle::initialize(const std::vector<Points2d>& sets,
+                                            const Intrinsics& intrinsics)
+{
+    LineImageBundle b;
+    b.intrinsics = intrinsics;
+    const Model::Params params = intrinsics.params();
+    Intrinsics ideal = intrinsics;
+    ideal.xi = 1;
+    ideal.distortion.setZero();
+    const Model::Params idealParams = ideal.params();
+    for (const Points2d& set : sets)
+    {
+        const Eigen::Matrix3d R = rotationWithNormal(fitLineImage(set, intrinsics));
+        std::vector<double> phi(set.size());
+        for (size_t j = 0; j < set.size(); ++j)
+        {
+            Eigen::Vector3d X = Model::unproject(params, set[j]);
+            // A start only: a pixel that a distorted guess does not back-project takes the
+            // ideal camera's ray, which every pixel has.
+            if (!X.allFinite())
+                X = Model::unproject(idealParams, set[j]);
+            phi[j] = std::atan2(X.dot(R.col(1)), X.dot(R.col(0)));
+        }
+        b.rotations.push_back(R);
+        b.phi.push_back(std::move(phi));
+    }
+    return b;
+}
+
+std::vector<int> FreeIntrinsics::indices() const
+{
+    std::vector<int> idx = {Model::kF, Model::kCx, Model::kCy};
+    if (aspect)
+        idx.push_back(Model::kAspect);
+    if (skew)
+        idx.push_back(Model::kSkew);
+    if (xi)
+        idx.push_back(Model::kXi);
+    if (radial)
+    {
+        idx.push_back(Model::kK1);
+        idx.push_back(Model::kK2);
+    }
+    if (tangential)
+    {
+        idx.push_back(Model::kP1);
+        idx.push_back(Model::kP2);
+    }
+    return idx;
+}
+
+RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& sets,
+                        const FreeIntrinsics& free, const TermCriteria& criteria,
+                        double huberThreshold)
+{
+    Loss loss;
+    loss.threshold = huberThreshold;
+    const std::vector<int> idx = free.indices();
+    return free.extended() ? refineWith<10>(bundle, sets, idx, criteria, loss)
+                           : refineWith<5>(bundle, sets, idx, criteria, loss);
 }
 
 std::vector<double> lineResidualRms(const LineImageBundle& bundle, const std::vector<Points2d>& sets)
@@ -332,39 +429,52 @@ std::vector<double> lineResidualRms(const LineImageBundle& bundle, const std::ve
 std::vector<double> leaveOneOutCosts(const LineImageBundle& bundle, const std::vector<Points2d>& sets,
                                      const FreeIntrinsics& free, double huberThreshold)
 {
-    const std::vector<int> idx = freeIndices(free);
     Loss loss;
     loss.threshold = huberThreshold;
-    const ReducedSystem sys = linearize(bundle, sets, idx, loss, 0);
-    const int k = sys.k;
-    const Model::Params params = bundle.intrinsics.params();
-    std::vector<double> increase(sets.size());
-    for (size_t i = 0; i < sets.size(); ++i)
-    {
-        double own = 0;
-        for (size_t j = 0; j < sets[i].size(); ++j)
-        {
-            Eigen::Vector2d pixel;
-            Model::project(params, rayOf(bundle.rotations[i], bundle.phi[i][j]), pixel);
-            own += loss.cost((pixel - sets[i][j]).norm());
-        }
-        // Without line i the others' gradient is -b_i; one Gauss-Newton step on their system
-        // S - S_i lowers their cost by b_i^T (S - S_i)^-1 b_i.
-        const LineBlock& line = sys.lines[i];
-        const Eigen::MatrixXd others = (sys.S - line.S).topLeftCorner(k, k);
-        const Eigen::VectorXd bi = line.b.head(k);
-        increase[i] = own + bi.dot(others.ldlt().solve(bi));
-    }
-    return increase;
+    const std::vector<int> idx = free.indices();
+    return free.extended() ? leaveOneOutWith<10>(bundle, sets, idx, loss)
+                           : leaveOneOutWith<5>(bundle, sets, idx, loss);
 }
 
-Eigen::Matrix<double, 5, 5> cramerRaoBound(const std::vector<Points2d>& sets,
-                                           const Intrinsics& intrinsics, double sigma,
-                                           const FreeIntrinsics& free)
+Covariance cramerRaoBound(const std::vector<Points2d>& sets, const Intrinsics& intrinsics,
+                          double sigma, const FreeIntrinsics& free, Eigen::MatrixXd* information)
 {
     const LineImageBundle bundle = LineImageBundle::initialize(sets, intrinsics);
-    const std::vector<int> idx = freeIndices(free);
-    return covarianceOf(linearize(bundle, sets, idx, Loss(), 0), idx, sigma * sigma);
+    const Eigen::MatrixXd fisher = informationAt(bundle, sets, free, Loss());
+    if (information)
+        *information = fisher;
+    return covarianceOf(fisher, free.indices(), sigma * sigma);
+}
+
+std::string unresolvedCombination(const Eigen::MatrixXd& information, const FreeIntrinsics& free,
+                                  double tolerance)
+{
+    const std::vector<int> idx = free.indices();
+    const int k = static_cast<int>(idx.size());
+    CV_Assert(information.rows() == k && information.cols() == k);
+    const Eigen::VectorXd diagonal = information.diagonal();
+    if (!information.allFinite() || !(diagonal.minCoeff() > 0))
+    {
+        // A parameter that no pixel depends on.
+        std::string names;
+        for (int a = 0; a < k; ++a)
+            if (!(diagonal[a] > 0))
+                names += (names.empty() ? "" : ", ") + std::string(kParameterNames[idx[a]]);
+        return names.empty() ? std::string("all parameters") : names;
+    }
+    // Scaled to unit diagonal, the information's conditioning does not depend on the units.
+    const Eigen::VectorXd scale = diagonal.cwiseSqrt().cwiseInverse();
+    const Eigen::MatrixXd scaled = scale.asDiagonal() * information * scale.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+    const Eigen::VectorXd values = eigen.eigenvalues();  // increasing
+    if (values[0] > tolerance * values[k - 1])
+        return std::string();
+    const Eigen::VectorXd v = eigen.eigenvectors().col(0).cwiseAbs();
+    std::string names;
+    for (int a = 0; a < k; ++a)
+        if (v[a] >= 0.1 * v.maxCoeff())
+            names += (names.empty() ? "" : ", ") + std::string(kParameterNames[idx[a]]);
+    return names;
 }
 
 }  // namespace detail

@@ -3,6 +3,7 @@
 #ifndef OPENCV_OMNIPARA_REFINEMENT_HPP
 #define OPENCV_OMNIPARA_REFINEMENT_HPP
 
+#include <string>
 #include <vector>
 
 #include "input_arrays.hpp"
@@ -11,20 +12,33 @@ namespace cv {
 namespace omnipara {
 namespace detail {
 
-/// Which intrinsics (f, cx, cy, a, beta) are free.
+/// Which intrinsics are free, in the parameter order of ParacatadioptricModel (f, cx, cy, a,
+/// beta, xi, k1, k2, p1, p2); f and the center always are.
 struct FreeIntrinsics
 {
     bool aspect = false;
     bool skew = false;
+    bool xi = false;
+    bool radial = false;      ///< k1, k2
+    bool tangential = false;  ///< p1, p2
+
+    /// Whether a parameter beyond the ideal model's five is free.
+    bool extended() const { return xi || radial || tangential; }
+    /// The positions of the free parameters, in increasing order.
+    std::vector<int> indices() const;
 };
+
+/// The parameters' covariance, in the order of ParacatadioptricModel.
+using Covariance = Eigen::Matrix<double, 10, 10>;
 
 /// The maximum-likelihood problem for Gaussian pixel noise: every measured pixel q_ij is the
 /// image of a ray X_ij = R_i (cos phi_ij, sin phi_ij, 0) in the plane of line i, plus noise.
 /// The unknowns are the free intrinsics, two angles per line (the normal R_i e_z, updated by
 /// rotations about R_i e_x and R_i e_y) and one latent angle phi_ij per point: the residual
-/// project(X_ij) - q_ij is then the exact geometric error, whatever the aspect ratio and skew.
-/// Levenberg-Marquardt eliminates the latent angles point by point and the line angles line
-/// by line, so that each iteration solves one system of at most 5 unknowns.
+/// project(X_ij) - q_ij is then the exact geometric error, whatever the aspect ratio, skew, xi
+/// and distortion (line images are then no circles, nor conics). Levenberg-Marquardt
+/// eliminates the latent angles point by point and the line angles line by line, so that each
+/// iteration solves one system of at most 10 unknowns (5 in the ideal model).
 struct LineImageBundle
 {
     Intrinsics intrinsics;
@@ -40,9 +54,12 @@ struct RefinementResult
 {
     double cost = 0;           ///< sum of (robustified) squared pixel residuals
     double sigma = 0;          ///< noise estimated from the residuals and the degrees of freedom
-    /// Covariance of (f, cx, cy, a, beta) at the solution, from the final Jacobian and sigma;
-    /// the rows and columns of fixed intrinsics are zero.
-    Eigen::Matrix<double, 5, 5> covariance = Eigen::Matrix<double, 5, 5>::Zero();
+    /// Covariance of the 10 parameters at the solution, from the final Jacobian and sigma; the
+    /// rows and columns of fixed parameters are zero.
+    Covariance covariance = Covariance::Zero();
+    /// The free parameters' Fisher information at the solution, up to sigma^2, in the order of
+    /// FreeIntrinsics::indices(): what identifiability is judged on.
+    Eigen::MatrixXd information;
 };
 
 /// Refines `bundle` in place. huberThreshold > 0 replaces the squared residual norm with
@@ -65,9 +82,18 @@ std::vector<double> leaveOneOutCosts(const LineImageBundle& bundle, const std::v
 /// The inverse of the Fisher information of the free intrinsics for the noise-free pixels
 /// `sets` of a camera `intrinsics` and pixel noise sigma, the other unknowns being nuisance
 /// parameters: the Cramer-Rao bound, in the layout of RefinementResult::covariance.
-Eigen::Matrix<double, 5, 5> cramerRaoBound(const std::vector<Points2d>& sets,
-                                           const Intrinsics& intrinsics, double sigma,
-                                           const FreeIntrinsics& free);
+/// `information`, when given, receives the free parameters' Fisher information times sigma^2.
+Covariance cramerRaoBound(const std::vector<Points2d>& sets, const Intrinsics& intrinsics,
+                          double sigma, const FreeIntrinsics& free,
+                          Eigen::MatrixXd* information = nullptr);
+
+/// A combination of free parameters that the data do not determine: the free parameters'
+/// Fisher information, scaled to unit diagonal, has a smallest eigenvalue below `tolerance`
+/// times its largest. Returns an empty string when it is determined, else the names of the
+/// parameters of the unresolved direction (the eigenvector of the smallest eigenvalue, its
+/// entries of at least a tenth of the largest), e.g. "f, xi, k1".
+std::string unresolvedCombination(const Eigen::MatrixXd& information, const FreeIntrinsics& free,
+                                  double tolerance);
 
 }  // namespace detail
 }  // namespace omnipara

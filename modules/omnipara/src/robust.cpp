@@ -8,6 +8,7 @@
 
 #include "circle_fit.hpp"
 #include "line_image.hpp"
+#include "paracatadioptric_model.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -112,13 +113,52 @@ bool InlierTest::acceptsCircle(double circleCost, size_t points) const
     return circleCost <= sigma * sigma * chiSquare999(static_cast<double>(points) - 3);
 }
 
-std::vector<SetCosts> setCosts(const std::vector<Points2d>& sets, const Intrinsics& intrinsics)
+namespace {
+
+/// The sets as the ideal camera with the same K would have imaged their rays: where line
+/// images are circles again, at nearly the same scale when the distortion is small. Pixels that
+/// the camera does not back-project are left out.
+std::vector<Points2d> asIdealImages(const std::vector<Points2d>& sets, const Intrinsics& intrinsics,
+                                    Intrinsics& ideal)
 {
+    using Model = ParacatadioptricModel<double>;
+    ideal = intrinsics;
+    ideal.xi = 1;
+    ideal.distortion.setZero();
+    const Model::Params params = intrinsics.params(), idealParams = ideal.params();
+    std::vector<Points2d> out(sets.size());
+    for (size_t i = 0; i < sets.size(); ++i)
+        for (const Eigen::Vector2d& q : sets[i])
+        {
+            Eigen::Vector2d pixel;
+            const Eigen::Vector3d X = Model::unproject(params, q);
+            if (X.allFinite() && Model::project(idealParams, X, pixel))
+                out[i].push_back(pixel);
+        }
+    return out;
+}
+
+}  // namespace
+
+std::vector<SetCosts> setCosts(const std::vector<Points2d>& allSets, const Intrinsics& camera)
+{
+    // The tests below are the ideal model's: a distorted camera's sets are first undistorted.
+    Intrinsics intrinsics = camera;
+    std::vector<Points2d> undistorted;
+    if (!camera.isIdeal())
+        undistorted = asIdealImages(allSets, camera, intrinsics);
+    const std::vector<Points2d>& sets = camera.isIdeal() ? allSets : undistorted;
     const Eigen::Matrix2d Tinv = intrinsics.affine().inverse();
     const double f = intrinsics.f;
     std::vector<SetCosts> costs(sets.size());
     for (size_t i = 0; i < sets.size(); ++i)
     {
+        if (sets[i].size() < 3)
+        {
+            // Too few pixels back-project for a circle: the set cannot pass the tests.
+            costs[i].circle = costs[i].lineImage = std::numeric_limits<double>::infinity();
+            continue;
+        }
         Points2d u;
         for (const Eigen::Vector2d& q : sets[i])
             u.push_back(Tinv * (q - intrinsics.center));

@@ -41,7 +41,10 @@ struct InlierTest
 };
 
 /// For each set, the sums of squared distances to its best free circle and to its best line
-/// image for the intrinsics, both in the frame where line images are circles.
+/// image for the intrinsics, both in the frame where line images are circles. A camera with
+/// xi != 1 or distortion has its sets mapped first to the pixels of the ideal camera with the
+/// same K (through their rays), where its line images are circles; distances there are
+/// pixels to first order in the distortion.
 struct SetCosts
 {
     double circle = 0;

@@ -50,6 +50,48 @@ void checkParams(const SimulationParams& p)
     if (p.fieldOfView < p.subtendedMin)
         CV_Error(Error::StsOutOfRange, "simulateLineImages: no line image subtends subtendedMin "
                                        "within a field of view that small");
+    if (!(p.xi >= 0) || !std::isfinite(p.xi))
+        CV_Error(Error::StsOutOfRange, cv::format("simulateLineImages: xi must be finite and "
+                                                  ">= 0, got %g", p.xi));
+    for (int k = 0; k < 4; ++k)
+        if (!std::isfinite(p.distortion[k]))
+            CV_Error(Error::StsOutOfRange, "simulateLineImages: distortion contains NaN or Inf");
+}
+
+/// Throws unless the camera is one-to-one over the rays within the field of view. The
+/// normalised radius r = sin(theta) / (cos(theta) + xi) of a ray theta off the axis is defined
+/// for cos(theta) + xi > 0 and increases with theta while 1 + xi cos(theta) > 0; then the
+/// field maps onto the disc |m| <= r(theta_max), on which the distortion must not fold: its
+/// Jacobian's determinant positive, checked on a polar grid fine enough for polynomials of
+/// degree 5.
+void checkOneToOne(const SimulationParams& p, const Model::Params& params)
+{
+    const double halfFov = degrees(p.fieldOfView) / 2;
+    const double c = std::cos(halfFov);
+    if (!(c + p.xi > 0) || !(1 + p.xi * c > 0))
+        CV_Error(Error::StsOutOfRange, cv::format("simulateLineImages: with xi = %g the rays "
+                                                  "%g degrees off the axis do not project one "
+                                                  "to one; narrow fieldOfView", p.xi,
+                                                  p.fieldOfView / 2));
+    if (!Model::isDistorted(params))
+        return;
+    const double rMax = std::sin(halfFov) / (c + p.xi);
+    const int radii = 200, angles = 360;
+    for (int i = 1; i <= radii; ++i)
+        for (int j = 0; j < angles; ++j)
+        {
+            const double r = rMax * i / radii, t = 2 * CV_PI * j / angles;
+            Eigen::Vector2d d;
+            Eigen::Matrix2d J;
+            Model::distort(params, Eigen::Vector2d(r * std::cos(t), r * std::sin(t)), d, &J);
+            if (!(J.determinant() > 0))
+                CV_Error(Error::StsOutOfRange, cv::format(
+                        "simulateLineImages: the distortion (%g, %g, %g, %g) folds the image "
+                        "over within the field of view (at %.3g of its radius); narrow "
+                        "fieldOfView or reduce the distortion",
+                        p.distortion[0], p.distortion[1], p.distortion[2], p.distortion[3],
+                        static_cast<double>(i) / radii));
+        }
 }
 
 /// The great circle of a plane through the viewpoint, parameterised by the angle phi from the
@@ -118,7 +160,11 @@ void simulateLineImages(const SimulationParams& params, OutputArrayOfArrays line
                                    rng.uniform(-params.centerRange, params.centerRange));
     truth.aspect = params.aspectRatio;
     truth.skew = params.skew;
+    truth.xi = params.xi;
+    truth.distortion = Eigen::Vector4d(params.distortion[0], params.distortion[1],
+                                       params.distortion[2], params.distortion[3]);
     const Model::Params modelParams = truth.params();
+    checkOneToOne(params, modelParams);
     const double cosHalfFov = std::cos(degrees(params.fieldOfView) / 2);
 
     const int n = params.numLines, m = params.pointsPerLine;

@@ -36,7 +36,19 @@ enum CalibrationFlags {
     a chi-square test of its invariant (one degree of freedom, at 99.9 %) to be dropped or
     readmitted. inlierMask tells which sets were kept. Needs the refinement for the test;
     with CALIB_CLOSED_FORM only RANSAC's distance test applies. */
-    CALIB_ROBUST = 1 << 5
+    CALIB_ROBUST = 1 << 5,
+    /** @brief Estimate the mirror parameter \f$\xi\f$ of the unified model (1 for a perfect
+    paraboloid seen by a telecentric lens; see projectPoints). Only with the overload that takes
+    D and xi. Without this flag xi is fixed at 1, or at the xi passed in with
+    CALIB_USE_INTRINSIC_GUESS. */
+    CALIB_ESTIMATE_XI = 1 << 6,
+    /** @brief Estimate the radial distortion \f$(k_1, k_2)\f$ of cv::omnidir's model. Only with
+    the overload that takes D and xi; without it k1 = k2 = 0, or the values of D passed in with
+    CALIB_USE_INTRINSIC_GUESS. */
+    CALIB_RADIAL_DISTORTION = 1 << 7,
+    /** @brief Estimate the tangential distortion \f$(p_1, p_2)\f$ of cv::omnidir's model. Only
+    with the overload that takes D and xi. With CALIB_RADIAL_DISTORTION: all four coefficients. */
+    CALIB_TANGENTIAL_DISTORTION = 1 << 8
 };
 
 /** @brief Calibrates a paracatadioptric camera from the images of three or more 3D lines,
@@ -86,7 +98,8 @@ repeated within a line image.
 CALIB_USE_INTRINSIC_GUESS, for the parameters that are fixed; always written, 3x3 CV_64F
 (CV_32F into a fixed-type float matrix such as Matx33f).
 @param flags A combination of CalibrationFlags. The default estimates the mirror center and the
-focal length only, with aspect ratio 1 and skew 0.
+focal length only, with aspect ratio 1 and skew 0. CALIB_ESTIMATE_XI, CALIB_RADIAL_DISTORTION
+and CALIB_TANGENTIAL_DISTORTION need the overload with D and xi and are refused here.
 @param criteria Termination of the refinement: at most maxCount iterations (COUNT; 100 without
 it), and stop when an undamped iteration lowers the cost by less than the fraction epsilon
 (EPS; 1e-12 without it). maxCount = 0 stops at the starting point of the refinement.
@@ -118,6 +131,70 @@ CV_EXPORTS_W double calibrateParacatadioptric(
         OutputArray stdDeviations = noArray(), OutputArray perLineErrors = noArray(),
         OutputArray inlierMask = noArray());
 
+/** @brief Calibrates a real paracatadioptric camera, whose mirror and lens are not perfect:
+the unified model of cv::omnidir with xi and lens distortion, from line images alone.
+
+The model is the one of projectPoints: a ray \f$X\f$ goes to
+\f$m = (x, y) / (z + \xi \|X\|)\f$, then to \f$d = m (1 + k_1 r^2 + k_2 r^4) +
+(2 p_1 m_x m_y + p_2 (r^2 + 2 m_x^2), p_1 (r^2 + 2 m_y^2) + 2 p_2 m_x m_y)\f$ with
+\f$r = \|m\|\f$, then through K to a pixel; \f$\xi = 1\f$ and \f$D = 0\f$ is the ideal camera
+of the overload without D and xi, which this overload then computes exactly.
+
+The start is the ideal closed form (the distortion and xi at their fixed values or their
+guesses), and the maximum-likelihood refinement then estimates the free parameters with the
+rest: the points' distances to their line images stay exact, through a latent position of
+every point along its 3D line, although the line images of a distorted camera are no circles.
+CALIB_ROBUST runs RANSAC with the ideal closed form, then the robust refinement with the free
+xi and distortion, its tests measured after the estimated distortion is undone.
+
+What line images determine (Cramer-Rao bounds of 20 line images of 40 points, 25 to 98 degrees
+off the axis, sigma = 0.3 px; the README has the numbers):
+- the radial distortion with f and the center: yes, with f and k1 strongly correlated (k1 is
+  told from f only by how the line images bend towards the rim);
+- the tangential distortion with the center: yes;
+- xi with f (no distortion): yes;
+- xi with the radial distortion: no. At xi = 1 and D = 0 a change of xi is, to first order,
+  exactly a change of f and k1 (\f$\partial \log r / \partial \xi = -(1 + r^2)/2\f$), so the
+  Fisher information is singular; elsewhere it is nearly so. The function refuses the
+  combination CALIB_ESTIMATE_XI | CALIB_RADIAL_DISTORTION with a cv::Exception: fix xi (at 1, or
+  at a value from elsewhere with CALIB_USE_INTRINSIC_GUESS) and estimate the distortion, which
+  is cv::omnidir's usual choice for a paraboloid.
+More generally, when at the solution the Fisher information of the free parameters, scaled to
+unit diagonal, has a reciprocal condition number below 1e-12, the function throws a
+cv::Exception that names the parameters of the unresolved combination rather than return
+deviations that mean nothing.
+
+@param lineImagePoints As in the overload without D and xi.
+@param K Input/output camera matrix, as in the overload without D and xi.
+@param D Input/output distortion \f$(k_1, k_2, p_1, p_2)\f$. Read only with
+CALIB_USE_INTRINSIC_GUESS: 4 values of CV_32F or CV_64F in any layout, or empty for no
+distortion; the fixed coefficients keep these values, the free ones start from them. Always
+written, 1x4 CV_64F.
+@param xi Input/output mirror parameter (finite, >= 0). Read only with
+CALIB_USE_INTRINSIC_GUESS, as D; always written. In Python an argument and a returned value.
+@param flags CalibrationFlags: those of the overload without D and xi, and CALIB_ESTIMATE_XI,
+CALIB_RADIAL_DISTORTION, CALIB_TANGENTIAL_DISTORTION. CALIB_CLOSED_FORM is the ideal model's:
+it refuses these three, and an ideal camera's guess that is not ideal.
+@param criteria Termination of the refinement, as in the overload without D and xi.
+@param stdDeviations Optional output, 10x1 CV_64F: the standard deviations of
+\f$(f, c_x, c_y, a, \beta, \xi, k_1, k_2, p_1, p_2)\f$, zero for fixed parameters; released with
+CALIB_CLOSED_FORM.
+@param perLineErrors Optional output, as in the overload without D and xi, with the distorted
+camera.
+@param inlierMask Optional output, as in the overload without D and xi.
+@return The RMS distance in pixels of the points of the line images used to their line images.
+
+Bad input throws cv::Exception as in the overload without D and xi, and also for a D that is
+not 4 values or a xi that is NaN, infinite or negative (with CALIB_USE_INTRINSIC_GUESS).
+ */
+CV_EXPORTS_W double calibrateParacatadioptric(
+        InputArrayOfArrays lineImagePoints, InputOutputArray K, InputOutputArray D,
+        CV_IN_OUT double& xi,
+        int flags = omnipara::CALIB_FIX_ASPECT_RATIO | omnipara::CALIB_FIX_SKEW,
+        TermCriteria criteria = TermCriteria(TermCriteria::COUNT + TermCriteria::EPS, 100, 1e-10),
+        OutputArray stdDeviations = noArray(), OutputArray perLineErrors = noArray(),
+        OutputArray inlierMask = noArray());
+
 /** @brief The Cramer-Rao bound of the intrinsics for a scene: the smallest covariance that an
 unbiased estimator can reach from its line images under isotropic Gaussian pixel noise.
 
@@ -136,6 +213,34 @@ calibrateParacatadioptric (at least 3 line images of at least 2 points).
  */
 CV_EXPORTS_W void computeCramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, InputArray K,
                                         double sigma, int flags, OutputArray stdDeviations,
+                                        OutputArray covariance = noArray());
+
+/** @brief The Cramer-Rao bound of the unified model's parameters, xi and distortion included,
+for a scene.
+
+As the overload without D and xi, for the camera (K, D, xi) of projectPoints and the
+parameters that flags free.
+
+@param noiseFreeLineImagePoints The true pixels of each line image (at least 3 line images of
+at least 2 points).
+@param K The true camera matrix.
+@param D The true distortion \f$(k_1, k_2, p_1, p_2)\f$: 4 values or empty (none).
+@param xi The true mirror parameter (finite, >= 0).
+@param sigma Standard deviation of the noise on each pixel coordinate (> 0).
+@param flags CALIB_FIX_ASPECT_RATIO and CALIB_FIX_SKEW (the parameters taken as known), and
+CALIB_ESTIMATE_XI, CALIB_RADIAL_DISTORTION and CALIB_TANGENTIAL_DISTORTION (those estimated).
+@param stdDeviations Output, 10x1 CV_64F: the square roots of the bound's diagonal for
+\f$(f, c_x, c_y, a, \beta, \xi, k_1, k_2, p_1, p_2)\f$, zero for known parameters.
+@param covariance Optional output, 10x10 CV_64F: the bound itself.
+
+Throws cv::Exception, naming the parameters, when the scene does not determine a combination
+of the free parameters (the Fisher information, scaled to unit diagonal, has a reciprocal
+condition number below 1e-12): CALIB_ESTIMATE_XI with CALIB_RADIAL_DISTORTION at xi = 1 and
+D = 0, for instance.
+ */
+CV_EXPORTS_W void computeCramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, InputArray K,
+                                        InputArray D, double xi, double sigma, int flags,
+                                        OutputArray stdDeviations,
                                         OutputArray covariance = noArray());
 
 //! @}

@@ -27,7 +27,9 @@ struct CV_EXPORTS_W_SIMPLE SimulationParams
           subtendedStddev(28),
           subtendedMin(45),
           subtendedMax(180),
-          seed(0)
+          seed(0),
+          xi(1),
+          distortion(0, 0, 0, 0)
     {
     }
 
@@ -48,6 +50,12 @@ struct CV_EXPORTS_W_SIMPLE SimulationParams
     CV_PROP_RW double subtendedMin;  //!< Lower truncation of the angle, degrees.
     CV_PROP_RW double subtendedMax;  //!< Upper truncation of the angle, degrees.
     CV_PROP_RW int seed;             //!< Seed of the random generator.
+    /** @brief The mirror parameter of the true camera, finite and >= 0 (1: the ideal
+    paraboloid; see projectPoints). */
+    CV_PROP_RW double xi;
+    /** @brief The lens distortion \f$(k_1, k_2, p_1, p_2)\f$ of the true camera, as cv::omnidir's
+    (0: none). */
+    CV_PROP_RW Vec4d distortion;
 };
 
 /** @brief Simulates line images with the protocol of section 4.1 of @cite Geyer2002.
@@ -56,12 +64,20 @@ For each line: a plane normal uniform on the sphere, redrawn while the visible p
 image (the rays within the field of view) subtends less than `subtendedMin`; a maximum
 subtended angle from the truncated normal distribution, clipped to the visible part; a central
 ray uniform on the visible part; rays at angles uniform within half the maximum subtended
-angle of it, redrawn while outside the field of view; projection with the true intrinsics
-(eqs. 1 and 2) and Gaussian noise. The same seed gives the same scene.
+angle of it, redrawn while outside the field of view; projection with the true camera
+(eqs. 1 and 2, or the unified model with xi and distortion, as projectPoints) and Gaussian
+noise. The field of view is in ray space whatever xi and the distortion. The same seed gives
+the same scene (xi and the distortion change the pixels, not the rays).
+
+Throws cv::Exception when the true camera is not one-to-one over the field of view: xi such
+that rays within it do not project or fold over (\f$\cos\theta + \xi > 0\f$ and
+\f$1 + \xi\cos\theta > 0\f$ are needed for every angle \f$\theta\f$ from the axis within it), or
+a distortion that folds the image over within it (its Jacobian determinant not positive
+somewhere on the disc of the field's undistorted coordinates).
 
 @param params The scene.
 @param lineImagePoints Output: numLines arrays of pointsPerLine x 2 CV_64F noisy pixels.
-@param K Output: the true camera matrix, 3x3 CV_64F.
+@param K Output: the true camera matrix, 3x3 CV_64F (xi and the distortion are the params').
 @param normals Output: numLines x 3 CV_64F, the true unit normals of the lines' planes
 through the viewpoint, \f$n_z \ge 0\f$.
 @param noiseFreePoints Optional output: the same points before the noise is added.
