@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <string>
@@ -28,9 +29,10 @@ namespace op = cv::omnipara;
 
 const cv::Size kSourceSize(2048, 2048);
 const double kFieldOfView = 220;
-/// Each benchmark runs this many times; the table shows their mean, median and spread, and the
-/// ratios use the medians (the machine is shared: single runs are noisy).
-const int kRepetitions = 3;
+/// Each benchmark runs this many times unless --benchmark_repetitions says otherwise; the table
+/// shows their mean, median and spread, and the ratios use the medians (the machine is shared:
+/// single runs are noisy).
+int repetitions = 5;
 
 struct Camera
 {
@@ -83,6 +85,9 @@ void ourMaps(const Camera& cam, const View& v, cv::Mat& x, cv::Mat& y)
     op::initUnwarpMaps(cam.K, cv::noArray(), cam.xi, v.R, v.newK, v.size, CV_32FC1, x, y, v.view,
                        kFieldOfView);
 }
+
+/// The fastest repetition: on a shared machine the one least disturbed by the others' work.
+double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 void setBytes(benchmark::State& state, const cv::Mat& out)
 {
@@ -274,16 +279,19 @@ void printRatios(const RecordingReporter& reporter)
 
 int main(int argc, char** argv)
 {
+    for (int i = 1; i < argc; ++i)
+        if (std::strncmp(argv[i], "--benchmark_repetitions=", 24) == 0)
+            repetitions = std::max(1, std::atoi(argv[i] + 24));
     static const Camera cam;
     static const std::vector<View> vs = views();
     for (const View& v : vs)
     {
         benchmark::RegisterBenchmark(("BM_Maps/omnipara/" + v.name).c_str(), BM_Maps_omnipara, cam,
                                      v)
-                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
+                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
         benchmark::RegisterBenchmark(("BM_Maps/omnidir/" + v.name).c_str(), BM_Maps_omnidir, cam, v)
-                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
+                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
         const std::vector<int> types = v.view == op::VIEW_PERSPECTIVE
                                                ? std::vector<int>{CV_8UC3, CV_8UC1, CV_8UC4}
@@ -301,7 +309,7 @@ int main(int argc, char** argv)
                     {"BM_Frame/memcpy", BM_Frame_memcpy}};
             for (const auto& f : frames)
                 benchmark::RegisterBenchmark((f.first + tail).c_str(), f.second, cam, v, type)
-                        ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
+                        ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
         }
     }

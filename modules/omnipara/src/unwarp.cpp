@@ -51,7 +51,8 @@ detail::SourceLayout layoutOf(Size size, int type, size_t step)
     L.height = size.height;
     L.channels = CV_MAT_CN(type);
     L.step = static_cast<int>(step);
-    L.lastWholeX = size.width - (L.channels == 3 ? 3 : 2);
+    // The kernels read 8 bytes from x0 (3 or 4 channels) or 4 (1 channel, AVX-512's gathers).
+    L.lastWholeX = size.width - (L.channels == 1 ? 4 : L.channels == 3 ? 3 : 2);
     return L;
 }
 
@@ -173,8 +174,11 @@ public:
                     for (int r = tile * kTileRows; r < rowEnd; ++r)
                     {
                         const size_t at = static_cast<size_t>(r) * rowLength_ + u;
+                        // The same row of the next column block, read after this block.
+                        const int nAhead = std::max(0, std::min(kTileColumns, dstSize_.width - u - kTileColumns));
                         detail::remapRow8u(s.data, L, &offsets_[at], &fractions_[at], n,
-                                           d.ptr(r) + static_cast<size_t>(u) * L.channels);
+                                           d.ptr(r) + static_cast<size_t>(u) * L.channels,
+                                           nAhead > 0 ? &offsets_[at + kTileColumns] : nullptr, nAhead);
                     }
                 }
             }
@@ -220,26 +224,40 @@ public:
         const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
         const detail::ViewGeometry& g = camera_.geometry();
         // Tiles, as TableUnwarper's, each row of a tile projected, encoded and interpolated.
+        // The entries of the tile's next column block are computed one block ahead, so that
+        // its source is prefetched while this one is interpolated (as TableUnwarper does).
         const int tiles = (size.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             const int n = paddedLength(kTileColumns);
             std::vector<float> coordinates(2 * n, -1.f);
-            std::vector<int> offsets(n);
-            std::vector<uint16_t> fractions(n);
+            std::vector<int> offsets(2 * kTileRows * n);
+            std::vector<uint16_t> fractions(offsets.size());
+            // Block b's entries of the tile's row k are at slot(b % 2, k).
+            auto slot = [&](int parity, int k) { return (parity * kTileRows + k) * n; };
+            auto encode = [&](int r, int u, int count, int at) {
+                detail::projectViewRow32(g, r, u, count, coordinates.data(), coordinates.data() + n);
+                detail::encodeRow(coordinates.data(), coordinates.data() + n, count, L,
+                                  &offsets[at], &fractions[at]);
+            };
             for (int tile = range.start; tile < range.end; ++tile)
             {
-                const int rowEnd = std::min(size.height, (tile + 1) * kTileRows);
-                for (int u = 0; u < size.width; u += kTileColumns)
+                const int rowStart = tile * kTileRows;
+                const int rowEnd = std::min(size.height, rowStart + kTileRows);
+                for (int r = rowStart; r < rowEnd; ++r)
+                    encode(r, 0, std::min(kTileColumns, size.width), slot(0, r - rowStart));
+                for (int b = 0, u = 0; u < size.width; ++b, u += kTileColumns)
                 {
                     const int count = std::min(kTileColumns, size.width - u);
-                    for (int r = tile * kTileRows; r < rowEnd; ++r)
+                    const int next = u + kTileColumns;
+                    const int nextCount = next < size.width ? std::min(kTileColumns, size.width - next) : 0;
+                    for (int r = rowStart; r < rowEnd; ++r)
                     {
-                        detail::projectViewRow32(g, r, u, count, coordinates.data(),
-                                                 coordinates.data() + n);
-                        detail::encodeRow(coordinates.data(), coordinates.data() + n, count, L,
-                                          offsets.data(), fractions.data());
-                        detail::remapRow8u(s.data, L, offsets.data(), fractions.data(), count,
-                                           d.ptr(r) + static_cast<size_t>(u) * L.channels);
+                        const int here = slot(b % 2, r - rowStart), ahead = slot((b + 1) % 2, r - rowStart);
+                        if (nextCount > 0)
+                            encode(r, next, nextCount, ahead);
+                        detail::remapRow8u(s.data, L, &offsets[here], &fractions[here], count,
+                                           d.ptr(r) + static_cast<size_t>(u) * L.channels,
+                                           &offsets[ahead], nextCount);
                     }
                 }
             }
@@ -286,27 +304,32 @@ void initUnwarpMaps(InputArray K, InputArray D, double xi, InputArray R, InputAr
     const detail::ViewGeometry& g = camera.geometry();
     parallel_for_(Range(0, size.height), [&](const Range& rows) {
         const int n = paddedLength(size.width);
-        AutoBuffer<double> coordinates(2 * n);
-        const double* x = coordinates.data();
-        const double* y = coordinates.data() + n;
+        // Computed in double precision throughout; CV_32FC1 rows are stored straight into the
+        // maps (one pass over their memory), the others through a row buffer.
+        AutoBuffer<double> coordinates(m1type == CV_16SC2 ? 2 * n : 0);
+        AutoBuffer<float> coordinatesF(m1type == CV_32FC2 ? 2 * n : 0);
         for (int r = rows.start; r < rows.end; ++r)
         {
-            detail::projectViewRow64(g, r, 0, size.width, coordinates.data(), coordinates.data() + n);
             if (m1type == CV_32FC1)
             {
-                float* mx = m1.ptr<float>(r);
-                float* my = m2.ptr<float>(r);
-                for (int u = 0; u < size.width; ++u)
-                    mx[u] = static_cast<float>(x[u]), my[u] = static_cast<float>(y[u]);
+                detail::projectViewRow64to32(g, r, 0, size.width, m1.ptr<float>(r), m2.ptr<float>(r));
             }
             else if (m1type == CV_32FC2)
             {
+                const float* x = coordinatesF.data();
+                const float* y = coordinatesF.data() + n;
+                detail::projectViewRow64to32(g, r, 0, size.width, coordinatesF.data(),
+                                             coordinatesF.data() + n);
                 float* mxy = m1.ptr<float>(r);
                 for (int u = 0; u < size.width; ++u)
-                    mxy[2 * u] = static_cast<float>(x[u]), mxy[2 * u + 1] = static_cast<float>(y[u]);
+                    mxy[2 * u] = x[u], mxy[2 * u + 1] = y[u];
             }
             else
             {
+                const double* x = coordinates.data();
+                const double* y = coordinates.data() + n;
+                detail::projectViewRow64(g, r, 0, size.width, coordinates.data(),
+                                         coordinates.data() + n);
                 detail::fixedPointRow(x, y, size.width, m1.ptr<short>(r), m2.ptr<uint16_t>(r));
             }
         }

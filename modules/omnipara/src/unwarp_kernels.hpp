@@ -48,8 +48,9 @@ struct SourceLayout
 {
     int width = 0, height = 0, channels = 1;
     int step = 0;  ///< bytes from one row to the next
-    /// The last column x0 whose neighbourhood the kernels load whole: they read 2 bytes
-    /// (1 channel) or 8 bytes (3 or 4: two bytes past the right neighbour for 3) from x0.
+    /// The last column x0 whose neighbourhood the kernels load whole: they read 4 bytes
+    /// (1 channel: two past the right neighbour) or 8 bytes (3 or 4: two bytes past the right
+    /// neighbour for 3) from x0.
     int lastWholeX = -1;
 };
 

@@ -21,11 +21,13 @@ namespace detail {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
 /// Source coordinates (x[k], y[k]) of the view pixels (u0 + k, row), k < n; (-1, -1) where the
-/// ray does not project or leaves the field of view. u0 is a multiple of kRowPadding, and x and
-/// y hold paddedLength(n) values.
+/// ray does not project or leaves the field of view. x and y hold paddedLength(n) values.
 void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y);
-/// The same in single precision, for the views computed on the fly.
+/// The same in single precision, for the views computed on the fly; writes exactly n values.
 void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
+/// Computed in double precision as projectViewRow64, stored as float: the CV_32F maps, written
+/// straight into their rows (exactly n values).
+void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
 
 /// The CV_16SC2 and CV_16UC1 maps of the coordinates, as cv::convertMaps makes them: the
 /// coordinates rounded to 1/32 pixel, their integer parts (saturated) and the fraction index
@@ -38,9 +40,10 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, i
                uint16_t* fractions);
 
 /// Bilinear interpolation of an 8-bit image with src.channels channels (1, 3 or 4) at n table
-/// entries, zero outside: dst receives n pixels.
+/// entries, zero outside: dst receives n pixels. The first nAhead entries of `ahead` (those that
+/// the next call will read, or none) are prefetched on the way.
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst);
+                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
@@ -94,37 +97,160 @@ struct CameraConstants
     }
 };
 
-/// The unified projection of cv::omnidir of the camera-frame rays (X, Y, Z), see unwarp.hpp.
-template <typename T, typename V>
-inline void projectRays(const CameraConstants<T>& c, const V& X, const V& Y, const V& Z, T* xOut,
-                        T* yOut)
+/// 1 / sqrt(q) and 1 / a, from the AVX-512 estimates (14 bits) and one Newton step: a relative
+/// error near 2^-27, below half a unit in the last place of the float maps, and the division
+/// and square root of a vector of doubles cost a dozen cycles or more each, these a few. (The
+/// other instruction sets divide.) q = 0 gives NaN, a = 0 infinity or NaN: the callers select
+/// those lanes away.
+inline v_float64 inverseSqrt(const v_float64& q)
 {
-    const V r2 = v_fma(X, X, Y * Y);
-    const V rho = v_sqrt(v_fma(Z, Z, r2));
-    // z + xi rho cancels for rays behind the mirror's horizon; there it equals
-    // (xi^2 (x^2 + y^2) + (xi^2 - 1) z^2) / (xi rho - z), which does not. The denominator is
-    // kept as a fraction num / den so that a single division serves both cases.
-    const V behind = Z < c.zero;
-    const V num = v_select(behind, v_fma(c.xi2, r2, (c.xi2 - c.one) * Z * Z), v_fma(c.xi, rho, Z));
-    const V den = v_select(behind, c.xi * rho - Z, c.one);
-    const V valid = (rho > c.zero) & (Z >= rho * c.cosHalfFov) & (num > rho * c.tiny * den);
-    const V inv = den / v_select(valid, num, c.one);
-    V mx = X * inv, my = Y * inv;
-    if (c.distorted)
-    {
-        const V m2 = v_fma(mx, mx, my * my);
-        const V radial = v_fma(v_fma(c.k2, m2, c.k1), m2, c.one);
-        const V mxy = mx * my;
-        const V xd = v_fma(mx, radial, v_fma(c.two * c.p1, mxy, c.p2 * v_fma(c.two * mx, mx, m2)));
-        const V yd = v_fma(my, radial, v_fma(c.two * c.p2, mxy, c.p1 * v_fma(c.two * my, my, m2)));
-        mx = xd, my = yd;
-    }
-    v_store(xOut, v_select(valid, v_fma(c.fx, mx, v_fma(c.s, my, c.cx)), c.minusOne));
-    v_store(yOut, v_select(valid, v_fma(c.fy, my, c.cy), c.minusOne));
+#if CV_AVX512_SKX
+    const v_float64 half = vx_setall_f64(0.5) * q, threeHalves = vx_setall_f64(1.5);
+    const v_float64 y(_mm512_rsqrt14_pd(q.val));
+    return y * v_fma(vx_setzero_f64() - half, y * y, threeHalves);
+#else
+    return vx_setall_f64(1.) / v_sqrt(q);
+#endif
+}
+inline v_float32 inverseSqrt(const v_float32& q)
+{
+#if CV_AVX512_SKX
+    const v_float32 y(_mm512_rsqrt14_ps(q.val));
+    return y * v_fma(vx_setall_f32(-0.5f) * q, y * y, vx_setall_f32(1.5f));
+#else
+    return vx_setall_f32(1.f) / v_sqrt(q);
+#endif
+}
+inline v_float64 reciprocal(const v_float64& a)
+{
+#if CV_AVX512_SKX
+    const v_float64 one = vx_setall_f64(1.);
+    const v_float64 r(_mm512_rcp14_pd(a.val));
+    return v_fma(r, v_fma(vx_setzero_f64() - a, r, one), r);
+#else
+    return vx_setall_f64(1.) / a;
+#endif
+}
+inline v_float32 reciprocal(const v_float32& a)
+{
+#if CV_AVX512_SKX
+    const v_float32 r(_mm512_rcp14_ps(a.val));
+    return v_fma(r, v_fma(vx_setzero_f32() - a, r, vx_setall_f32(1.f)), r);
+#else
+    return vx_setall_f32(1.f) / a;
+#endif
 }
 
-template <typename T>
-void projectViewRow(const ViewGeometry& g, int row, int u0, int n, T* xOut, T* yOut)
+/// Stores a vector of the projection's precision as the output's: as is, or doubles as floats.
+inline void storeAs(double* out, const v_float64& v) { v_store(out, v); }
+inline void storeAs(float* out, const v_float32& v) { v_store(out, v); }
+inline void storeAs(float* out, const v_float64& v) { v_store_low(out, v_cvt_f32(v)); }
+
+/// The unified projection of cv::omnidir of the camera-frame rays (X[k], Y[k], Z[k]), k < K,
+/// see unwarp.hpp, stored at xOut + k lanes. K vectors at once give the processor independent
+/// work to overlap the latencies of the reciprocal and square root estimates.
+template <int K, typename T, typename V, typename Out>
+inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, const V* Z, Out* xOut,
+                        Out* yOut)
+{
+    V r2[K], rho[K], num[K], inv[K], valid[K];  // inv: 1 / (z + xi rho)
+    bool front = true;
+    for (int k = 0; k < K; ++k)
+    {
+        r2[k] = v_fma(X[k], X[k], Y[k] * Y[k]);
+        const V q = v_fma(Z[k], Z[k], r2[k]);
+        rho[k] = q * inverseSqrt(q);  // NaN for the zero ray, which the comparisons reject
+        front = front && v_check_all(Z[k] >= c.zero);
+    }
+    if (front)  // the common case, every ray in front of the mirror's horizon
+    {
+        for (int k = 0; k < K; ++k)
+        {
+            num[k] = v_fma(c.xi, rho[k], Z[k]);
+            valid[k] = (Z[k] >= rho[k] * c.cosHalfFov) & (num[k] > rho[k] * c.tiny);
+            inv[k] = reciprocal(v_select(valid[k], num[k], c.one));
+        }
+    }
+    else
+    {
+        for (int k = 0; k < K; ++k)
+        {
+            // z + xi rho cancels for rays behind the mirror's horizon; there it equals
+            // (xi^2 (x^2 + y^2) + (xi^2 - 1) z^2) / (xi rho - z), which does not. The
+            // denominator is kept as a fraction num / den so that one reciprocal serves both.
+            const V behind = Z[k] < c.zero;
+            num[k] = v_select(behind, v_fma(c.xi2, r2[k], (c.xi2 - c.one) * Z[k] * Z[k]),
+                              v_fma(c.xi, rho[k], Z[k]));
+            const V d = v_select(behind, c.xi * rho[k] - Z[k], c.one);
+            valid[k] = (Z[k] >= rho[k] * c.cosHalfFov) & (num[k] > rho[k] * c.tiny * d);
+            inv[k] = d * reciprocal(v_select(valid[k], num[k], c.one));
+        }
+    }
+    for (int k = 0; k < K; ++k)
+    {
+        V mx = X[k] * inv[k], my = Y[k] * inv[k];
+        if (c.distorted)
+        {
+            const V m2 = v_fma(mx, mx, my * my);
+            const V radial = v_fma(v_fma(c.k2, m2, c.k1), m2, c.one);
+            const V mxy = mx * my;
+            const V xd = v_fma(mx, radial, v_fma(c.two * c.p1, mxy, c.p2 * v_fma(c.two * mx, mx, m2)));
+            const V yd = v_fma(my, radial, v_fma(c.two * c.p2, mxy, c.p1 * v_fma(c.two * my, my, m2)));
+            mx = xd, my = yd;
+        }
+        storeAs(xOut + k * V::nlanes, v_select(valid[k], v_fma(c.fx, mx, v_fma(c.s, my, c.cx)), c.minusOne));
+        storeAs(yOut + k * V::nlanes, v_select(valid[k], v_fma(c.fy, my, c.cy), c.minusOne));
+    }
+}
+
+/// Projects the rays ray(k, X, Y, Z) of the vectors k = 0, lanes, 2 lanes, ... < n, two at once.
+template <typename T, typename Ray, typename Out>
+inline void projectRaysOf(const CameraConstants<T>& camera, const Ray& ray, int n, Out* xOut,
+                          Out* yOut)
+{
+    using V = typename Wide<T>::V;
+    const int lanes = V::nlanes;
+    int k = 0;
+    for (; k + 2 * lanes <= n; k += 2 * lanes)
+    {
+        V X[2], Y[2], Z[2];
+        ray(k, X[0], Y[0], Z[0]);
+        ray(k + lanes, X[1], Y[1], Z[1]);
+        projectRays<2>(camera, X, Y, Z, xOut + k, yOut + k);
+    }
+    for (; k < n; k += lanes)
+    {
+        V X, Y, Z;
+        ray(k, X, Y, Z);
+        projectRays<1>(camera, &X, &Y, &Z, xOut + k, yOut + k);
+    }
+}
+
+template <typename T, typename Out>
+void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOut, Out* yOut);
+
+/// Computes in T, stores in Out: whole vectors straight into x and y, a last partial one
+/// through a buffer, so that exactly n values are written.
+template <typename T, typename Out>
+void projectViewRow(const ViewGeometry& g, int row, int u0, int n, Out* x, Out* y)
+{
+    using V = typename Wide<T>::V;
+    const int whole = n / V::nlanes * V::nlanes;
+    if (whole > 0)
+        projectViewRowWhole<T>(g, row, u0, whole, x, y);
+    if (whole < n)
+    {
+        Out bx[V::nlanes], by[V::nlanes];
+        projectViewRowWhole<T>(g, row, u0 + whole, n - whole, bx, by);
+        std::copy(bx, bx + n - whole, x + whole);
+        std::copy(by, by + n - whole, y + whole);
+    }
+}
+
+/// The view's source coordinates of pixels (u0 + k, row) for k < n rounded up to whole
+/// vectors, which x and y must hold.
+template <typename T, typename Out>
+void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOut, Out* yOut)
 {
     using W = Wide<T>;
     using V = typename W::V;
@@ -152,12 +278,12 @@ void projectViewRow(const ViewGeometry& g, int row, int u0, int n, T* xOut, T* y
             }
             at0[i] = W::all(a), perU[i] = W::all(b);
         }
-        for (int k = 0; k < n; k += lanes)
-        {
+        auto ray = [&](int k, V& X, V& Y, V& Z) {
             const V vu = laneOffsets + W::all(u0 + k);
-            projectRays(camera, v_fma(vu, perU[0], at0[0]), v_fma(vu, perU[1], at0[1]),
-                        v_fma(vu, perU[2], at0[2]), xOut + k, yOut + k);
-        }
+            X = v_fma(vu, perU[0], at0[0]), Y = v_fma(vu, perU[1], at0[1]);
+            Z = v_fma(vu, perU[2], at0[2]);
+        };
+        projectRaysOf(camera, ray, n, xOut, yOut);
         return;
     }
 
@@ -172,8 +298,7 @@ void projectViewRow(const ViewGeometry& g, int row, int u0, int n, T* xOut, T* y
         R[k] = W::all(Rinv[k]);
     const V pPerU = W::all(Ki[0]), qPerU = W::all(Ki[3]), pAt0 = W::all(pRow), qAt0 = W::all(qRow);
     const V four = W::all(4);
-    for (int k = 0; k < n; k += lanes)
-    {
+    auto ray = [&](int k, V& X, V& Y, V& Z) {
         const int u = u0 + k;
         const V vu = laneOffsets + W::all(u);
         V a, b, c;  // the ray in the view frame
@@ -198,10 +323,11 @@ void projectViewRow(const ViewGeometry& g, int row, int u0, int n, T* xOut, T* y
             const V q = v_fma(vu, qPerU, qAt0);
             a = four * p, b = v_fma(p, p, q * q) - four, c = four * q;
         }
-        projectRays(camera, v_fma(R[0], a, v_fma(R[1], b, R[2] * c)),
-                    v_fma(R[3], a, v_fma(R[4], b, R[5] * c)),
-                    v_fma(R[6], a, v_fma(R[7], b, R[8] * c)), xOut + k, yOut + k);
-    }
+        X = v_fma(R[0], a, v_fma(R[1], b, R[2] * c));
+        Y = v_fma(R[3], a, v_fma(R[4], b, R[5] * c));
+        Z = v_fma(R[6], a, v_fma(R[7], b, R[8] * c));
+    };
+    projectRaysOf(camera, ray, n, xOut, yOut);
 }
 
 /// (32 - f, f) repeated, as 16-bit and as 8-bit pairs: the weights of two neighbours at the
@@ -396,16 +522,151 @@ void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, con
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i);
 }
 
+#if CV_AVX512_SKX
+// AVX-512: gathers fetch the neighbourhoods of 8 or 16 pixels at once (two rows, each pixel's
+// left and right neighbours in one 64- or 32-bit element), and each pixel's weights are
+// spread over its lanes by byte shuffles. Same sums as the kernels above, bit for bit: the
+// horizontal pairs first, t_l (32 - fx) + t_r fx, then the vertical pair with (32 - fy, fy).
+
+/// Asks for the two source rows of a table entry ahead of their use: the gathers wait on every
+/// first touch of a source line otherwise (measured: 10 to 25 % of a frame here).
+inline void prefetchNeighbourhood(const uint8_t* src, int step, int offset)
+{
+    const char* p = reinterpret_cast<const char*>(src) + std::max(offset, 0);
+    _mm_prefetch(p, _MM_HINT_T0);
+    _mm_prefetch(p + step, _MM_HINT_T0);
+}
+
+/// The pixels' left and right bytes of each channel side by side, per 64-bit element: 4
+/// channels (l0 r0 l1 r1 l2 r2 l3 r3) or 3 and two spare bytes.
+template <int cn>
+inline __m512i pairChannels(const __m512i& v)
+{
+    const __m512i order = cn == 4 ? _mm512_set4_epi32(0x0f0b0e0a, 0x0d090c08, 0x07030602, 0x05010400)
+                                  : _mm512_set4_epi32(0x0f0e0d0a, 0x0c090b08, 0x07060502, 0x04010300);
+    return _mm512_shuffle_epi8(v, order);
+}
+
+/// 8 pixels whose entries are all whole inside, as 8 x 4 bytes (3 channels: the 4th is spare).
+template <int cn>
+inline __m256i bilinear8(const uint8_t* src, int step, const int* ofs, const uint16_t* fr)
+{
+    const __m256i index = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ofs));
+    const __m512i top = _mm512_i32gather_epi64(index, src, 1);
+    const __m512i bottom = _mm512_i32gather_epi64(index, src + step, 1);
+    // One 64-bit element per pixel: bytes 0-1 (32 - fx, fx), bytes 4-7 the 16-bit (32 - fy, fy).
+    const __m512i f = _mm512_cvtepu16_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(fr)));
+    const __m512i fx = _mm512_and_si512(f, _mm512_set1_epi64(31)), fy = _mm512_srli_epi64(f, 5);
+    const __m512i thirtyTwo = _mm512_set1_epi64(32);
+    const __m512i wx = _mm512_or_si512(_mm512_slli_epi64(fx, 8), _mm512_sub_epi64(thirtyTwo, fx));
+    const __m512i wy = _mm512_or_si512(_mm512_slli_epi64(fy, 48),
+                                       _mm512_slli_epi64(_mm512_sub_epi64(thirtyTwo, fy), 32));
+    const __m512i w = _mm512_or_si512(wx, wy);
+    const __m512i wxLanes = _mm512_shuffle_epi8(w, _mm512_set4_epi32(0x09080908, 0x09080908,
+                                                                      0x01000100, 0x01000100));
+    const __m512i wyEven = _mm512_shuffle_epi8(w, _mm512_set1_epi32(0x07060504));
+    const __m512i wyOdd = _mm512_shuffle_epi8(w, _mm512_set1_epi32(0x0f0e0d0c));
+    // Per channel t_l (32 - fx) + t_r fx, and the same of the bottom row (at most 8160).
+    const __m512i ht = _mm512_maddubs_epi16(pairChannels<cn>(top), wxLanes);
+    const __m512i hb = _mm512_maddubs_epi16(pairChannels<cn>(bottom), wxLanes);
+    // Each 128-bit lane holds pixels 2k and 2k + 1: (top, bottom) pairs of each, then
+    // top (32 - fy) + bottom fy.
+    const __m512i half = _mm512_set1_epi32(512);
+    const __m512i even = _mm512_srai_epi32(
+            _mm512_add_epi32(_mm512_madd_epi16(_mm512_unpacklo_epi16(ht, hb), wyEven), half), 10);
+    const __m512i odd = _mm512_srai_epi32(
+            _mm512_add_epi32(_mm512_madd_epi16(_mm512_unpackhi_epi16(ht, hb), wyOdd), half), 10);
+    // packus keeps each lane's pixels 2k, 2k + 1 in order.
+    return _mm512_cvtepi16_epi8(_mm512_packus_epi32(even, odd));
+}
+
+template <int cn>
+void remapRowColorAvx512(const uint8_t* src, const SourceLayout& L, const int* ofs,
+                         const uint16_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
+{
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+    {
+        if (i < nAhead)
+            prefetchNeighbourhood(src, L.step, ahead[i]);
+        const __m256i index = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ofs + i));
+        if (_mm256_movemask_ps(_mm256_castsi256_ps(index)))  // an entry not whole inside
+        {
+            for (int k = 0; k < 8; ++k)
+                remapPixelScalar(src, L, ofs[i + k], fr[i + k], dst + (i + k) * cn);
+            continue;
+        }
+        const __m256i pixels = bilinear8<cn>(src, L.step, ofs + i, fr + i);
+        if (cn == 4)
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + i * cn), pixels);
+        else
+        {
+            // Drop the spare bytes: 12 per 128-bit lane, then the lanes joined, 24 bytes stored.
+            const __m256i packed = _mm256_shuffle_epi8(
+                    pixels, _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,
+                                             0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1));
+            const __m256i joined =
+                    _mm256_permutevar8x32_epi32(packed, _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 7, 7));
+            _mm256_mask_storeu_epi8(dst + i * cn, 0x00ffffff, joined);
+        }
+    }
+    for (; i < n; ++i)
+        remapPixelScalar(src, L, ofs[i], fr[i], dst + i * cn);
+}
+
+/// One channel, 16 pixels at a time: a 32-bit gather per row reads the left and right
+/// neighbours (and two bytes more, which lastWholeX leaves room for).
+void remapRowGrayAvx512(const uint8_t* src, const SourceLayout& L, const int* ofs,
+                        const uint16_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
+{
+    const __m512i mask5 = _mm512_set1_epi32(31), thirtyTwo = _mm512_set1_epi32(32);
+    const __m512i half = _mm512_set1_epi32(512);
+    int i = 0;
+    for (; i + 16 <= n; i += 16)
+    {
+        if (i < nAhead)
+            prefetchNeighbourhood(src, L.step, ahead[i]);
+        const __m512i index = _mm512_loadu_si512(ofs + i);
+        if (_mm512_movepi32_mask(index))
+        {
+            for (int k = 0; k < 16; ++k)
+                remapPixelScalar(src, L, ofs[i + k], fr[i + k], dst + i + k);
+            continue;
+        }
+        const __m512i top = _mm512_i32gather_epi32(index, src, 1);
+        const __m512i bottom = _mm512_i32gather_epi32(index, src + L.step, 1);
+        const __m512i f =
+                _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(fr + i)));
+        const __m512i fx = _mm512_and_si512(f, mask5), fy = _mm512_srli_epi32(f, 5);
+        // (32 - fx, fx, 0, 0): the two spare bytes of each element weigh nothing.
+        const __m512i wx = _mm512_or_si512(_mm512_slli_epi32(fx, 8), _mm512_sub_epi32(thirtyTwo, fx));
+        const __m512i wy = _mm512_or_si512(_mm512_slli_epi32(fy, 16), _mm512_sub_epi32(thirtyTwo, fy));
+        const __m512i ht = _mm512_maddubs_epi16(top, wx), hb = _mm512_maddubs_epi16(bottom, wx);
+        const __m512i pairs = _mm512_or_si512(ht, _mm512_slli_epi32(hb, 16));
+        const __m512i sums =
+                _mm512_srai_epi32(_mm512_add_epi32(_mm512_madd_epi16(pairs, wy), half), 10);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + i), _mm512_cvtepi32_epi8(sums));
+    }
+    for (; i < n; ++i)
+        remapPixelScalar(src, L, ofs[i], fr[i], dst + i);
+}
+#endif  // CV_AVX512_SKX
+
 }  // namespace
 
 void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y)
 {
-    projectViewRow<double>(g, row, u0, n, x, y);
+    projectViewRowWhole<double>(g, row, u0, n, x, y);
 }
 
 void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
     projectViewRow<float>(g, row, u0, n, x, y);
+}
+
+void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
+{
+    projectViewRow<double>(g, row, u0, n, x, y);
 }
 
 void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions)
@@ -477,8 +738,19 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int
 }
 
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst)
+                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
+#if CV_AVX512_SKX
+    switch (layout.channels)
+    {
+    case 1: remapRowGrayAvx512(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
+    case 3: remapRowColorAvx512<3>(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
+    default: remapRowColorAvx512<4>(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
+    }
+    return;
+#else
+    (void)ahead, (void)nAhead;
+#endif
     switch (layout.channels)
     {
     case 1: remapRowGray(src, layout, offsets, fractions, n, dst); break;

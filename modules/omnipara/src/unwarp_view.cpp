@@ -185,6 +185,11 @@ void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, f
     CV_CPU_DISPATCH(projectViewRow32, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
 }
 
+void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
+{
+    CV_CPU_DISPATCH(projectViewRow64to32, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
+}
+
 void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions)
 {
     CV_CPU_DISPATCH(fixedPointRow, (x, y, n, xy, fractions), CV_CPU_DISPATCH_MODES_ALL);
@@ -197,9 +202,9 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, i
 }
 
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst)
+                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
-    CV_CPU_DISPATCH(remapRow8u, (src, layout, offsets, fractions, n, dst),
+    CV_CPU_DISPATCH(remapRow8u, (src, layout, offsets, fractions, n, dst, ahead, nAhead),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
