@@ -1,8 +1,9 @@
 // Google Benchmark of the unwarping (unwarp.hpp) beside its references, in one run so that the
 // ratios mean something on a shared machine: building the maps (ours against
-// cv::omnidir::initUndistortRectifyMap), and one frame (Unwarper::apply from CV_32FC1 maps,
-// cv::remap with CV_32FC1 and with CV_16SC2 maps, the createView Unwarper re-aimed before every
-// frame and not, and a memcpy of the output's bytes as the floor).
+// cv::omnidir::initUndistortRectifyMap, and writing the maps' bytes as the floor), and one
+// frame (Unwarper::apply from CV_32FC1 maps, cv::remap with CV_32FC1 and with CV_16SC2 maps,
+// the createView Unwarper re-aimed before every frame and not, and a memcpy of the output's
+// bytes as the floor).
 //
 // Camera: f = 500, mirror center (1023.5, 1023.5), xi = 1, no distortion, 220 degrees, a
 // 2048x2048 random source. Views: 1920x1080 perspective of 90 degrees, tilted 45 degrees off
@@ -122,6 +123,21 @@ void BM_Maps_omnidir(benchmark::State& state, const Camera& cam, const View& v)
     state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(v.size.area()) * 8);
 }
 
+/// The floor of building CV_32FC1 maps: writing their bytes (two float planes of the view).
+void BM_Maps_write(benchmark::State& state, const Camera&, const View& v)
+{
+    cv::Mat x(v.size, CV_32FC1), y(v.size, CV_32FC1);
+    for (auto _ : state)
+    {
+        x.setTo(cv::Scalar::all(-1));
+        y.setTo(cv::Scalar::all(-1));
+        benchmark::DoNotOptimize(x.data);
+        benchmark::DoNotOptimize(y.data);
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(v.size.area()) * 8);
+}
+
 // ---- one frame
 
 void BM_Frame_omnipara(benchmark::State& state, const Camera& cam, const View& v, int type)
@@ -229,13 +245,22 @@ public:
     void ReportRuns(const std::vector<Run>& reports) override
     {
         for (const Run& run : reports)
-            if (!run.error_occurred &&
-                (run.run_type == Run::RT_Iteration ? run.repetitions <= 1
-                                                   : run.aggregate_name == "median"))
+        {
+            if (run.error_occurred)
+                continue;
+            const bool single = run.run_type == Run::RT_Iteration && run.repetitions <= 1;
+            if (single || (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median"))
                 realMs[baseName(run.benchmark_name())] = run.GetAdjustedRealTime();
+            if (single || (run.run_type == Run::RT_Aggregate && run.aggregate_name == "min"))
+                cpuMs[baseName(run.benchmark_name())] = run.GetAdjustedCPUTime();
+        }
         ConsoleReporter::ReportRuns(reports);
     }
     std::map<std::string, double> realMs;
+    /// The least CPU time of the calling thread over the repetitions: with
+    /// OPENCV_FOR_THREADS_NUM=1 the work of a frame, which a machine loaded by others stretches
+    /// less than the real time (it takes the processor from us, and real time counts the wait).
+    std::map<std::string, double> cpuMs;
 
 private:
     /// The name without the suffixes that Google Benchmark adds ("/repeats:3", "/real_time",
@@ -249,16 +274,19 @@ private:
 
 void printRatios(const RecordingReporter& reporter)
 {
-    std::map<std::string, double> t = reporter.realMs;
+    std::map<std::string, double> t = reporter.realMs, c = reporter.cpuMs;
     auto ratio = [&](const std::string& a, const std::string& b, const char* label) {
-        if (t.count(a) && t.count(b) && t[b] > 0)
-            std::printf("  %-44s %-40s %7.2f\n", a.c_str(), label, t[a] / t[b]);
+        if (t.count(a) && t.count(b) && t[b] > 0 && c.count(a) && c.count(b) && c[b] > 0)
+            std::printf("  %-44s %-36s %7.2f %7.2f\n", a.c_str(), label, t[a] / t[b], c[a] / c[b]);
     };
-    std::printf("\nRatios of median real time per iteration, from the runs above (< 1: the first "
-                "is faster):\n");
+    std::printf("\nRatios from the runs above (< 1: the first is faster), of the median real time "
+                "and of the least CPU time\n(the second is the work per frame when "
+                "OPENCV_FOR_THREADS_NUM=1; with threads it counts the calling thread only):\n"
+                "  %-44s %-36s %7s %7s\n", "", "", "real", "cpu");
     for (const View& v : views())
     {
         ratio("BM_Maps/omnipara/" + v.name, "BM_Maps/omnidir/" + v.name, "/ omnidir maps");
+        ratio("BM_Maps/omnipara/" + v.name, "BM_Maps/write/" + v.name, "/ writing the maps' bytes");
         for (int type : {CV_8UC1, CV_8UC3, CV_8UC4})
         {
             const std::string tail = "/" + typeName(type) + "/" + v.name;
@@ -269,6 +297,7 @@ void printRatios(const RecordingReporter& reporter)
             ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/remap_32F" + tail, "/ remap 32F maps");
             ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/view_fixed" + tail,
                   "/ same view not re-aimed");
+            ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/omnipara" + tail, "/ Unwarper from maps");
             ratio("BM_Frame/view_fixed" + tail, "BM_Frame/omnipara" + tail, "/ Unwarper from maps");
             ratio("BM_Frame/omnipara" + tail, "BM_Frame/memcpy" + tail, "/ memcpy of the output");
         }
@@ -288,6 +317,9 @@ int main(int argc, char** argv)
     {
         benchmark::RegisterBenchmark(("BM_Maps/omnipara/" + v.name).c_str(), BM_Maps_omnipara, cam,
                                      v)
+                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
+                ->ReportAggregatesOnly(true);
+        benchmark::RegisterBenchmark(("BM_Maps/write/" + v.name).c_str(), BM_Maps_write, cam, v)
                 ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
         benchmark::RegisterBenchmark(("BM_Maps/omnidir/" + v.name).c_str(), BM_Maps_omnidir, cam, v)
