@@ -40,6 +40,8 @@ double angleDeg(const cv::Vec3d& a, const cv::Vec3d& b)
 struct PlaneScene
 {
     cv::Matx33d K;
+    cv::Vec4d D = cv::Vec4d(0, 0, 0, 0);  ///< the camera's lens distortion (k1, k2, p1, p2)
+    double xi = 1;                        ///< and its xi (the unified model)
     cv::Vec3d N, u1, u2;
     std::vector<cv::Mat> lines;
     std::vector<int> groups;
@@ -73,7 +75,7 @@ void addFamily(PlaneScene& s, const cv::Vec3d& u, const cv::Vec3d& w, int label,
         if (X.size() < 5)
             continue;
         cv::Mat pixels;
-        op::projectPoints(X, pixels, s.K);
+        op::projectPoints(X, pixels, s.K, s.D, s.xi);
         pixels = pixels.reshape(1, static_cast<int>(X.size())).clone();
         for (int i = 0; i < pixels.rows; ++i)
             for (int c = 0; c < 2; ++c)
@@ -86,10 +88,13 @@ void addFamily(PlaneScene& s, const cv::Vec3d& u, const cv::Vec3d& w, int label,
 /// A plane tilted `tilt` degrees from facing the camera's +z, with families meeting at
 /// `between` degrees (not 90, so nothing can lean on perpendicularity).
 PlaneScene planeScene(double sigma, cv::RNG& rng, double tilt = 25, double between = 70,
-                      int perFamily = 6, int points = 40)
+                      int perFamily = 6, int points = 40, const cv::Vec4d& D = cv::Vec4d(0, 0, 0, 0),
+                      double xi = 1)
 {
     PlaneScene s;
     s.K = op::composeCameraMatrix(150, cv::Point2d(320.4, 239.7));
+    s.D = D;
+    s.xi = xi;
     s.N = rotate(cv::Vec3d(0, 0, -1), cv::Vec3d(tilt * CV_PI / 180, 0.3 * tilt * CV_PI / 180, 0));
     const cv::Vec3d e1 = cv::normalize(cv::Vec3d(1, 0, 0) - cv::Vec3d(1, 0, 0).dot(s.N) * s.N);
     const cv::Vec3d e2 = s.N.cross(e1);
@@ -415,6 +420,170 @@ TEST(GroupParallelLineImages, FindsTheFamiliesWithoutLabels)
     params.maxGroups = 0;
     EXPECT_EQ(op::groupParallelLineImages(lines, s.K, groups, cv::noArray(), params), 0);
     EXPECT_EQ(cv::countNonZero(groups == -1), static_cast<int>(lines.size()));
+}
+
+// ---------------------------------------------------------------------------------------------
+// A camera with lens distortion and xi != 1 (the unified model), like a real device.
+
+const cv::Vec4d kRealD(-0.06, 0.005, 0.0015, -0.001);
+const double kRealXi = 0.93;
+
+PlaneScene distortedPlaneScene(double sigma, cv::RNG& rng)
+{
+    return planeScene(sigma, rng, 25, 70, 6, 40, kRealD, kRealXi);
+}
+
+TEST(RectifyDistorted, ExactWithoutNoiseThroughDistortionAndXi)
+{
+    cv::RNG rng(1);
+    const PlaneScene s = distortedPlaneScene(0, rng);
+    ASSERT_GE(s.lines.size(), 8u);
+    for (int flags : {0, static_cast<int>(op::PLANE_CLOSED_FORM)})
+    {
+        SCOPED_TRACE(flags);
+        cv::Mat normal, vps, horizon = cv::Mat::eye(3, 3, CV_64F), stdDev;
+        const double rms = op::estimatePlaneOrientation(s.lines, s.groups, s.K, s.D, s.xi, normal,
+                                                        stdDev, vps, horizon, flags);
+        EXPECT_LT(rms, 1e-7);
+        EXPECT_LT(angleDeg(toVec(normal), s.N), 1e-6);
+        // The vanishing points through the same camera.
+        ASSERT_EQ(vps.rows, 4);
+        for (int g = 0; g < 2; ++g)
+        {
+            cv::Vec3d u = g == 0 ? s.u1 : s.u2;
+            if (u[2] < 0)
+                u = -u;
+            cv::Mat expected;
+            op::projectPoints(std::vector<cv::Vec3d>{u}, expected, s.K, s.D, s.xi);
+            EXPECT_LT(cv::norm(vps.at<cv::Vec2d>(2 * g) - expected.at<cv::Vec2d>(0)), 1e-5);
+        }
+        // The horizon is no conic through distortion: left empty.
+        EXPECT_TRUE(horizon.empty());
+    }
+    // Ignoring the distortion and xi bends every line image: the ideal camera's fit is off.
+    cv::Mat ignoring;
+    const double rmsIgnoring = op::estimatePlaneOrientation(s.lines, s.groups, s.K, ignoring);
+    EXPECT_GT(angleDeg(toVec(ignoring), s.N), 0.5);
+    EXPECT_GT(rmsIgnoring, 0.1);
+    // An empty D and xi = 1 is the form without them, to the last bit.
+    cv::RNG rng2(1);
+    const PlaneScene ideal = planeScene(0.3, rng2);
+    cv::Mat a, b, sa, sb;
+    const double ra = op::estimatePlaneOrientation(ideal.lines, ideal.groups, ideal.K, a, sa);
+    const double rb = op::estimatePlaneOrientation(ideal.lines, ideal.groups, ideal.K, cv::noArray(),
+                                                   1.0, b, sb);
+    EXPECT_EQ(ra, rb);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(sa, sb, cv::NORM_INF), 0);
+}
+
+TEST(RectifyDistorted, NoisyNormalAsGoodAsWithoutDistortionAndBetterThanIgnoringIt)
+{
+    // The same planes and noise, seen by the ideal camera and by the distorted one: with K, D
+    // and xi the normal is as accurate as the ideal camera's (the distortion moves the pixels,
+    // not the information), and its deviations are honest; with K alone it is biased.
+    const double sigma = 0.5;
+    const int trials = 40;
+    double sumIdeal = 0, sumWith = 0, sumIgnoring = 0, sumPredicted = 0;
+    for (int t = 0; t < trials; ++t)
+    {
+        cv::RNG rngA(100 + t), rngB(100 + t);
+        const PlaneScene ideal = planeScene(sigma, rngA);
+        const PlaneScene dist = distortedPlaneScene(sigma, rngB);
+        cv::Mat nIdeal, nWith, nIgnoring, sd;
+        op::estimatePlaneOrientation(ideal.lines, ideal.groups, ideal.K, nIdeal);
+        op::estimatePlaneOrientation(dist.lines, dist.groups, dist.K, dist.D, dist.xi, nWith, sd);
+        op::estimatePlaneOrientation(dist.lines, dist.groups, dist.K, nIgnoring);
+        sumIdeal += std::pow(angleDeg(toVec(nIdeal), ideal.N), 2);
+        sumWith += std::pow(angleDeg(toVec(nWith), dist.N), 2);
+        sumIgnoring += std::pow(angleDeg(toVec(nIgnoring), dist.N), 2);
+        sumPredicted += std::pow(cv::norm(sd) * 180 / CV_PI, 2);
+    }
+    const double rmsIdeal = std::sqrt(sumIdeal / trials), rmsWith = std::sqrt(sumWith / trials),
+                 rmsIgnoring = std::sqrt(sumIgnoring / trials),
+                 predicted = std::sqrt(sumPredicted / trials);
+    std::printf("normal RMS error (deg): ideal camera %.4f, distorted with D and xi %.4f "
+                "(predicted %.4f), ignoring them %.4f\n", rmsIdeal, rmsWith, predicted,
+                rmsIgnoring);
+    EXPECT_LT(rmsWith, 1.5 * rmsIdeal);
+    EXPECT_GT(rmsWith, rmsIdeal / 1.5);
+    EXPECT_NEAR(predicted, rmsWith, 0.3 * rmsWith);
+    EXPECT_GT(rmsIgnoring, 5 * rmsWith);
+}
+
+TEST(RectifyDistorted, GroupsTheFamiliesThroughDistortionAndXi)
+{
+    cv::RNG rng(4);
+    const PlaneScene s = distortedPlaneScene(0.3, rng);
+    cv::Mat groups, directions;
+    const int count = op::groupParallelLineImages(s.lines, s.K, s.D, s.xi, groups, directions);
+    ASSERT_EQ(count, 2);
+    ASSERT_EQ(groups.total(), s.lines.size());
+    const int first = groups.at<int>(0);
+    for (size_t j = 0; j < s.lines.size(); ++j)
+    {
+        EXPECT_GE(groups.at<int>(static_cast<int>(j)), 0) << j;
+        EXPECT_EQ(groups.at<int>(static_cast<int>(j)) == first, s.groups[j] == s.groups[0]) << j;
+    }
+    for (int g = 0; g < 2; ++g)
+    {
+        const cv::Vec3d u = directions.at<cv::Vec3d>(g);
+        EXPECT_LT(std::min(std::min(angleDeg(u, s.u1), angleDeg(u, -s.u1)),
+                           std::min(angleDeg(u, s.u2), angleDeg(u, -s.u2))), 0.3);
+    }
+    // With K alone the sets' directions are biased (the bent line images still group at the
+    // default tolerance of 0.5 degrees).
+    cv::Mat ignoringGroups, ignoringDirections;
+    ASSERT_EQ(op::groupParallelLineImages(s.lines, s.K, ignoringGroups, ignoringDirections), 2);
+    auto worstError = [&](const cv::Mat& dirs) {
+        double worst = 0;
+        for (int g = 0; g < 2; ++g)
+        {
+            const cv::Vec3d u = dirs.at<cv::Vec3d>(g);
+            worst = std::max(worst, std::min(std::min(angleDeg(u, s.u1), angleDeg(u, -s.u1)),
+                                             std::min(angleDeg(u, s.u2), angleDeg(u, -s.u2))));
+        }
+        return worst;
+    };
+    std::printf("worst set direction error (deg): with D and xi %.4f, ignoring them %.4f\n",
+                worstError(directions), worstError(ignoringDirections));
+    EXPECT_GT(worstError(ignoringDirections), 3 * worstError(directions));
+    // Bad D and xi are refused.
+    EXPECT_THROW(op::groupParallelLineImages(s.lines, s.K, cv::Mat::zeros(1, 3, CV_64F), 1.0,
+                                             groups), cv::Exception);
+    EXPECT_THROW(op::estimatePlaneOrientation(s.lines, s.groups, s.K, s.D, -1.0, groups),
+                 cv::Exception);
+}
+
+TEST(RectifyDistorted, InitRectifyMapsTakesTheDistortionAndXi)
+{
+    cv::RNG rng(7);
+    const PlaneScene s = distortedPlaneScene(0, rng);
+    const cv::Size size(400, 300);
+    const double scale = 120;
+    cv::Mat map1, map2, newK, R;
+    op::initRectifyMaps(s.K, s.D, s.xi, s.N, size, scale, CV_32FC1, map1, map2, 20,
+                        cv::Point2d(0.1, -0.2), 360, newK, R);
+    const cv::Matx33d Rm(R), Km(newK);
+    // The map at a view pixel is the camera pixel of its ray, through D and xi.
+    for (int y : {10, 150, 290})
+        for (int x : {10, 200, 390})
+        {
+            const cv::Vec3d X = Rm.t() * (Km.inv() * cv::Vec3d(x, y, 1));
+            cv::Mat pix;
+            op::projectPoints(std::vector<cv::Vec3d>{X}, pix, s.K, s.D, s.xi);
+            EXPECT_NEAR(map1.at<float>(y, x), pix.at<cv::Vec2d>(0)[0], 1e-3);
+            EXPECT_NEAR(map2.at<float>(y, x), pix.at<cv::Vec2d>(0)[1], 1e-3);
+        }
+    // The maps of initUnwarpMaps with that camera, and not those of the ideal one.
+    cv::Mat u1, u2, i1, i2;
+    op::initUnwarpMaps(s.K, s.D, s.xi, R, newK, size, CV_32FC1, u1, u2);
+    EXPECT_EQ(cv::norm(u1, map1, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(u2, map2, cv::NORM_INF), 0);
+    op::initRectifyMaps(s.K, s.N, size, scale, CV_32FC1, i1, i2, 20, cv::Point2d(0.1, -0.2));
+    EXPECT_GT(cv::norm(i1, map1, cv::NORM_INF), 1.0);
+    EXPECT_THROW(op::initRectifyMaps(s.K, cv::Vec4d(0, 0, 0, 0), std::nan(""), s.N, size, scale,
+                                     CV_32FC1, map1, map2), cv::Exception);
 }
 
 TEST(EstimatePlaneOrientation, RejectsBadInput)

@@ -530,6 +530,60 @@ TEST(RenderGroundTruth, FileIsACameraFileWithTheGroundTruth)
     std::remove(cameraPath.c_str());
 }
 
+TEST(RenderGroundTruth, FileOfADistortedDeviceIsTheCameraFileOfItsDistortion)
+{
+    // The truth of a device with lens distortion is the camera file that writeCameraFile's
+    // (K, D, xi) form writes: the same keys with the same values, read back by readCameraFile's
+    // form with D and xi and refused by the form that returns K alone.
+    const r::Scene scene = r::makeScene("grid");
+    const r::Renderer renderer(scene);
+    r::Device device = smallDevice(160, 40);
+    device.distortion = cv::Vec4d(-0.0512345, 0.0041, 0.0012, -0.0007);
+    const r::Pose pose = scene.posePresets[0];
+    const std::string path = uniquePath("truth.yml.gz"), cameraPath = uniquePath("camera.yml");
+    r::writeGroundTruth(path, device, pose, renderer.groundTruth(device, pose));
+
+    cv::Mat K, D;
+    double xi = 0;
+    cv::Size size;
+    op::readCameraFile(path, K, D, xi, size);
+    EXPECT_EQ(cv::norm(K, cv::Mat(device.cameraMatrix()), cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(D, cv::Mat(device.distortion).t(), cv::NORM_INF), 0);
+    EXPECT_EQ(xi, 1.0);
+    EXPECT_EQ(size, device.imageSize);
+    cv::Mat K2;
+    EXPECT_THROW(op::readCameraFile(path, K2, size), cv::Exception);
+
+    op::writeCameraFile(cameraPath, device.cameraMatrix(), device.distortion, 1.0,
+                        device.imageSize);
+    cv::FileStorage ours(path, cv::FileStorage::READ), module(cameraPath, cv::FileStorage::READ);
+    int keys = 0;
+    for (const cv::FileNode& node : module.root())
+    {
+        const cv::FileNode mine = ours[node.name()];
+        ASSERT_FALSE(mine.empty()) << node.name();
+        ++keys;
+        if (node.isString())
+            EXPECT_EQ(mine.string(), node.string());
+        else if (node.isMap())
+        {
+            cv::Mat a, b;
+            node >> a;
+            mine >> b;
+            ASSERT_EQ(a.size(), b.size()) << node.name();
+            EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0) << node.name();
+        }
+        else
+            EXPECT_EQ(static_cast<double>(mine), static_cast<double>(node)) << node.name();
+    }
+    // camera_model, image_width, image_height, camera_matrix, f, cx, cy, aspect_ratio, skew, xi
+    // and distortion_coefficients.
+    EXPECT_EQ(keys, 11);
+    EXPECT_FALSE(ours["device"].empty());
+    std::remove(path.c_str());
+    std::remove(cameraPath.c_str());
+}
+
 TEST(RenderGroundTruth, OccludedEdgesAreLeftOut)
 {
     // A wall at x = 3 whose top edge (z = 2, y in [-1, 1]) a box at x = 1.5 hides around y = 0

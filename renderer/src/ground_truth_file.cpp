@@ -1,9 +1,16 @@
 // The ground-truth files, written with cv::FileStorage (YAML, JSON or XML by the extension;
-// a .gz suffix compresses). The file opens with the camera in the keys of the camera file
-// that cv::omnipara::writeCameraFile writes (test_renderer.cpp checks that they agree), with
-// the device's true distortion coefficients, so that cv::omnipara::readCameraFile and
-// cv::omnidir users read it as it is.
+// a .gz suffix compresses). The file opens with the camera as cv::omnipara::writeCameraFile
+// writes it, its keys copied from a camera file of the device's K, true distortion
+// coefficients and xi = 1 (test_renderer.cpp checks that they agree), so that the truth and a
+// calibration's output have one format, which cv::omnipara::readCameraFile and cv::omnidir
+// users read as it is.
 #include <opencv2/omnipara.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
 
 #include "device_math.hpp"
 #include "omnipara/renderer.hpp"
@@ -30,16 +37,51 @@ FileStorage openForWriting(const std::string& path)
     return fs;
 }
 
+/// Copies a top-level key of a camera file: a string, a number or a matrix.
+void copyNode(FileStorage& fs, const FileNode& node)
+{
+    const std::string name = node.name();
+    if (node.isString())
+        fs << name << node.string();
+    else if (node.isInt())
+        fs << name << static_cast<int>(node);
+    else if (node.isReal())
+        fs << name << static_cast<double>(node);
+    else if (node.isMap())
+    {
+        Mat m;
+        node >> m;
+        fs << name << m;
+    }
+    else
+        CV_Error(Error::StsError, "writeGroundTruth: unexpected key " + name +
+                                  " in the camera file");
+}
+
 void writeCamera(FileStorage& fs, const Device& device)
 {
     device.validate();
-    fs << "camera_model" << "paracatadioptric";
-    fs << "image_width" << device.imageSize.width << "image_height" << device.imageSize.height;
-    fs << "camera_matrix" << Mat(device.cameraMatrix());
-    fs << "f" << device.f << "cx" << device.center.x << "cy" << device.center.y;
-    fs << "aspect_ratio" << device.aspect << "skew" << device.skew;
-    fs << "xi" << 1.0;
-    fs << "distortion_coefficients" << Mat(Matx14d(device.distortion.val));
+    // The keys of writeCameraFile, from a file of its own in the temporary directory (unique to
+    // the process and the call), so that a change of the camera file's format reaches the
+    // ground truth too.
+    static std::atomic<unsigned> counter(0);
+    std::error_code ec;
+    std::filesystem::path dir = std::filesystem::temp_directory_path(ec);
+    if (ec)
+        dir = ".";
+    const std::string temp = (dir / cv::format("omnipara_truth_camera_%d_%u.yml",
+                                               static_cast<int>(::getpid()), counter++))
+                                     .string();
+    {
+        writeCameraFile(temp, device.cameraMatrix(), Mat(Matx14d(device.distortion.val)), 1.0,
+                        device.imageSize);
+        FileStorage camera(temp, FileStorage::READ);
+        std::remove(temp.c_str());
+        if (!camera.isOpened())
+            CV_Error(Error::StsError, "writeGroundTruth: cannot read back the camera file " + temp);
+        for (const FileNode& node : camera.root())
+            copyNode(fs, node);
+    }
     fs << "device" << "{";
     fs << "central" << (device.isCentral() ? 1 : 0);
     fs << "fov_degrees" << device.fov;

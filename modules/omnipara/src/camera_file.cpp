@@ -8,11 +8,14 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "input_arrays.hpp"
 
@@ -73,19 +76,30 @@ bool endsWith(const std::string& s, const std::string& suffix)
 
 }  // namespace
 
-void writeCameraFile(const String& filename, InputArray K, Size imageSize, double rms,
-                     InputArray stdDeviations)
+namespace {
+
+/// The standard deviations as 5 (f, cx, cy, a, beta) or 10 (..., xi, k1, k2, p1, p2) CV_64F
+/// values in a column, or empty.
+Mat readDeviations(InputArray stdDeviations)
 {
-    const detail::Intrinsics in = detail::Intrinsics::fromCameraMatrix(K, "writeCameraFile");
     Mat deviations;
-    if (!stdDeviations.empty())
-    {
-        if (stdDeviations.total() != 5 || stdDeviations.channels() != 1)
-            CV_Error(Error::StsBadSize, "writeCameraFile: stdDeviations must have 5 elements "
-                                        "(f, cx, cy, aspect ratio, skew)");
-        const Mat m = stdDeviations.getMat();
-        (m.isContinuous() ? m : m.clone()).reshape(1, 5).convertTo(deviations, CV_64F);
-    }
+    if (stdDeviations.empty())
+        return deviations;
+    const int n = static_cast<int>(stdDeviations.total());
+    if ((n != 5 && n != 10) || stdDeviations.channels() != 1)
+        CV_Error(Error::StsBadSize, cv::format("writeCameraFile: stdDeviations must have 5 "
+                                               "elements (f, cx, cy, aspect ratio, skew) or 10 "
+                                               "(and xi, k1, k2, p1, p2), got %d",
+                                               static_cast<int>(stdDeviations.total() *
+                                                                stdDeviations.channels())));
+    const Mat m = stdDeviations.getMat();
+    (m.isContinuous() ? m : m.clone()).reshape(1, n).convertTo(deviations, CV_64F);
+    return deviations;
+}
+
+void writeCamera(const String& filename, const detail::Intrinsics& in, Size imageSize,
+                 double rms, const Mat& deviations)
+{
     // In memory first (the extension still picks the format), then to the file in one piece;
     // a compressed file (.gz) is written by FileStorage itself.
     const bool compressed = endsWith(filename, ".gz");
@@ -103,11 +117,28 @@ void writeCameraFile(const String& filename, InputArray K, Size imageSize, doubl
         fs << "rms" << rms;
     if (!deviations.empty())
         fs << "std_deviations" << deviations;
-    // The same camera for cv::omnidir: the unified model with xi = 1 and no distortion.
-    fs << "xi" << 1.0;
-    fs << "distortion_coefficients" << Mat::zeros(1, 4, CV_64F);
+    // The same camera for cv::omnidir: the unified model's xi and distortion, under the keys
+    // that its samples use.
+    fs << "xi" << in.xi;
+    fs << "distortion_coefficients" << in.distortionCoefficients();
     if (!compressed)
         replaceFile(filename, fs.releaseAndGetString(), "writeCameraFile");
+}
+
+}  // namespace
+
+void writeCameraFile(const String& filename, InputArray K, Size imageSize, double rms,
+                     InputArray stdDeviations)
+{
+    const detail::Intrinsics in = detail::Intrinsics::fromCameraMatrix(K, "writeCameraFile");
+    writeCamera(filename, in, imageSize, rms, readDeviations(stdDeviations));
+}
+
+void writeCameraFile(const String& filename, InputArray K, InputArray D, double xi,
+                     Size imageSize, double rms, InputArray stdDeviations)
+{
+    const detail::Intrinsics in = detail::Intrinsics::fromCamera(K, D, xi, "writeCameraFile");
+    writeCamera(filename, in, imageSize, rms, readDeviations(stdDeviations));
 }
 
 namespace {
@@ -159,9 +190,16 @@ Mat readMatrix(const FileNode& node, const String& filename, const char* key)
     return out;
 }
 
-}  // namespace
+/// The number of a node that holds an integer or a real, NaN for anything else.
+double readNumber(const FileNode& node)
+{
+    return node.isInt() || node.isReal() ? static_cast<double>(node)
+                                         : std::numeric_limits<double>::quiet_NaN();
+}
 
-void readCameraFile(const String& filename, OutputArray K, Size& imageSize)
+/// Reads a whole camera file: K (validated; `k` as the file gives it, CV_64F), the distortion
+/// and xi (the ideal values when their keys are absent) and the image size.
+detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
 {
     // cv::FileStorage says only "buf" of an empty file or a directory.
     std::error_code ec;
@@ -194,20 +232,91 @@ void readCameraFile(const String& filename, OutputArray K, Size& imageSize)
     const FileNode model = fs["camera_model"];
     if (!model.isString() || model.string() != kCameraModel)
         refuse(filename, "does not say camera_model: paracatadioptric");
-    const Mat k = readMatrix(fs["camera_matrix"], filename, "camera_matrix");
+    k = readMatrix(fs["camera_matrix"], filename, "camera_matrix");
     if (k.rows != 3 || k.cols != 3)
         refuse(filename, cv::format("expected a 3x3 camera_matrix, got %dx%d", k.rows, k.cols));
     // Validates the form of K and gives a message that names what is wrong.
-    detail::Intrinsics::fromCameraMatrix(k, "readCameraFile: camera file " + filename);
-    k.convertTo(K, CV_64F);
+    detail::Intrinsics in =
+            detail::Intrinsics::fromCameraMatrix(k, "readCameraFile: camera file " + filename);
+
+    // xi: a number, finite and >= 0; 1 when absent.
+    const FileNode xiNode = fs["xi"];
+    if (!xiNode.isNone())
+    {
+        const double xi = readNumber(xiNode);
+        if (!(xi >= 0) || !std::isfinite(xi))
+            refuse(filename, xiNode.isInt() || xiNode.isReal()
+                                     ? cv::format("`xi` must be finite and >= 0, got %g", xi)
+                                     : std::string("`xi` must be a number"));
+        in.xi = xi;
+    }
+    // distortion_coefficients: a matrix (as FileStorage writes a cv::Mat) or a sequence of the
+    // 4 finite values k1, k2, p1, p2; none when absent.
+    const FileNode dNode = fs["distortion_coefficients"];
+    if (!dNode.isNone())
+    {
+        std::vector<double> values;
+        if (dNode.isSeq())
+        {
+            for (const FileNode& v : dNode)
+                values.push_back(readNumber(v));
+        }
+        else
+        {
+            const Mat d = readMatrix(dNode, filename, "distortion_coefficients");
+            values.assign(d.begin<double>(), d.end<double>());
+        }
+        if (values.size() != 4)
+            refuse(filename, cv::format("`distortion_coefficients` must hold 4 values (k1, k2, "
+                                        "p1, p2), got %zu", values.size()));
+        for (int i = 0; i < 4; ++i)
+        {
+            if (!std::isfinite(values[i]))
+                refuse(filename, "`distortion_coefficients` must hold 4 finite numbers (k1, "
+                                 "k2, p1, p2); it has NaN, Inf or a value that is not a number");
+            in.distortion[i] = values[i];
+        }
+    }
+
     imageSize = Size();
     const FileNode w = fs["image_width"], h = fs["image_height"];
     if (w.isNone() && h.isNone())
-        return;
+        return in;
     if (!w.isInt() || !h.isInt() || static_cast<int>(w) < 1 || static_cast<int>(h) < 1)
         refuse(filename, "expected image_width and image_height to be positive integers, "
                          "both or neither");
     imageSize = Size(static_cast<int>(w), static_cast<int>(h));
+    return in;
+}
+
+}  // namespace
+
+void readCameraFile(const String& filename, OutputArray K, Size& imageSize)
+{
+    Size size;
+    Mat k;
+    const detail::Intrinsics in = readCamera(filename, k, size);
+    if (!in.isIdeal())
+        refuse(filename, cv::format("holds a camera with lens distortion or xi != 1 (xi = %g, "
+                                    "distortion_coefficients = [%g, %g, %g, %g]) that this "
+                                    "form, which returns K alone, would read as ideal; read it "
+                                    "with readCameraFile(filename, K, D, xi, imageSize)",
+                                    in.xi, in.distortion[0], in.distortion[1],
+                                    in.distortion[2], in.distortion[3]));
+    k.copyTo(K);
+    imageSize = size;
+}
+
+void readCameraFile(const String& filename, OutputArray K, OutputArray D, double& xi,
+                    Size& imageSize)
+{
+    Size size;
+    Mat k;
+    const detail::Intrinsics in = readCamera(filename, k, size);
+    k.copyTo(K);
+    in.distortionCoefficients().copyTo(D);
+    xi = in.xi;
+    imageSize = size;
 }
 
 }  // namespace omnipara

@@ -111,18 +111,60 @@ struct PointTerm
     Eigen::Matrix<double, 2, 3> M;
 };
 
+/// The unit ray of a pixel and its derivative in the pixel (3x2), for a camera with distortion
+/// or xi != 1: on the unit sphere dX = B a for a tangent basis B, d(pixel) = (J B) a with J the
+/// projection's dPixel/dX, so dX/d(pixel) = B (J B)^-1. False where the pixel does not
+/// back-project.
+bool rayAndDerivative(const Model::Params& params, const Eigen::Vector2d& pixel, Vector3d& ray,
+                      Eigen::Matrix<double, 3, 2>& dray_dpixel)
+{
+    ray = Model::unproject(params, pixel);
+    Eigen::Vector2d reprojected;
+    Model::Mat23 dPixel_dX;
+    if (!ray.allFinite() || !Model::project(params, ray, reprojected, &dPixel_dX))
+        return false;
+    const Vector3d b1 = ray.unitOrthogonal(), b2 = ray.cross(b1);
+    Eigen::Matrix<double, 3, 2> B;
+    B << b1, b2;
+    const Eigen::Matrix2d JB = dPixel_dX * B;
+    if (!(std::abs(JB.determinant()) > 0))
+        return false;
+    dray_dpixel = B * JB.inverse();
+    return dray_dpixel.allFinite();
+}
+
 std::vector<PointTerm> pointTerms(const Points2d& pixels, const Intrinsics& intrinsics)
 {
     const Model::Params params = intrinsics.params();
-    const Eigen::Matrix2d dm_dpixel = (2 * intrinsics.f * intrinsics.affine()).inverse();
-    std::vector<PointTerm> terms(pixels.size());
-    for (size_t i = 0; i < pixels.size(); ++i)
+    std::vector<PointTerm> terms;
+    terms.reserve(pixels.size());
+    if (!intrinsics.isIdeal())
     {
-        const Eigen::Vector2d m = Model::normalize(params, pixels[i]);
-        terms[i].h = Vector3d(-2 * m.x(), -2 * m.y(), m.squaredNorm() - 1);
+        // The residual is n . ray(pixel) (eq. 5 is its ideal form, h = -(1 + |m|^2) ray),
+        // with its exact gradient in pixels; the pixels that do not back-project are left out.
+        for (const Eigen::Vector2d& pixel : pixels)
+        {
+            Vector3d ray;
+            Eigen::Matrix<double, 3, 2> dray;
+            if (!rayAndDerivative(params, pixel, ray, dray))
+                continue;
+            PointTerm t;
+            t.h = -ray;
+            t.M = -dray.transpose();
+            terms.push_back(t);
+        }
+        return terms;
+    }
+    const Eigen::Matrix2d dm_dpixel = (2 * intrinsics.f * intrinsics.affine()).inverse();
+    for (const Eigen::Vector2d& pixel : pixels)
+    {
+        const Eigen::Vector2d m = Model::normalize(params, pixel);
+        PointTerm t;
+        t.h = Vector3d(-2 * m.x(), -2 * m.y(), m.squaredNorm() - 1);
         Eigen::Matrix<double, 2, 3> G;
         G << -2, 0, 2 * m.x(), 0, -2, 2 * m.y();
-        terms[i].M = dm_dpixel.transpose() * G;
+        t.M = dm_dpixel.transpose() * G;
+        terms.push_back(t);
     }
     return terms;
 }
@@ -325,8 +367,10 @@ void writeVec3(const Vector3d& v, OutputArray out)
 
 LineGroupingParams::LineGroupingParams() : angleTolerance(0.5), minLines(3), maxGroups(0) {}
 
-int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K, OutputArray groups,
-                            OutputArray directions, const LineGroupingParams& params)
+namespace {
+
+int groupLineImages(InputArrayOfArrays lineImagePoints, const Intrinsics& intrinsics,
+                    OutputArray groups, OutputArray directions, const LineGroupingParams& params)
 {
     const char* fn = "groupParallelLineImages";
     if (!(params.angleTolerance > 0) || !(params.angleTolerance < 90))
@@ -337,7 +381,6 @@ int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K, Ou
                                        "least 3 (any two line images share a pair of points)");
     if (params.maxGroups < 0)
         CV_Error(Error::StsOutOfRange, "groupParallelLineImages: params.maxGroups is negative");
-    const Intrinsics intrinsics = Intrinsics::fromCameraMatrix(K, "groupParallelLineImages");
     const std::vector<Points2d> sets = readSets(lineImagePoints, 2, fn);
     const int L = static_cast<int>(sets.size());
     std::vector<Vector3d> n(L);
@@ -426,10 +469,10 @@ int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K, Ou
     return static_cast<int>(dirs.size());
 }
 
-double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
-                                InputArray K, OutputArray normal, OutputArray stdDeviations,
-                                OutputArray vanishingPoints, OutputArray horizon, int flags,
-                                TermCriteria criteria)
+double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
+                        const Intrinsics& intrinsics, OutputArray normal,
+                        OutputArray stdDeviations, OutputArray vanishingPoints,
+                        OutputArray horizon, int flags, TermCriteria criteria)
 {
     const char* fn = "estimatePlaneOrientation";
     if (flags & ~PLANE_CLOSED_FORM)
@@ -438,7 +481,6 @@ double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray g
     if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
         CV_Error(Error::StsOutOfRange, "estimatePlaneOrientation: criteria.maxCount is negative");
     const bool refineMl = !(flags & PLANE_CLOSED_FORM);
-    const Intrinsics intrinsics = Intrinsics::fromCameraMatrix(K, "estimatePlaneOrientation");
     const std::vector<Points2d> sets = readSets(lineImagePoints, 3, fn);
     const int L = static_cast<int>(sets.size());
 
@@ -533,12 +575,13 @@ double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray g
 
     // The sign: the plane faces the viewpoint, N . X < 0 for the rays of its points.
     double side = 0;
+    const Model::Params params = intrinsics.params();
     for (const Points2d* set : used)
         for (const Eigen::Vector2d& p : *set)
         {
-            const Eigen::Vector2d m = Model::normalize(intrinsics.params(), p);
-            const Vector3d X(2 * m.x(), 2 * m.y(), 1 - m.squaredNorm());
-            side += model.N.dot(X) / (1 + m.squaredNorm());
+            const Vector3d X = Model::unproject(params, p);
+            if (X.allFinite())
+                side += model.N.dot(X);
         }
     if (side > 0)
         model.N = -model.N;
@@ -547,10 +590,11 @@ double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray g
     size_t count = 0;
     for (size_t j = 0; j < used.size(); ++j)
         for (double d : detail::lineImageDistances(*used[j], model.n[j], intrinsics))
-        {
-            sum2 += d * d;
-            ++count;
-        }
+            if (std::isfinite(d))  // NaN where a pixel does not back-project
+            {
+                sum2 += d * d;
+                ++count;
+            }
 
     writeVec3(model.N, normal);
     if (stdDeviations.needed())
@@ -577,8 +621,54 @@ double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray g
         vp.copyTo(vanishingPoints);
     }
     if (horizon.needed())
-        Mat(lineImageConic(Vec3d(model.N.x(), model.N.y(), model.N.z()), K)).copyTo(horizon);
+    {
+        // Through distortion or xi != 1 the horizon is no conic.
+        if (intrinsics.isIdeal())
+            Mat(lineImageConic(Vec3d(model.N.x(), model.N.y(), model.N.z()),
+                               intrinsics.cameraMatrix())).copyTo(horizon);
+        else
+            horizon.release();
+    }
     return std::sqrt(sum2 / std::max<size_t>(count, 1));
+}
+
+}  // namespace
+
+int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K, OutputArray groups,
+                            OutputArray directions, const LineGroupingParams& params)
+{
+    return groupLineImages(lineImagePoints,
+                           Intrinsics::fromCameraMatrix(K, "groupParallelLineImages"), groups,
+                           directions, params);
+}
+
+int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K, InputArray D,
+                            double xi, OutputArray groups, OutputArray directions,
+                            const LineGroupingParams& params)
+{
+    return groupLineImages(lineImagePoints,
+                           Intrinsics::fromCamera(K, D, xi, "groupParallelLineImages"), groups,
+                           directions, params);
+}
+
+double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
+                                InputArray K, OutputArray normal, OutputArray stdDeviations,
+                                OutputArray vanishingPoints, OutputArray horizon, int flags,
+                                TermCriteria criteria)
+{
+    return planeOrientation(lineImagePoints, groups,
+                            Intrinsics::fromCameraMatrix(K, "estimatePlaneOrientation"), normal,
+                            stdDeviations, vanishingPoints, horizon, flags, criteria);
+}
+
+double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
+                                InputArray K, InputArray D, double xi, OutputArray normal,
+                                OutputArray stdDeviations, OutputArray vanishingPoints,
+                                OutputArray horizon, int flags, TermCriteria criteria)
+{
+    return planeOrientation(lineImagePoints, groups,
+                            Intrinsics::fromCamera(K, D, xi, "estimatePlaneOrientation"), normal,
+                            stdDeviations, vanishingPoints, horizon, flags, criteria);
 }
 
 Matx33d planeViewRotation(InputArray normal, double angle)
@@ -598,9 +688,9 @@ Matx33d planeViewRotation(InputArray normal, double angle)
     return Matx33d(xr.x(), xr.y(), xr.z(), yr.x(), yr.y(), yr.z(), z.x(), z.y(), z.z());
 }
 
-void initRectifyMaps(InputArray K, InputArray normal, Size size, double scale, int m1type,
-                     OutputArray map1, OutputArray map2, double angle, Point2d offset,
-                     double fieldOfView, OutputArray newK, OutputArray R)
+void initRectifyMaps(InputArray K, InputArray D, double xi, InputArray normal, Size size,
+                     double scale, int m1type, OutputArray map1, OutputArray map2, double angle,
+                     Point2d offset, double fieldOfView, OutputArray newK, OutputArray R)
 {
     if (!(scale > 0) || !std::isfinite(scale))
         CV_Error(Error::StsOutOfRange, "initRectifyMaps: scale must be positive and finite");
@@ -610,12 +700,20 @@ void initRectifyMaps(InputArray K, InputArray normal, Size size, double scale, i
     const Matx33d view(scale, 0, (size.width - 1) / 2.0 - scale * offset.x,
                        0, scale, (size.height - 1) / 2.0 - scale * offset.y,
                        0, 0, 1);
-    initUnwarpMaps(K, noArray(), 1.0, rotation, view, size, m1type, map1, map2, VIEW_PERSPECTIVE,
+    initUnwarpMaps(K, D, xi, rotation, view, size, m1type, map1, map2, VIEW_PERSPECTIVE,
                    fieldOfView);
     if (newK.needed())
         Mat(view).copyTo(newK);
     if (R.needed())
         Mat(rotation).copyTo(R);
+}
+
+void initRectifyMaps(InputArray K, InputArray normal, Size size, double scale, int m1type,
+                     OutputArray map1, OutputArray map2, double angle, Point2d offset,
+                     double fieldOfView, OutputArray newK, OutputArray R)
+{
+    initRectifyMaps(K, noArray(), 1.0, normal, size, scale, m1type, map1, map2, angle, offset,
+                    fieldOfView, newK, R);
 }
 
 }  // namespace omnipara

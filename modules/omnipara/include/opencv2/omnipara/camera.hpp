@@ -104,31 +104,81 @@ CV_EXPORTS_W void backprojectPoints(InputArray imagePoints, OutputArray rays, In
 
 The file holds `camera_model: paracatadioptric`, `image_width` and `image_height` (when
 imageSize is not empty), `camera_matrix`, `f`, `cx`, `cy`, `aspect_ratio`, `skew`, `rms` (when
-not negative), `std_deviations` (when given), and `xi: 1` with `distortion_coefficients: [0, 0, 0, 0]`, so that the
-`cv::omnidir` functions read the same intrinsics.
+not negative), `std_deviations` (when given), and `xi: 1` with
+`distortion_coefficients: [0, 0, 0, 0]` (a 1x4 matrix), so that the `cv::omnidir` functions
+read the same intrinsics. The overload with D and xi writes a camera with lens distortion or
+another xi.
 
 @param filename Path of the file to write. Failing to open it throws.
 @param K Camera matrix (see composeCameraMatrix).
 @param imageSize Size of the images, or Size() when unknown.
 @param rms RMS error of the calibration in pixels, or a negative value to leave it out.
-@param stdDeviations Optional 5x1 standard deviations of \f$(f, c_x, c_y, a, \beta)\f$ (the
-output of calibrateParacatadioptric), written as `std_deviations`.
+@param stdDeviations Optional standard deviations written as `std_deviations`: 5 values of
+\f$(f, c_x, c_y, a, \beta)\f$ (the output of calibrateParacatadioptric) or 10 of
+\f$(f, c_x, c_y, a, \beta, \xi, k_1, k_2, p_1, p_2)\f$ (the output of its overload with D and
+xi).
  */
 CV_EXPORTS_W void writeCameraFile(const String& filename, InputArray K, Size imageSize = Size(),
                                   double rms = -1.0, InputArray stdDeviations = noArray());
 
+/** @overload
+
+Writes the camera of the unified model, K with the lens distortion D and the mirror parameter
+xi, as `camera_matrix`, `distortion_coefficients` (1x4, the values of D, zeros when D is empty)
+and `xi`: the keys and the forms in which `cv::omnidir::calibrate`'s users keep K, D and xi, so
+that `cv::omnidir::projectPoints` and `cv::omnidir::initUndistortRectifyMap` take what they read
+as it is.
+
+@param filename Path of the file to write.
+@param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion \f$(k_1, k_2, p_1, p_2)\f$ (4 values, CV_32F or CV_64F), or empty
+for none.
+@param xi The mirror parameter (finite, >= 0), 1 for the paracatadioptric camera.
+@param imageSize Size of the images, or Size() when unknown.
+@param rms RMS error of the calibration in pixels, or a negative value to leave it out.
+@param stdDeviations Optional 5 or 10 standard deviations, as above.
+
+In Python the two forms are told apart by their arguments: pass D as an array
+(`np.zeros(4)` for none), or by keyword, to reach this one.
+ */
+CV_EXPORTS_W void writeCameraFile(const String& filename, InputArray K, InputArray D, double xi,
+                                  Size imageSize = Size(), double rms = -1.0,
+                                  InputArray stdDeviations = noArray());
+
 /** @brief Reads the camera matrix and image size from a camera file written by
-writeCameraFile.
+writeCameraFile, of an ideal camera.
 
 @param filename Path of the file (YAML, JSON or XML). A missing, empty or unparsable file, a
 directory, a `camera_model` other than `paracatadioptric`, a missing or malformed
 `camera_matrix`, or an `image_width` and `image_height` that are not both positive integers
 throws, with a message that names the file and the key. A `camera_matrix` of an integer
-depth (`dt: i`) is accepted and converted.
+depth (`dt: i`) is accepted and converted. A file whose `distortion_coefficients` are not all
+zero or whose `xi` is not 1 throws too, since K alone would describe another camera: read it
+with the overload that returns D and xi.
 @param K Output camera matrix, 3x3 CV_64F.
 @param imageSize Output image size, Size() when the file gives neither width nor height.
  */
 CV_EXPORTS_W void readCameraFile(const String& filename, OutputArray K, CV_OUT Size& imageSize);
+
+/** @overload
+
+Reads the camera of the unified model: K, the lens distortion and xi. A file without
+`distortion_coefficients` has no distortion and one without `xi` has xi = 1 (the ideal
+camera, as written before these keys). A `distortion_coefficients` that is not a matrix or a
+sequence of 4 finite numbers, or an `xi` that is not a finite number >= 0, throws, naming the
+file and the key; everything else as above.
+
+@param filename Path of the file (YAML, JSON or XML).
+@param K Output camera matrix, 3x3 CV_64F.
+@param D Output lens distortion \f$(k_1, k_2, p_1, p_2)\f$, 1x4 CV_64F (zeros for none).
+@param xi Output mirror parameter.
+@param imageSize Output image size, Size() when the file gives neither width nor height.
+
+In Python, where K, D, xi and imageSize are all returned, name an output to reach this form:
+`K, D, xi, imageSize = cv.omnipara.readCameraFile(path, D=None)`.
+ */
+CV_EXPORTS_W void readCameraFile(const String& filename, OutputArray K, OutputArray D,
+                                 CV_OUT double& xi, CV_OUT Size& imageSize);
 
 //! @}
 

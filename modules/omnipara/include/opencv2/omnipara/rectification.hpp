@@ -34,6 +34,30 @@ struct CV_EXPORTS_W_SIMPLE LineGroupingParams
     CV_PROP_RW int maxGroups;
 };
 
+/** @brief Groups line images into sets of images of parallel 3D lines, seen by a camera with lens
+distortion or xi != 1.
+
+The same as the form without D and xi (below), with each line image's normal fitted to the
+back-projected rays of its points (fitLineImage with K, D and xi).
+
+@param lineImagePoints The points of each line image, in pixels (see below).
+@param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion \f$(k_1, k_2, p_1, p_2)\f$ (4 values), or empty for none.
+@param xi The mirror parameter of the unified model (finite, >= 0), 1 for the paracatadioptric
+camera.
+@param groups Output Lx1 CV_32S: the set of each line image, -1 for none.
+@param directions Optional output Gx1 CV_64FC3: the unit direction of each set.
+@param params Options.
+@return The number of sets G.
+
+Declared before the form without D and xi so that Python tries it first: in Python pass D and
+xi (or name them) to reach it.
+ */
+CV_EXPORTS_W int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K,
+                                         InputArray D, double xi, OutputArray groups,
+                                         OutputArray directions = noArray(),
+                                         const LineGroupingParams& params = LineGroupingParams());
+
 /** @brief Groups line images into sets of images of parallel 3D lines.
 
 The images of parallel lines with direction \f$u\f$ are coaxal circles that meet at the two
@@ -58,6 +82,43 @@ camera frame, signed so that \f$u_z \ge 0\f$.
 CV_EXPORTS_W int groupParallelLineImages(InputArrayOfArrays lineImagePoints, InputArray K,
                                          OutputArray groups, OutputArray directions = noArray(),
                                          const LineGroupingParams& params = LineGroupingParams());
+
+/** @brief Estimates the orientation of a plane from the images of sets of parallel lines on
+it, seen by a camera with lens distortion or xi != 1.
+
+The same as the form without D and xi (below), on the sphere of directions: each line image is
+the plane through the viewpoint of its points' back-projected rays (fitLineImage with K, D and
+xi), and the maximum-likelihood refinement minimises the first-order pixel distances of the
+points to the curves \f$n_j \cdot X(\text{pixel}) = 0\f$, which are no circles. Points that do
+not back-project (beyond the fold of the distortion) are left out. K, D and xi are taken as
+exact.
+
+@param lineImagePoints The points of each line image, in pixels (see below).
+@param groups The set of each line image (see below).
+@param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion \f$(k_1, k_2, p_1, p_2)\f$ (4 values), or empty for none.
+@param xi The mirror parameter of the unified model (finite, >= 0).
+@param normal Output 3x1 CV_64F unit normal \f$N\f$.
+@param stdDeviations Optional output 3x1 CV_64F standard deviations of \f$N\f$.
+@param vanishingPoints Optional output (2G)x1 CV_64FC2, projected through K, D and xi.
+@param horizon Optional output: the 3x3 pixel conic of the horizon for an ideal camera (empty
+D, xi = 1); empty otherwise, where the horizon is no conic (project directions perpendicular
+to \f$N\f$ with projectPoints to draw it).
+@param flags 0 or PLANE_CLOSED_FORM.
+@param criteria Stopping rule of the refinement.
+@return The RMS distance in pixels of the points to the line images of the estimate.
+
+Declared before the form without D and xi so that Python tries it first.
+ */
+CV_EXPORTS_W double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
+                                             InputArray K, InputArray D, double xi,
+                                             OutputArray normal,
+                                             OutputArray stdDeviations = noArray(),
+                                             OutputArray vanishingPoints = noArray(),
+                                             OutputArray horizon = noArray(), int flags = 0,
+                                             TermCriteria criteria = TermCriteria(
+                                                     TermCriteria::COUNT + TermCriteria::EPS,
+                                                     100, 1e-12));
 
 /** @brief Estimates the orientation of a plane from the images of sets of parallel lines on
 it (§3.2 of the paper), with its standard deviation.
@@ -131,6 +192,34 @@ gives it.
 @return R (camera frame to view frame, rows the view's axes), as initUnwarpMaps takes it.
  */
 CV_EXPORTS_W Matx33d planeViewRotation(InputArray normal, double angle = 0);
+
+/** @brief Computes the maps that rectify a plane, for a camera with lens distortion or xi != 1.
+
+The same as the form without D and xi (below): the maps of initUnwarpMaps(K, D, xi, ...) with
+VIEW_PERSPECTIVE.
+
+@param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion \f$(k_1, k_2, p_1, p_2)\f$ (4 values), or empty for none.
+@param xi The mirror parameter of the unified model (finite, >= 0).
+@param normal The plane's normal N, as estimatePlaneOrientation gives it.
+@param size Size of the rectified image.
+@param scale Pixels per unit of length on the plane, per unit of the plane's distance, > 0.
+@param m1type CV_32FC1, CV_32FC2 or CV_16SC2 (see initUnwarpMaps).
+@param map1 Output map.
+@param map2 Output map.
+@param angle In-plane rotation in degrees (see planeViewRotation).
+@param offset The point of the plane at the image's center (see below).
+@param fieldOfView The camera's field of view in degrees (see initUnwarpMaps).
+@param newK Optional output 3x3 CV_64F: the virtual camera's matrix.
+@param R Optional output 3x3 CV_64F: the rotation of planeViewRotation.
+
+Declared before the form without D and xi so that Python tries it first.
+ */
+CV_EXPORTS_W void initRectifyMaps(InputArray K, InputArray D, double xi, InputArray normal,
+                                  Size size, double scale, int m1type, OutputArray map1,
+                                  OutputArray map2, double angle = 0, Point2d offset = Point2d(),
+                                  double fieldOfView = 360, OutputArray newK = noArray(),
+                                  OutputArray R = noArray());
 
 /** @brief Computes the maps that rectify a plane: a perspective view whose image plane is
 parallel to the plane, for cv::remap or Unwarper::create.
