@@ -167,9 +167,9 @@ cv::Scalar groupColor(int g)
     return g < 0 ? cv::Scalar(150, 150, 150) : colors[g % 5];
 }
 
-/// Draws the curve of the great circle with normal n (a line image) through K.
-void drawLineImage(Canvas& c, const cv::Vec3d& n, const cv::Matx33d& K, const cv::Scalar& color,
-                   int thickness)
+/// Draws the curve of the great circle with normal n (a line image) through K, D and xi.
+void drawLineImage(Canvas& c, const cv::Vec3d& n, const cv::Matx33d& K, const cv::Mat& D,
+                   double xi, const cv::Scalar& color, int thickness)
 {
     const cv::Vec3d unit = cv::normalize(n);
     cv::Vec3d a = std::abs(unit[2]) < 0.9 ? cv::Vec3d(0, 0, 1) : cv::Vec3d(1, 0, 0);
@@ -183,7 +183,7 @@ void drawLineImage(Canvas& c, const cv::Vec3d& n, const cv::Matx33d& K, const cv
         rays.push_back(std::cos(t) * a + std::sin(t) * b);
     }
     cv::Mat pixels;
-    op::projectPoints(rays, pixels, K);
+    op::projectPoints(rays, pixels, K, D, xi);
     std::vector<cv::Point> run;
     auto flush = [&]() {
         if (run.size() > 1)
@@ -292,7 +292,8 @@ int run(const cv::CommandLineParser& parser)
     const cv::Mat picture = cv::imread(imagePath, cv::IMREAD_COLOR);
     if (picture.empty())
         throw std::runtime_error(imagePath + ": cannot read the image");
-    cv::Mat Kmat;
+    cv::Mat Kmat, D;
+    double xi = 1;
     cv::Size cameraSize;
     if (parser.has("calibrate"))
     {
@@ -318,8 +319,10 @@ int run(const cv::CommandLineParser& parser)
                     found.size(), f, center.x, center.y, rmsCal, cameraPath.c_str());
         op::writeCameraFile(cameraPath, Kc, picture.size(), rmsCal, stdDev);
     }
-    op::readCameraFile(cameraPath, Kmat, cameraSize);
+    // The camera of the unified model: K, the lens distortion and xi (ideal without them).
+    op::readCameraFile(cameraPath, Kmat, D, xi, cameraSize);
     const cv::Matx33d K(Kmat);
+    const bool idealCamera = xi == 1 && cv::countNonZero(D) == 0;
     if (!cameraSize.empty() && cameraSize != picture.size())
         throw std::runtime_error(cv::format("%s is %dx%d but the camera is for %dx%d images",
                                             imagePath.c_str(), picture.cols, picture.rows,
@@ -345,7 +348,7 @@ int run(const cv::CommandLineParser& parser)
         op::LineGroupingParams params;
         params.angleTolerance = tolerance;
         cv::Mat directions;
-        const int count = op::groupParallelLineImages(lines, K, groups, directions, params);
+        const int count = op::groupParallelLineImages(lines, K, D, xi, groups, directions, params);
         std::printf("%zu line images, %d sets of parallel lines found\n", lines.size(), count);
         for (int s = 0; s < count; ++s)
         {
@@ -384,8 +387,8 @@ int run(const cv::CommandLineParser& parser)
 
     const int flags = parser.has("closed-form") ? op::PLANE_CLOSED_FORM : 0;
     cv::Mat normal, stdDev, vps, horizon;
-    const double rms = op::estimatePlaneOrientation(lines, groups, K, normal, stdDev, vps, horizon,
-                                                    flags);
+    const double rms = op::estimatePlaneOrientation(lines, groups, K, D, xi, normal, stdDev, vps,
+                                                    horizon, flags);
     const cv::Vec3d N(normal.reshape(1, 3));
     const double tilt = std::acos(std::min(1.0, std::abs(N[2]))) * 180 / CV_PI;
     const double azimuth = std::atan2(N[1], N[0]) * 180 / CV_PI;
@@ -411,7 +414,8 @@ int run(const cv::CommandLineParser& parser)
     {
         cv::Mat ray;
         op::backprojectPoints(cv::Mat(1, 1, CV_64FC2, cv::Scalar(vps.at<cv::Vec2d>(2 * static_cast<int>(s))[0],
-                                                                 vps.at<cv::Vec2d>(2 * static_cast<int>(s))[1])), ray, K);
+                                                                 vps.at<cv::Vec2d>(2 * static_cast<int>(s))[1])), ray, K,
+                              D, xi);
         dirs.push_back(ray.at<cv::Vec3d>(0));
     }
     for (size_t a = 0; a < dirs.size(); ++a)
@@ -428,7 +432,7 @@ int run(const cv::CommandLineParser& parser)
         for (int j = 0; j < static_cast<int>(groups.total()); ++j)
             if (groups.at<int>(j) == labelOrder[s])
             {
-                const cv::Vec3d n = op::fitLineImage(lines[j], K);
+                const cv::Vec3d n = op::fitLineImage(lines[j], K, D, xi);
                 offsets.push_back(n.dot(N) / n.dot(w));
             }
         std::sort(offsets.begin(), offsets.end());
@@ -441,7 +445,8 @@ int run(const cv::CommandLineParser& parser)
 
     const double scale = (size.width / 2.0) / std::tan(fov / 2 * CV_PI / 180);
     cv::Mat map1, map2, newK, R;
-    op::initRectifyMaps(K, normal, size, scale, CV_16SC2, map1, map2, angle, offset, 360, newK, R);
+    op::initRectifyMaps(K, D, xi, normal, size, scale, CV_16SC2, map1, map2, angle, offset, 360,
+                        newK, R);
     cv::Mat rectified;
     op::Unwarper::create(map1, map2, picture.size(), picture.type())->apply(picture, rectified);
     write(outputPath, rectified);
@@ -465,7 +470,7 @@ int run(const cv::CommandLineParser& parser)
         vanishing.emplace_back(vps.at<cv::Vec2d>(i)[0], vps.at<cv::Vec2d>(i)[1]);
     std::vector<cv::Vec3d> normals;
     for (const cv::Mat& l : lines)
-        normals.push_back(op::fitLineImage(l, K));
+        normals.push_back(op::fitLineImage(l, K, D, xi));
 
     // b: circles fitted to the points of each line image (before the intrinsics are used).
     Canvas b = makeCanvas(picture, vanishing);
@@ -491,19 +496,22 @@ int run(const cv::CommandLineParser& parser)
     for (size_t j = 0; j < lines.size(); ++j)
     {
         const int s = g[j] < 0 ? -1 : slot(g[j]);
-        drawLineImage(c, normals[j], K, groupColor(s), 1);
+        drawLineImage(c, normals[j], K, D, xi, groupColor(s), 1);
+        // The circles' centers and the lines through them are the ideal camera's construction
+        // (through distortion or xi != 1 the line images are no circles).
         const cv::Point2d center = lineImageCenter(normals[j], K);
-        if (c.inside(center))
+        if (idealCamera && c.inside(center))
             cv::circle(c.image, c.toCanvas(center), 16 * 3, groupColor(s), cv::FILLED, cv::LINE_AA, 4);
     }
     const cv::Matx33d Kinv = K.inv();
-    for (size_t s = 0; s < setIds.size(); ++s)
+    for (size_t s = 0; s < setIds.size() && idealCamera; ++s)
     {
         // The centers of a set's circles lie on the line u . (m, 1) = 0 in normalised
         // coordinates, K^-T u in pixels, with u the set's direction.
         cv::Mat ray;
         op::backprojectPoints(cv::Mat(1, 1, CV_64FC2, cv::Scalar(vanishing[2 * s].x,
-                                                                 vanishing[2 * s].y)), ray, K);
+                                                                 vanishing[2 * s].y)), ray, K,
+                              D, xi);
         const cv::Vec3d u = ray.at<cv::Vec3d>(0);
         drawLine(c, Kinv.t() * u, groupColor(static_cast<int>(s)));
     }
@@ -514,7 +522,7 @@ int run(const cv::CommandLineParser& parser)
     Canvas d = makeCanvas(picture, vanishing);
     for (size_t j = 0; j < lines.size(); ++j)
         if (g[j] >= 0)
-            drawLineImage(d, normals[j], K, groupColor(slot(g[j])) * 0.6, 1);
+            drawLineImage(d, normals[j], K, D, xi, groupColor(slot(g[j])) * 0.6, 1);
     for (size_t i = 0; i < vanishing.size(); ++i)
         drawCross(d, vanishing[i], groupColor(static_cast<int>(i / 2)));
     caption(d, "(d) vanishing points");
@@ -522,11 +530,12 @@ int run(const cv::CommandLineParser& parser)
 
     // e: the horizon through the vanishing points; its center gives the plane's orientation.
     Canvas e = makeCanvas(picture, vanishing);
-    drawLineImage(e, N, K, cv::Scalar(0, 255, 255), 2);
+    drawLineImage(e, N, K, D, xi, cv::Scalar(0, 255, 255), 2);
     for (size_t i = 0; i < vanishing.size(); ++i)
         drawCross(e, vanishing[i], groupColor(static_cast<int>(i / 2)));
     const cv::Point2d h = lineImageCenter(N, K);
-    drawCross(e, h, cv::Scalar(0, 255, 255), 5);
+    if (idealCamera)
+        drawCross(e, h, cv::Scalar(0, 255, 255), 5);
     caption(e, "(e) horizon of the plane");
     caption(e, cv::format("normal %.1f deg from the mirror axis, azimuth %.1f deg", tilt, azimuth), 1);
     write(steps + "_e_horizon.png", e.image);

@@ -50,7 +50,7 @@ namespace op = cv::omnipara;
 
 const char* const kKeys =
         "{help h usage ?  |     | print this message }"
-        "{camera          |     | camera file (as omnipara_calibrate writes it) }"
+        "{camera          |     | camera file (as omnipara_calibrate writes it; its distortion_coefficients and xi are used) }"
         "{input           |     | image, video file, image sequence (frame_%04d.png) or camera device index (0, 1, ...) }"
         "{view            |     | a view, repeatable: perspective:yaw=0,pitch=0,roll=0,fov=90,size=640x480,yaw_rate=0 or panorama:elev=-60..20,size=2048x512,yaw=0,yaw_rate=0 or longlat:elev=-90..90,size=2048x1024,yaw=0,yaw_rate=0 (degrees, degrees per second) }"
         "{output          |     | image (for an image input), video (.avi, .mkv: Motion JPEG; .mp4, .mov: H.264, else MPEG-4 part 2) or image sequence (frame_%04d.png); with several views PATH's stem + _INDEX_KIND }"
@@ -628,19 +628,6 @@ private:
 
 // ---------------------------------------------------------------------------------------------
 
-/// The camera's xi and distortion: this version handles xi = 1 without distortion only.
-void checkPlainParacatadioptric(const std::string& cameraPath)
-{
-    cv::FileStorage fs(cameraPath, cv::FileStorage::READ);
-    if (!fs["xi"].empty() && static_cast<double>(fs["xi"]) != 1.0)
-        throw std::runtime_error(cameraPath + ": xi other than 1 is not handled yet");
-    cv::Mat D;
-    if (!fs["distortion_coefficients"].empty())
-        fs["distortion_coefficients"] >> D;
-    if (!D.empty() && cv::countNonZero(D.reshape(1) != 0) > 0)
-        throw std::runtime_error(cameraPath + ": distortion coefficients are not handled yet");
-}
-
 struct View
 {
     ViewSpec spec;
@@ -673,10 +660,12 @@ int run(const cv::CommandLineParser& parser)
     for (const ViewSpec& spec : viewSpecs())
         views.push_back({spec, "", nullptr, nullptr, cv::Mat()});
 
-    cv::Mat K;
+    // The camera of the unified model: K, the lens distortion and xi (the ideal camera for a
+    // file without them).
+    cv::Mat K, D;
+    double xi = 1;
     cv::Size cameraSize;
-    op::readCameraFile(cameraPath, K, cameraSize);
-    checkPlainParacatadioptric(cameraPath);
+    op::readCameraFile(cameraPath, K, D, xi, cameraSize);
 
     Input input;
     cv::Size srcSize = cameraSize;
@@ -723,7 +712,7 @@ int run(const cv::CommandLineParser& parser)
         View& view = views[i];
         const ViewGeometry g = viewGeometry(view.spec, view.spec.yaw);
         cv::Mat mapX, mapY;
-        op::initUnwarpMaps(K, cv::noArray(), 1.0, g.R, g.newK, view.spec.size, CV_32FC1, mapX,
+        op::initUnwarpMaps(K, D, xi, g.R, g.newK, view.spec.size, CV_32FC1, mapX,
                            mapY, g.view, cameraFov);
         if (!mapsPath.empty())
         {
@@ -738,7 +727,7 @@ int run(const cv::CommandLineParser& parser)
         if (view.spec.yawRate == 0)
             view.unwarper = op::Unwarper::create(mapX, mapY, srcSize, srcType);
         else
-            view.unwarper = op::Unwarper::createView(K, cv::noArray(), 1.0, g.view, g.newK,
+            view.unwarper = op::Unwarper::createView(K, D, xi, g.view, g.newK,
                                                      view.spec.size, srcSize, srcType, cameraFov);
     }
     if (outputPath.empty())

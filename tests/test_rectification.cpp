@@ -985,6 +985,59 @@ TEST(OmniparaRectify, WritesTheRectifiedImageAndTheStepsOfFigure5)
     EXPECT_EQ(cv::norm(cv::imread(steps + "_f_rectified.png"), rectified, cv::NORM_INF), 0);
 }
 
+TEST(OmniparaRectify, UsesTheDistortionAndXiOfTheCameraFile)
+{
+    // Exact line images of a plane through a camera with distortion and xi != 1: the sample
+    // reads D and xi from the camera file, finds the true normal, and rectifies exactly as
+    // initRectifyMaps(K, D, xi, ...); the same K written without them (the ideal camera)
+    // gives another normal and another picture.
+    cv::RNG rng(1);
+    const PlaneScene s = distortedPlaneScene(0, rng);
+    const std::string points = tempPath("points.yml"), picturePath = tempPath("picture.png");
+    {
+        cv::FileStorage fs(points, cv::FileStorage::WRITE);
+        fs << "lines" << "[";
+        for (const cv::Mat& l : s.lines)
+            fs << l;
+        fs << "]" << "groups" << s.groups;
+    }
+    cv::Mat picture(480, 640, CV_8UC3);
+    cv::RNG prng(3);
+    prng.fill(picture, cv::RNG::UNIFORM, 0, 256);
+    cv::GaussianBlur(picture, picture, cv::Size(5, 5), 1.5);
+    ASSERT_TRUE(cv::imwrite(picturePath, picture));
+
+    auto rectify = [&](const std::string& camera, cv::Vec3d& normal) {
+        const std::string output = tempPath("rectified_" + camera + ".png");
+        const SampleRun run = runRectify("--image=" + picturePath + " --camera=" +
+                                         tempPath(camera) + " --points=" + points +
+                                         " --output=" + output + " --size=200x150");
+        EXPECT_EQ(run.status, 0) << run.err;
+        const size_t at = run.out.find("plane normal (");
+        EXPECT_NE(at, std::string::npos) << run.out;
+        if (at != std::string::npos)
+            EXPECT_EQ(std::sscanf(run.out.c_str() + at, "plane normal (%lf, %lf, %lf)",
+                                  &normal[0], &normal[1], &normal[2]), 3);
+        return cv::imread(output);
+    };
+    op::writeCameraFile(tempPath("distorted.yml"), s.K, s.D, s.xi, picture.size());
+    op::writeCameraFile(tempPath("ideal.yml"), s.K, picture.size());
+    cv::Vec3d withD, ideal;
+    const cv::Mat rectified = rectify("distorted.yml", withD);
+    const cv::Mat idealRectified = rectify("ideal.yml", ideal);
+    ASSERT_FALSE(rectified.empty());
+    // Printed with 6 decimals.
+    EXPECT_LT(angleDeg(withD, s.N), 1e-3);
+    EXPECT_GT(angleDeg(ideal, s.N), 0.5);
+
+    const double scale = 100 / std::tan(60 * CV_PI / 180);  // --fov 120 over 200 pixels
+    cv::Mat map1, map2, expected;
+    op::initRectifyMaps(s.K, s.D, s.xi, withD, cv::Size(200, 150), scale, CV_16SC2, map1, map2);
+    cv::remap(picture, expected, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    EXPECT_LE(cv::norm(rectified, expected, cv::NORM_INF), 1);
+    EXPECT_GT(cv::norm(idealRectified, rectified, cv::NORM_INF), 50);
+}
+
 TEST(OmniparaRectify, FailsWithOneLineOnBadInput)
 {
     const std::string data = std::string(OMNIPARA_DATA_DIR) + "/render/ceiling_tilted";

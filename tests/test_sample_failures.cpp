@@ -215,18 +215,20 @@ TEST_F(FailureTest, UnwarpRefusesAPinholeCameraFile)
                        "camera_model: paracatadioptric");
 }
 
-TEST_F(FailureTest, UnwarpRefusesAParacatadioptricFileWithAnotherXi)
+TEST_F(FailureTest, UnwarpRefusesAParacatadioptricFileWithANegativeXi)
 {
+    // xi != 1 is a camera omnipara_unwarp handles (CameraFileWithDistortionAndXiUnwarpsThroughThem
+    // in test_unwarp_sample.cpp); a negative xi is no camera.
     const std::string camera = writeCamera(dir_ + "/camera.yml"), image = dir_ + "/in.png";
     std::string text = slurp(camera);
     const size_t at = text.find("xi: 1.");
     ASSERT_NE(at, std::string::npos) << text;
-    text.replace(at, 6, "xi: 0.");
+    text.replace(at, 6, "xi: -1.");
     spit(camera, text);
     ASSERT_TRUE(cv::imwrite(image, pattern(2)));
     expectOneLineError(run("omnipara_unwarp", "--camera=" + camera + " --input=" + image +
                                                   " --output=" + path("out.png") + kView),
-                       "xi other than 1");
+                       "`xi` must be finite and >= 0");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -179,6 +179,57 @@ TEST(OmniparaUnwarpSample, PerspectiveImageEqualsRemapWithInitUnwarpMaps)
     EXPECT_EQ(maxDifference(result, viaUnwarper), 0);
 }
 
+TEST(OmniparaUnwarpSample, CameraFileWithDistortionAndXiUnwarpsThroughThem)
+{
+    // A camera file with lens distortion and xi != 1: the image, the turning view (made by
+    // Unwarper::createView) and the saved maps are those of initUnwarpMaps with that K, D and
+    // xi, and not those of the ideal camera of the same K.
+    const cv::Vec4d D(-0.06, 0.005, 0.0015, -0.001);
+    const double xi = 0.93;
+    const std::string camera = tempPath("distorted.yml"), ideal = writeTestCamera();
+    op::writeCameraFile(camera, testK(), D, xi, kSrcSize);
+    const std::string src = tempPath("src.png"), out = tempPath("out.png"),
+                      idealOut = tempPath("ideal.png"), maps = tempPath("maps.yml");
+    const cv::Mat image = pattern(1);
+    ASSERT_TRUE(cv::imwrite(src, image));
+    const std::string view = " --view=perspective:yaw=30,pitch=70,roll=10,fov=80,size=120x90";
+    SampleRun run = runUnwarp("--camera=" + camera + " --input=" + src + view + " --output=" + out);
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.err, "");
+    ASSERT_EQ(runUnwarp("--camera=" + ideal + " --input=" + src + view + " --output=" + idealOut)
+                      .status, 0);
+    ASSERT_EQ(runUnwarp("--camera=" + camera + view + " --save-maps=" + maps).status, 0);
+
+    const cv::Size size(120, 90);
+    Maps expected;
+    op::initUnwarpMaps(testK(), D, xi, op::viewRotation(30, 70, 10),
+                       op::perspectiveViewMatrix(size, 80), size, CV_32FC1, expected.x, expected.y,
+                       op::VIEW_PERSPECTIVE);
+    const cv::Mat result = cv::imread(out, cv::IMREAD_UNCHANGED);
+    EXPECT_LE(maxDifference(result, remapped(image, expected)), 1);
+    EXPECT_GT(maxDifference(result, cv::imread(idealOut, cv::IMREAD_UNCHANGED)), 20);
+    const Maps saved = readMapFile(maps);
+    EXPECT_EQ(maxDifference(saved.x, expected.x), 0);
+    EXPECT_EQ(maxDifference(saved.y, expected.y), 0);
+
+    // The turning view, through Unwarper::createView.
+    const std::string input = writeTestVideo("in.avi", 3), sequence = tempPath("frame_%03d.png");
+    run = runUnwarp("--camera=" + camera + " --input=" + input +
+                    " --view=perspective:yaw=10,pitch=70,fov=90,size=80x60,yaw_rate=50"
+                    " --output=" + sequence);
+    ASSERT_EQ(run.status, 0) << run.err;
+    const std::vector<cv::Mat> in = readFrames(input), frames = readSequence(sequence);
+    ASSERT_EQ(frames.size(), 3u);
+    for (int k = 0; k < 3; ++k)
+    {
+        Maps m;
+        op::initUnwarpMaps(testK(), D, xi, op::viewRotation(10 + 50.0 * k / 25, 70, 0),
+                           op::perspectiveViewMatrix(cv::Size(80, 60), 90), cv::Size(80, 60),
+                           CV_32FC1, m.x, m.y, op::VIEW_PERSPECTIVE);
+        EXPECT_LE(maxDifference(frames[k], remapped(in[k], m)), 2) << "frame " << k;
+    }
+}
+
 TEST(OmniparaUnwarpSample, VideoGivesEveryFrameToOneFilePerViewNamedByIndexAndKind)
 {
     const std::string camera = writeTestCamera(), input = writeTestVideo("in.avi", 12);
