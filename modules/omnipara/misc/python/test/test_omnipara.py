@@ -895,5 +895,132 @@ class DetectionTest(unittest.TestCase):
         assert_raises_cv(self, "minArcLength", op.detectLineImages, self.image, None, params=p)
 
 
+class DistortionApiTest(unittest.TestCase):
+    """Issue 12's camera of the unified model (K, D, xi) through the camera files and the
+    rectification: both forms of readCameraFile and writeCameraFile reached from Python, the
+    distortion and xi written under cv::omnidir's keys, and the plane found through them."""
+
+    K = op.composeCameraMatrix(150.0, (320.4, 239.7), 1.01, 0.003)
+    D = np.array([-0.06, 0.005, 0.0015, -0.001])
+    xi = 0.93
+
+    def test_camera_file_forms_resolve_by_their_arguments(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "camera.yml")
+            deviations = np.arange(1, 11) * 0.1
+            # The (K, D, xi) form, positional: D an array.
+            op.writeCameraFile(path, self.K, self.D, self.xi, (640, 480), 0.34, deviations)
+            K, D, xi, size = op.readCameraFile(path, D=None)
+            np.testing.assert_array_equal(K, self.K)
+            self.assertEqual(D.shape, (1, 4))
+            np.testing.assert_array_equal(D.ravel(), self.D)
+            self.assertEqual(xi, self.xi)
+            self.assertEqual(tuple(size), (640, 480))
+            # Positional outputs reach the same form.
+            K2, D2, xi2, size2 = op.readCameraFile(path, None, None)
+            np.testing.assert_array_equal(D2, D)
+            # cv::omnidir's keys, with their values.
+            fs = cv.FileStorage(path, cv.FILE_STORAGE_READ)
+            np.testing.assert_array_equal(fs.getNode("distortion_coefficients").mat().ravel(),
+                                          self.D)
+            self.assertEqual(fs.getNode("xi").real(), self.xi)
+            np.testing.assert_array_equal(fs.getNode("std_deviations").mat().ravel(), deviations)
+            fs.release()
+            # The form that returns K alone refuses the camera instead of reading it as ideal.
+            assert_raises_cv(self, "readCameraFile(filename, K, D, xi, imageSize)",
+                             op.readCameraFile, path)
+
+            # Keywords and a list D reach the (K, D, xi) form too.
+            op.writeCameraFile(path, self.K, D=list(self.D), xi=1.0, imageSize=(64, 48))
+            _, D3, xi3, _ = op.readCameraFile(path, D=None)
+            np.testing.assert_array_equal(D3.ravel(), self.D)
+            self.assertEqual(xi3, 1.0)
+
+            # The old form, positional as before, writes and reads the ideal camera.
+            op.writeCameraFile(path, self.K, (640, 480), 0.25, deviations[:5])
+            K4, size4 = op.readCameraFile(path)
+            np.testing.assert_array_equal(K4, self.K)
+            self.assertEqual(tuple(size4), (640, 480))
+            _, D4, xi4, _ = op.readCameraFile(path, D=None)
+            np.testing.assert_array_equal(D4, np.zeros((1, 4)))
+            self.assertEqual(xi4, 1.0)
+            fs = cv.FileStorage(path, cv.FILE_STORAGE_READ)
+            self.assertEqual(fs.getNode("rms").real(), 0.25)
+            fs.release()
+
+    def test_camera_file_errors_name_the_key(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "camera.yml")
+            assert_raises_cv(self, "xi", op.writeCameraFile, path, self.K, self.D, -1.0)
+            assert_raises_cv(self, "distortion D must hold 4 values", op.writeCameraFile, path,
+                             self.K, np.zeros(5), 1.0)
+            assert_raises_cv(self, "stdDeviations", op.writeCameraFile, path, self.K, self.D,
+                             self.xi, (0, 0), -1.0, np.ones(7))
+            fs = cv.FileStorage(path, cv.FILE_STORAGE_WRITE)
+            fs.write("camera_model", "paracatadioptric")
+            fs.write("camera_matrix", np.asarray(self.K))
+            fs.write("distortion_coefficients", np.zeros((1, 3)))
+            fs.release()
+            assert_raises_cv(self, "`distortion_coefficients` must hold 4 values",
+                             op.readCameraFile, path, D=None)
+
+    def plane(self, D, xi, sigma=0.0, seed=0):
+        """RectificationTest's plane seen through K, D and xi."""
+        rng = np.random.default_rng(seed)
+        t = np.radians(25)
+        N = np.array([0.0, np.sin(t), -np.cos(t)])
+        e1 = np.array([1.0, 0.0, 0.0])
+        e2 = np.cross(N, e1)
+        lines, groups = [], []
+        for g, phi in enumerate([0.4, 0.4 + np.radians(70)]):
+            u = np.cos(phi) * e1 + np.sin(phi) * e2
+            w = np.cross(N, u)
+            for k in range(6):
+                base = -1.5 * N + (0.13 + 0.6 * (k - 3)) * w
+                X = base + np.linspace(-6, 6, 40)[:, None] * u
+                X = X[X[:, 2] > 0.05 * np.linalg.norm(X, axis=1)]
+                pixels, _, _ = op.projectPoints(X, self.K, D, xi)
+                lines.append(pixels.reshape(-1, 2) + rng.normal(0, sigma, (len(X), 2)))
+                groups.append(g)
+        return lines, np.array(groups, np.int32), N
+
+    def test_rectification_takes_the_distortion_and_xi(self):
+        lines, groups, N = self.plane(self.D, self.xi)
+        rms, normal, std, vps, horizon = op.estimatePlaneOrientation(lines, groups, self.K,
+                                                                     self.D, self.xi)
+        self.assertLess(rms, 1e-6)
+        angle = np.degrees(np.arccos(min(1.0, float(normal.ravel() @ N))))
+        self.assertLess(angle, 1e-5)
+        self.assertIsNone(horizon)  # no conic through distortion
+        self.assertEqual(vps.shape[0], 4)
+        # K alone (the form without D and xi) bends the line images: the normal is off.
+        _, ignoring, _, _, ideal_horizon = op.estimatePlaneOrientation(lines, groups, self.K)
+        self.assertGreater(np.degrees(np.arccos(min(1.0, float(ignoring.ravel() @ N)))), 0.5)
+        self.assertEqual(ideal_horizon.shape, (3, 3))
+        # Keywords and flags reach the same form.
+        _, closed, _, _, _ = op.estimatePlaneOrientation(lines, groups, self.K, D=self.D,
+                                                         xi=self.xi, flags=op.PLANE_CLOSED_FORM)
+        self.assertLess(np.degrees(np.arccos(min(1.0, float(closed.ravel() @ N)))), 1e-5)
+
+        count, found, directions = op.groupParallelLineImages(lines, self.K, self.D, self.xi)
+        self.assertEqual(count, 2)
+        found = found.ravel()
+        self.assertTrue(np.all((found == found[0]) == (groups == groups[0])))
+        # The form without D and xi still resolves: a label per line image.
+        _, found_ideal, _ = op.groupParallelLineImages(lines, self.K)
+        self.assertEqual(found_ideal.size, len(lines))
+
+        size = (200, 150)
+        map1, map2, newK, R = op.initRectifyMaps(self.K, self.D, self.xi, normal, size, 120.0,
+                                                 cv.CV_32FC1)
+        u1, u2 = op.initUnwarpMaps(self.K, self.D, self.xi, R, newK, size, cv.CV_32FC1)
+        np.testing.assert_array_equal(map1, u1)
+        np.testing.assert_array_equal(map2, u2)
+        i1, _, _, _ = op.initRectifyMaps(self.K, normal, size, 120.0, cv.CV_32FC1)
+        self.assertGreater(np.abs(i1 - map1).max(), 1.0)
+        assert_raises_cv(self, "xi", op.estimatePlaneOrientation, lines, groups, self.K, self.D,
+                         -1.0)
+
+
 if __name__ == "__main__":
     unittest.main()
