@@ -979,7 +979,7 @@ class DistortionApiTest(unittest.TestCase):
                 base = -1.5 * N + (0.13 + 0.6 * (k - 3)) * w
                 X = base + np.linspace(-6, 6, 40)[:, None] * u
                 X = X[X[:, 2] > 0.05 * np.linalg.norm(X, axis=1)]
-                pixels, _, _ = op.projectPoints(X, self.K, D, xi)
+                pixels, _, _ = op.projectPoints(X, self.K, D=D, xi=xi)
                 lines.append(pixels.reshape(-1, 2) + rng.normal(0, sigma, (len(X), 2)))
                 groups.append(g)
         return lines, np.array(groups, np.int32), N
