@@ -35,8 +35,8 @@ cv::Mat readImage(const std::string& path, int mode)
 }
 
 /// Calibrates from the pooled line images; throws one line when it cannot.
-double calibrate(const std::vector<cv::Mat>& lines, int flags, cv::Matx33d& K, cv::Mat& sd,
-                 cv::Mat& inliers)
+double calibrate(const std::vector<cv::Mat>& lines, int flags, cv::Matx33d& K, cv::Mat& D,
+                 double& xi, cv::Mat& sd, cv::Mat& inliers)
 {
     if (lines.size() < 3)
         throw std::runtime_error("only " + std::to_string(lines.size()) +
@@ -44,8 +44,8 @@ double calibrate(const std::vector<cv::Mat>& lines, int flags, cv::Matx33d& K, c
     const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
     try
     {
-        return op::calibrateParacatadioptric(lines, K, flags | op::CALIB_ROBUST, criteria, sd,
-                                             cv::noArray(), inliers);
+        return op::calibrateParacatadioptric(lines, K, D, xi, flags | op::CALIB_ROBUST, criteria,
+                                             sd, cv::noArray(), inliers);
     }
     catch (const cv::Exception& e)
     {
@@ -54,10 +54,18 @@ double calibrate(const std::vector<cv::Mat>& lines, int flags, cv::Matx33d& K, c
     }
 }
 
-/// One detection pass over every picture (with K when not empty): the pooled line images and
-/// the picture each came from.
+/// A rough camera for the second detection pass.
+struct RoughCamera
+{
+    cv::Matx33d K;
+    cv::Mat D;
+    double xi;
+};
+
+/// One detection pass over every picture (with the camera when not null): the pooled line
+/// images and the picture each came from.
 std::vector<cv::Mat> detectAll(const std::vector<cv::Mat>& greys, const cv::Mat& mask,
-                               const cv::Matx33d* K, const op::LineImageDetectorParams& params,
+                               const RoughCamera* camera, const op::LineImageDetectorParams& params,
                                std::vector<int>& owner, std::vector<PictureResult>& pictures)
 {
     std::vector<cv::Mat> pool;
@@ -65,8 +73,8 @@ std::vector<cv::Mat> detectAll(const std::vector<cv::Mat>& greys, const cv::Mat&
     for (size_t i = 0; i < greys.size(); ++i)
     {
         std::vector<cv::Mat> lines;
-        if (K)
-            op::detectLineImages(greys[i], mask, lines, *K, params);
+        if (camera)
+            op::detectLineImages(greys[i], mask, lines, camera->K, camera->D, camera->xi, params);
         else
             op::detectLineImages(greys[i], mask, lines, cv::noArray(), params);
         pictures[i].lines = lines;
@@ -101,11 +109,12 @@ void assignInliers(const cv::Mat& inliers, const std::vector<int>& owner,
 /// A curve given by rays, drawn as a polyline broken where the projection leaves the image's
 /// neighbourhood or, when clipRadius > 0, the disc of that radius around the mirror center.
 void drawRays(cv::Mat& canvas, const std::vector<cv::Vec3d>& rays, const cv::Matx33d& K,
-              double scale, const cv::Scalar& colour, int thickness, double clipRadius = 0)
+              const cv::Mat& D, double xi, double scale, const cv::Scalar& colour, int thickness,
+              double clipRadius = 0)
 {
     std::vector<cv::Point2d> pixels;
     cv::Mat valid;
-    op::projectPoints(rays, pixels, K, cv::noArray(), 1.0, cv::noArray(), valid);
+    op::projectPoints(rays, pixels, K, D, xi, cv::noArray(), valid);
     const int shift = 4;
     const double w = canvas.cols / scale, h = canvas.rows / scale;
     const auto inside = [&](const cv::Point2d& p) {
@@ -151,6 +160,21 @@ void printIntrinsics(const char* label, const cv::Matx33d& K, const cv::Mat& sd)
     else
         std::printf("%-10s f = %10.4f +- %.4f  center = (%10.4f +- %.4f, %10.4f +- %.4f)\n", label, f,
                     sd.at<double>(0), center.x, sd.at<double>(1), center.y, sd.at<double>(2));
+}
+
+void printModel(const cv::Mat& D, double xi, const cv::Mat& sd)
+{
+    const double* d = D.ptr<double>();
+    if (sd.rows < 10)
+        std::printf("%-10s xi = %.6f  k1 = %+.6f  k2 = %+.6f  p1 = %+.6f  p2 = %+.6f\n", "", xi,
+                    d[0], d[1], d[2], d[3]);
+    else
+    {
+        const double* s = sd.ptr<double>();
+        std::printf("%-10s xi = %.6f +- %.6f  k1 = %+.6f +- %.6f  k2 = %+.6f +- %.6f  "
+                    "p1 = %+.6f +- %.6f  p2 = %+.6f +- %.6f\n", "", xi, s[5], d[0], s[6], d[1],
+                    s[7], d[2], s[8], d[3], s[9]);
+    }
 }
 
 }  // namespace
@@ -239,20 +263,23 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
     std::vector<int> owner;
     cv::Mat inliers;
     std::vector<cv::Mat> pool = detectAll(greys, mask, nullptr, options.detector, owner, result.pictures);
-    result.rms = calibrate(pool, options.flags, result.K, result.stdDeviations, inliers);
+    result.rms = calibrate(pool, options.flags, result.K, result.D, result.xi,
+                           result.stdDeviations, inliers);
     assignInliers(inliers, owner, result.pictures);
     if (options.passes == 2)
     {
-        // Again with the rough K: constrained fits grow short arcs and join pieces.
+        // Again with the rough camera: constrained fits grow short arcs and join pieces.
         std::vector<PictureResult> again = result.pictures;
         std::vector<int> againOwner;
-        std::vector<cv::Mat> pool2 = detectAll(greys, mask, &result.K, options.detector, againOwner, again);
+        const RoughCamera rough{result.K, result.D, result.xi};
+        std::vector<cv::Mat> pool2 = detectAll(greys, mask, &rough, options.detector, againOwner, again);
         cv::Matx33d K2;
-        cv::Mat sd2, inliers2;
+        cv::Mat D2, sd2, inliers2;
+        double xi2 = 1;
         double rms2 = 0;
         try
         {
-            rms2 = calibrate(pool2, options.flags, K2, sd2, inliers2);
+            rms2 = calibrate(pool2, options.flags, K2, D2, xi2, sd2, inliers2);
         }
         catch (const std::exception& e)
         {
@@ -261,6 +288,8 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
             return result;
         }
         result.K = K2;
+        result.D = D2;
+        result.xi = xi2;
         result.stdDeviations = sd2;
         result.rms = rms2;
         result.pictures = again;
@@ -270,7 +299,7 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
 }
 
 cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv::Matx33d& K,
-                    bool mirrorBoundary, int width)
+                    const cv::Mat& D, double xi, bool mirrorBoundary, int width)
 {
     const double scale = width > 0 ? static_cast<double>(width) / image.cols : 1.0;
     // Grey and dimmed, so that the drawing stands out.
@@ -300,8 +329,8 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
     cv::Mat fits = canvas.clone();
     for (size_t i = 0; i < picture.lines.size(); ++i)
         if (picture.inlier.empty() || picture.inlier[i])
-            drawRays(fits, greatCircle(op::fitLineImage(picture.lines[i], K)), K, scale, yellow, 1,
-                     1.03 * reach);
+            drawRays(fits, greatCircle(op::fitLineImage(picture.lines[i], K, D, xi)), K, D, xi,
+                     scale, yellow, 1, 1.03 * reach);
     cv::addWeighted(canvas, 0.45, fits, 0.55, 0, canvas);  // the fits half transparent
     for (size_t i = 0; i < picture.lines.size(); ++i)
     {
@@ -324,7 +353,7 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
                    static_cast<int>(std::lround(rim[2] * scale * 16)), magenta, thick + 1, cv::LINE_AA, 4);
     }
     // The horizon (the plane z = 0, radius 2f) and the mirror center.
-    drawRays(canvas, greatCircle(cv::Vec3d(0, 0, 1)), K, scale, cyan, thick + 1);
+    drawRays(canvas, greatCircle(cv::Vec3d(0, 0, 1)), K, D, xi, scale, cyan, thick + 1);
     const cv::Point2d c(K(0, 2) * scale, K(1, 2) * scale);
     const int arm = 6 * thick + 4;
     cv::line(canvas, cv::Point(static_cast<int>(c.x) - arm, static_cast<int>(c.y)),
@@ -363,8 +392,8 @@ int runImageCalibration(const ImageCalibrationOptions& options)
     const bool boundary = options.method == "mirror-boundary";
     try
     {
-        op::writeCameraFile(options.output, result.K, result.imageSize, result.rms,
-                            result.stdDeviations);
+        op::writeCameraFile(options.output, result.K, result.D, result.xi, result.imageSize,
+                            result.rms, result.stdDeviations);
     }
     catch (const cv::Exception& e)
     {
@@ -383,6 +412,9 @@ int runImageCalibration(const ImageCalibrationOptions& options)
     std::printf("method %s%s\n", options.method.c_str(),
                 boundary ? (" (field of view " + std::to_string(options.fov) + " degrees)").c_str() : "");
     printIntrinsics("estimate", result.K, result.stdDeviations);
+    if (options.flags & (op::CALIB_RADIAL_DISTORTION | op::CALIB_TANGENTIAL_DISTORTION |
+                         op::CALIB_ESTIMATE_XI))
+        printModel(result.D, result.xi, result.stdDeviations);
     if (result.rms >= 0)
         std::printf("rms distance of the points to their line images: %.4f px\n", result.rms);
     std::printf("camera written to %s\n", options.output.c_str());
@@ -392,8 +424,8 @@ int runImageCalibration(const ImageCalibrationOptions& options)
         {
             const std::string path = overlayPath(options.overlay, i, result.pictures.size());
             const cv::Mat image = readImage(result.pictures[i].path, cv::IMREAD_COLOR);
-            const cv::Mat overlay = drawOverlay(image, result.pictures[i], result.K, boundary,
-                                                options.overlayWidth);
+            const cv::Mat overlay = drawOverlay(image, result.pictures[i], result.K, result.D,
+                                                result.xi, boundary, options.overlayWidth);
             bool written = false;
             try
             {

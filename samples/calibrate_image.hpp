@@ -21,6 +21,8 @@ struct ImageCalibrationOptions
     std::string method = "ml";        ///< "ml" (line images) or "mirror-boundary"
     double fov = 0;                   ///< field of view in degrees, for mirror-boundary
     int passes = 2;                   ///< detection passes: 2 detects again with the rough K
+    /// CalibrationFlags: what is fixed (aspect, skew) and what is estimated besides f and the
+    /// center (CALIB_RADIAL_DISTORTION, CALIB_TANGENTIAL_DISTORTION, CALIB_ESTIMATE_XI).
     int flags = cv::omnipara::CALIB_FIX_ASPECT_RATIO | cv::omnipara::CALIB_FIX_SKEW;
     std::string output;               ///< camera file
     std::string overlay;              ///< overlay image, "" for none
@@ -41,7 +43,11 @@ struct PictureResult
 struct ImageCalibrationResult
 {
     cv::Matx33d K;
-    cv::Mat stdDeviations;            ///< 5x1 (f, cx, cy, aspect, skew), empty when none
+    cv::Mat D = cv::Mat::zeros(1, 4, CV_64F);  ///< distortion (k1, k2, p1, p2)
+    double xi = 1;
+    /// (f, cx, cy, aspect, skew, xi, k1, k2, p1, p2); 5x1 for the mirror boundary (f, cx, cy
+    /// and zeros); empty when none
+    cv::Mat stdDeviations;
     double rms = -1;                  ///< RMS distance of the kept points to their line images
     cv::Size imageSize;
     std::vector<PictureResult> pictures;
@@ -51,15 +57,15 @@ struct ImageCalibrationResult
 /// throws one line when it cannot be read or has another size.
 cv::Mat readMask(const std::string& path, cv::Size size, bool invert);
 
-/// Detects, calibrates (CALIB_ROBUST), optionally detects again with the rough K and
+/// Detects, calibrates (CALIB_ROBUST), optionally detects again with the rough camera and
 /// recalibrates; or the mirror-boundary baseline. Throws one line on failure.
 ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options);
 
 /// Draws the overlay of one picture: detected points (kept green, rejected red), the fitted
-/// line images (yellow), the mirror center and the horizon circle of radius 2f (cyan); for the
-/// mirror boundary, the rim (magenta).
+/// line images (yellow), the mirror center and the horizon (the image of the plane z = 0, the
+/// circle of radius 2f without distortion; cyan); for the mirror boundary, the rim (magenta).
 cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv::Matx33d& K,
-                    bool mirrorBoundary, int width = 0);
+                    const cv::Mat& D, double xi, bool mirrorBoundary, int width = 0);
 
 /// The path of picture i's overlay: PATH itself for one picture, PATH's stem + "_i" + its
 /// extension for several.

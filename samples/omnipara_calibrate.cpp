@@ -1,9 +1,11 @@
 // omnipara_calibrate: calibrates a paracatadioptric camera from points on line images.
 //
 //   omnipara_calibrate --points=FILE [--estimate-aspect] [--estimate-skew]
+//                      [--distortion=none|radial|full] [--estimate-xi]
 //                      [--method=ml|closed-form] [--robust] [--paper-weights]
 //                      --output=camera.yml
 //   omnipara_calibrate --image=IMAGE [--image=IMAGE ...] [--mask=MASK] [--invert-mask]
+//                      [--distortion=none|radial|full] [--estimate-xi]
 //                      [--method=ml|mirror-boundary --fov=DEG] [--passes=2]
 //                      [--edge-blur=SIGMA] --output=camera.yml [--overlay=OUT.png]
 //                      [--overlay-width=PX]
@@ -32,6 +34,10 @@ const char* const kKeys =
         "{output         |             | camera file to write (YAML, JSON or XML) }"
         "{estimate-aspect|             | estimate the aspect ratio (default: fixed at 1) }"
         "{estimate-skew  |             | estimate the skew (default: fixed at 0) }"
+        "{distortion     | none        | lens distortion to estimate (cv::omnidir's): none, radial "
+        "(k1, k2) or full (k1, k2, p1, p2); a real device needs it }"
+        "{estimate-xi    |             | estimate the mirror parameter xi of the unified model "
+        "(default: fixed at 1, the parabolic mirror) }"
         "{method         | ml          | ml (closed form refined to maximum likelihood) or "
         "closed-form (the paper's algorithm, section 3.1, alone); with --image: ml (line images) or "
         "mirror-boundary (the rim and --fov) }"
@@ -67,6 +73,26 @@ std::vector<std::string> imageArguments()
     return images;
 }
 
+/// The flags of the intrinsics that the options free: aspect, skew, distortion and xi.
+int modelFlags(const cv::CommandLineParser& parser)
+{
+    int flags = 0;
+    if (!parser.has("estimate-aspect"))
+        flags |= cv::omnipara::CALIB_FIX_ASPECT_RATIO;
+    if (!parser.has("estimate-skew"))
+        flags |= cv::omnipara::CALIB_FIX_SKEW;
+    const std::string distortion = parser.get<std::string>("distortion");
+    if (distortion == "radial")
+        flags |= cv::omnipara::CALIB_RADIAL_DISTORTION;
+    else if (distortion == "full")
+        flags |= cv::omnipara::CALIB_RADIAL_DISTORTION | cv::omnipara::CALIB_TANGENTIAL_DISTORTION;
+    else if (distortion != "none")
+        throw std::runtime_error("unknown --distortion '" + distortion + "' (known: none, radial, full)");
+    if (parser.has("estimate-xi"))
+        flags |= cv::omnipara::CALIB_ESTIMATE_XI;
+    return flags;
+}
+
 int runImages(const cv::CommandLineParser& parser)
 {
     omnipara_samples::ImageCalibrationOptions options;
@@ -89,11 +115,11 @@ int runImages(const cv::CommandLineParser& parser)
         throw std::runtime_error("--points and --image exclude each other");
     if (parser.has("paper-weights") || parser.has("robust"))
         throw std::runtime_error("--image always calibrates robustly with the default weights");
-    options.flags = 0;
-    if (!parser.has("estimate-aspect"))
-        options.flags |= cv::omnipara::CALIB_FIX_ASPECT_RATIO;
-    if (!parser.has("estimate-skew"))
-        options.flags |= cv::omnipara::CALIB_FIX_SKEW;
+    options.flags = modelFlags(parser);
+    if (method == "mirror-boundary" && (options.flags & ~(cv::omnipara::CALIB_FIX_ASPECT_RATIO |
+                                                          cv::omnipara::CALIB_FIX_SKEW)))
+        throw std::runtime_error("--method=mirror-boundary estimates f and the center only "
+                                 "(no --distortion or --estimate-xi)");
     return omnipara_samples::runImageCalibration(options);
 }
 
@@ -104,6 +130,13 @@ void printIntrinsics(const char* label, const cv::Matx33d& K)
     cv::omnipara::decomposeCameraMatrix(K, f, center, aspect, skew);
     std::printf("%-10s f = %10.4f  center = (%10.4f, %10.4f)  aspect = %.6f  skew = %+.6f\n",
                 label, f, center.x, center.y, aspect, skew);
+}
+
+void printModel(const char* label, const cv::Mat& D, double xi)
+{
+    const double* d = D.ptr<double>();
+    std::printf("%-10s xi = %.6f  distortion (k1, k2, p1, p2) = (%+.6f, %+.6f, %+.6f, %+.6f)\n",
+                label, xi, d[0], d[1], d[2], d[3]);
 }
 
 int run(const cv::CommandLineParser& parser)
@@ -122,11 +155,7 @@ int run(const cv::CommandLineParser& parser)
     const std::vector<cv::Mat> lines = omnipara_samples::readLines(fs, pointsPath);
     const cv::Mat truth = omnipara_samples::readTrueCameraMatrix(fs, pointsPath);
 
-    int flags = 0;
-    if (!parser.has("estimate-aspect"))
-        flags |= cv::omnipara::CALIB_FIX_ASPECT_RATIO;
-    if (!parser.has("estimate-skew"))
-        flags |= cv::omnipara::CALIB_FIX_SKEW;
+    int flags = modelFlags(parser);
     if (parser.has("paper-weights"))
         flags |= cv::omnipara::CALIB_PAPER_ALGEBRAIC;
     if (parser.has("robust"))
@@ -137,19 +166,20 @@ int run(const cv::CommandLineParser& parser)
 
     // The deviations come from the refinement; the closed form has none to give.
     cv::Matx33d K;
-    cv::Mat deviations, inliers;
+    cv::Mat D, deviations, inliers;
+    double xi = 1;
     const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
     const double rms = refine
-            ? cv::omnipara::calibrateParacatadioptric(lines, K, flags, criteria, deviations,
+            ? cv::omnipara::calibrateParacatadioptric(lines, K, D, xi, flags, criteria, deviations,
                                                       cv::noArray(), inliers)
-            : cv::omnipara::calibrateParacatadioptric(lines, K, flags, criteria, cv::noArray(),
-                                                      cv::noArray(), inliers);
+            : cv::omnipara::calibrateParacatadioptric(lines, K, D, xi, flags, criteria,
+                                                      cv::noArray(), cv::noArray(), inliers);
 
     cv::Size imageSize;
     const cv::FileNode w = fs["image_width"], h = fs["image_height"];
     if (w.isInt() && h.isInt())
         imageSize = cv::Size(static_cast<int>(w), static_cast<int>(h));
-    cv::omnipara::writeCameraFile(outputPath, K, imageSize, rms, deviations);
+    cv::omnipara::writeCameraFile(outputPath, K, D, xi, imageSize, rms, deviations);
 
     std::printf("%zu line images, %d used, method %s\n", lines.size(), cv::countNonZero(inliers),
                 method.c_str());
@@ -159,6 +189,13 @@ int run(const cv::CommandLineParser& parser)
         const double* sd = deviations.ptr<double>();
         std::printf("%-10s f = %10.4f  center = (%10.4f, %10.4f)  aspect = %.6f  skew =  %.6f\n",
                     "std dev", sd[0], sd[1], sd[2], sd[3], sd[4]);
+    }
+    printModel("estimate", D, xi);
+    if (!deviations.empty())
+    {
+        const double* sd = deviations.ptr<double>();
+        std::printf("%-10s xi = %.6f  distortion (k1, k2, p1, p2) = ( %.6f,  %.6f,  %.6f,  %.6f)\n",
+                    "std dev", sd[5], sd[6], sd[7], sd[8], sd[9]);
     }
     if (!truth.empty())
         printIntrinsics("truth", cv::Matx33d(truth));

@@ -4,19 +4,28 @@
 // straightness of the true edges in perspective views unwarped with each estimate.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/ccalib/omnidir.hpp>
 #include <opencv2/omnipara.hpp>
+
+#include "sample_run.hpp"
 
 
 namespace {
 
 namespace op = cv::omnipara;
 
+using omnipara_test::runSample;
+using omnipara_test::SampleRun;
+using omnipara_test::tempPath;
 
+
+const std::string kReal = std::string(OMNIPARA_REAL_DIR);
 const std::string kRender = std::string(OMNIPARA_DATA_DIR) + "/render/detect_room_distorted";
 
 /// The render and its ground truth: the camera and the true edges (their pixels and planes).
@@ -167,4 +176,117 @@ TEST(DistortedRender, DetectionRefusesDistortionWithoutACameraMatrix)
                  cv::Exception);
     EXPECT_THROW(op::detectLineImages(r.image, cv::noArray(), sets, r.K, cv::Vec3d(0, 0, 0), 1.0),
                  cv::Exception);
+}
+
+TEST(DistortedRender, FromTheTrueEdgesTheDistortionModelRecoversTheCameraAndTheIdealIsBiased)
+{
+    // The calibration alone, without the detector: the renderer's exact edge pixels (float).
+    const DistortedRender& r = distortedRender();
+    double fTrue, aspect, skew;
+    cv::Point2d cTrue;
+    op::decomposeCameraMatrix(r.K, fTrue, cTrue, aspect, skew);
+    std::vector<cv::Mat> sets;
+    for (const std::vector<cv::Vec2d>& e : r.edges)
+        sets.push_back(cv::Mat(e, true));
+
+    cv::Matx33d K;
+    cv::Mat D;
+    double xi = 1;
+    op::calibrateParacatadioptric(sets, K, D, xi, op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW |
+                                                          op::CALIB_RADIAL_DISTORTION |
+                                                          op::CALIB_TANGENTIAL_DISTORTION);
+    double f;
+    cv::Point2d c;
+    op::decomposeCameraMatrix(K, f, c, aspect, skew);
+    EXPECT_LT(std::abs(f - fTrue), 1e-3 * fTrue) << f;
+    EXPECT_LT(cv::norm(c - cTrue), 0.01) << c;
+    EXPECT_LT(cv::norm(D - r.D.reshape(1, 1)), 2e-3) << D;
+    EXPECT_LT(straightnessRms(r, K, D, xi), 0.02);
+
+    // The ideal model takes the barrel distortion into f and bends the unwarped edges.
+    cv::Matx33d Kideal;
+    op::calibrateParacatadioptric(sets, Kideal);
+    double fIdeal;
+    op::decomposeCameraMatrix(Kideal, fIdeal, c, aspect, skew);
+    EXPECT_GT(std::abs(fIdeal - fTrue), 0.02 * fTrue) << fIdeal;
+    EXPECT_GT(straightnessRms(r, Kideal, cv::Mat(), 1.0), 10 * straightnessRms(r, K, D, xi));
+    const cv::Vec4d d(D.reshape(1, 4));
+    std::printf("true edges: distortion model f %.4f (true %.4f), D (%.5f, %.5f, %.6f, %.6f), "
+                "straightness %.4f px; ideal model f %.4f, straightness %.4f px\n", f, fTrue,
+                d[0], d[1], d[2], d[3], straightnessRms(r, K, D, xi), fIdeal,
+                straightnessRms(r, Kideal, cv::Mat(), 1.0));
+}
+
+TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
+{
+    // omnipara_calibrate --image --distortion=radial on the render. Measured: f 182.62 +- 1.21
+    // (truth 180), k1 -0.088 +- 0.013 (truth -0.06), center 0.46 px off; the ideal model gives
+    // f 172.6. f and k1 are strongly correlated from line images (README, "Calibrating real
+    // devices"), and the detector's edges lie about 0.4 px off the true ones here.
+    const DistortedRender& r = distortedRender();
+    double fTrue, aspect, skew;
+    cv::Point2d cTrue;
+    op::decomposeCameraMatrix(r.K, fTrue, cTrue, aspect, skew);
+    const std::string camera = tempPath("radial.yml");
+    const SampleRun run = runSample("omnipara_calibrate", "--image=" + kRender +
+                                                                  ".png --distortion=radial --output=" + camera);
+    ASSERT_EQ(run.status, 0) << run.err;
+    cv::Mat K, D, sd;
+    double xi = 0;
+    cv::Size size;
+    op::readCameraFile(camera, K, D, xi, size);
+    cv::FileStorage fs(camera, cv::FileStorage::READ);
+    fs["std_deviations"] >> sd;
+    ASSERT_EQ(sd.total(), 10u);
+    double f;
+    cv::Point2d c;
+    op::decomposeCameraMatrix(K, f, c, aspect, skew);
+    EXPECT_EQ(xi, 1);
+    EXPECT_EQ(D.at<double>(2), 0);  // radial only: p1 and p2 stay 0
+    EXPECT_EQ(D.at<double>(3), 0);
+    EXPECT_LT(std::abs(f - fTrue), 3 * sd.at<double>(0)) << f << " +- " << sd.at<double>(0);
+    EXPECT_LT(std::abs(D.at<double>(0) - r.D.at<double>(0)), 3 * sd.at<double>(6))
+            << D << " +- " << sd.at<double>(6);
+    EXPECT_LT(cv::norm(c - cTrue), 1.0) << c;
+    EXPECT_LT(sd.at<double>(0), 0.02 * fTrue);  // one picture of a room pins f to about 1 %
+    // Against the ideal model on the same picture: closer in f, and a better fit.
+    const std::string idealCamera = tempPath("ideal.yml");
+    const SampleRun ideal = runSample("omnipara_calibrate", "--image=" + kRender + ".png --output=" +
+                                                                    idealCamera);
+    ASSERT_EQ(ideal.status, 0) << ideal.err;
+    cv::Mat Ki;
+    op::readCameraFile(idealCamera, Ki, size);
+    double fi;
+    op::decomposeCameraMatrix(Ki, fi, c, aspect, skew);
+    EXPECT_LT(std::abs(f - fTrue), 0.5 * std::abs(fi - fTrue)) << f << " against the ideal " << fi;
+    cv::FileStorage a(camera, cv::FileStorage::READ), b(idealCamera, cv::FileStorage::READ);
+    EXPECT_LT(static_cast<double>(a["rms"]), 0.9 * static_cast<double>(b["rms"]));
+}
+
+TEST(RealPicture, TheFullDistortionCameraFileIsUsedByOmnidirAsIs)
+{
+    // The issue's promise: omnipara_calibrate --image=img_para_002.png --distortion=full writes
+    // a camera that cv::omnidir reads with cv::FileStorage and uses unchanged.
+    const std::string picture = kReal + "/img_para_002.png";
+    if (cv::imread(picture, cv::IMREAD_GRAYSCALE).empty())
+        GTEST_SKIP() << picture << " is not there";
+    const std::string camera = tempPath("real_full.yml");
+    const SampleRun run = runSample("omnipara_calibrate", "--image=" + picture +
+                                                                  " --distortion=full --output=" + camera);
+    ASSERT_EQ(run.status, 0) << run.err;
+    cv::FileStorage fs(camera, cv::FileStorage::READ);
+    cv::Mat K, D, xi;
+    fs["camera_matrix"] >> K;
+    fs["distortion_coefficients"] >> D;
+    xi = cv::Mat(1, 1, CV_64F, cv::Scalar(static_cast<double>(fs["xi"])));
+    ASSERT_EQ(D.total(), 4u);
+    EXPECT_NE(cv::norm(D), 0);  // a real lens: the distortion was estimated
+    const cv::Matx33d newK(300, 0, 320, 0, 300, 240, 0, 0, 1);
+    cv::Mat ox, oy, ux, uy;
+    cv::omnidir::initUndistortRectifyMap(K, D, xi, cv::Matx33d::eye(), newK, cv::Size(640, 480),
+                                         CV_32FC1, ox, oy, cv::omnidir::RECTIFY_PERSPECTIVE);
+    op::initUnwarpMaps(K, D, xi.at<double>(0), cv::noArray(), newK, cv::Size(640, 480), CV_32FC1,
+                       ux, uy);
+    EXPECT_LT(cv::norm(ox, ux, cv::NORM_INF), 1e-3);
+    EXPECT_LT(cv::norm(oy, uy, cv::NORM_INF), 1e-3);
 }

@@ -367,7 +367,7 @@ TEST(OmniparaCalibrateImage, WritesTheCameraAndOneOverlayAPicture)
     cv::FileStorage fs(camera, cv::FileStorage::READ);
     cv::Mat sd;
     fs["std_deviations"] >> sd;
-    ASSERT_EQ(sd.total(), 5u);
+    ASSERT_EQ(sd.total(), 10u);  // (f, cx, cy, a, beta, xi, k1, k2, p1, p2)
     EXPECT_GT(sd.at<double>(0), 0);
     // Several pictures: one overlay each, PATH_i.
     for (int i = 0; i < 6; ++i)

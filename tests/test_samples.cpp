@@ -66,9 +66,12 @@ TEST(OmniparaCalibrate, WritesDeviationsOnlyForTheRefinedMethod)
     cv::FileStorage a(ml, cv::FileStorage::READ), b(closed, cv::FileStorage::READ);
     cv::Mat sd;
     a["std_deviations"] >> sd;
-    ASSERT_EQ(sd.total(), 5u);
+    // (f, cx, cy, a, beta, xi, k1, k2, p1, p2): the fixed ones 0.
+    ASSERT_EQ(sd.total(), 10u);
     EXPECT_GT(sd.at<double>(0), 0);  // f
     EXPECT_EQ(sd.at<double>(3), 0);  // aspect ratio, fixed
+    for (int i = 5; i < 10; ++i)
+        EXPECT_EQ(sd.at<double>(i), 0) << "xi and the distortion are fixed: entry " << i;
     EXPECT_TRUE(b["std_deviations"].empty());
     // Both fit the data; the refinement a little better.
     EXPECT_LE(static_cast<double>(a["rms"]), static_cast<double>(b["rms"]) + 1e-9);
@@ -126,7 +129,7 @@ TEST(OmniparaCalibrate, CalibratesTheBundledData)
     op::readCameraFile(camera, K, size);
     cv::FileStorage written(camera, cv::FileStorage::READ);
     written["std_deviations"] >> sd;
-    ASSERT_EQ(sd.total(), 5u);
+    ASSERT_EQ(sd.total(), 10u);
 
     // What it prints is what it wrote, beside the data's truth.
     const cv::Vec<double, 5> estimate = intrinsicsOf(K), truth = intrinsicsOf(trueK);

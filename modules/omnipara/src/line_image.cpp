@@ -66,7 +66,10 @@ RayAndGradient rayAndGradient(const Model::Params& params, const Eigen::Vector2d
 
 /// fitLineImage for the unified model: the plane through the viewpoint closest to the
 /// back-projected rays, each weighted by the inverse square of the gradient of n . ray in
-/// pixels (Sampson's approximation of the pixel distance), reweighted twice.
+/// pixels (Sampson's approximation of the pixel distance), reweighted twice. The points that
+/// do not back-project are left out; when fewer than 2 do (a distortion estimate in the middle
+/// of a refinement can fold over inside the picture), the ideal camera's fit is returned, a
+/// start that every set has.
 Eigen::Vector3d fitLineImageUnified(const Points2d& pixels, const Intrinsics& intrinsics)
 {
     const Model::Params params = intrinsics.params();
@@ -82,8 +85,12 @@ Eigen::Vector3d fitLineImageUnified(const Points2d& pixels, const Intrinsics& in
         }
     }
     if (rays.size() < 2)
-        CV_Error(Error::StsBadArg, "fitLineImage: fewer than 2 of the points back-project "
-                                   "through the camera's distortion and xi");
+    {
+        Intrinsics ideal = intrinsics;
+        ideal.xi = 1;
+        ideal.distortion.setZero();
+        return fitLineImage(pixels, ideal);
+    }
     std::vector<double> w(rays.size(), 1.0);
     Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
     const int kReweightings = 2;
@@ -227,6 +234,16 @@ Vec3d fitLineImage(InputArray points, InputArray K, InputArray D, double xi)
         distinct = p[j] != p[0];
     if (!distinct)
         CV_Error(Error::StsBadArg, "fitLineImage: all points are equal");
+    if (!intrinsics.isIdeal())
+    {
+        int backprojected = 0;
+        for (const Eigen::Vector2d& q : p)
+            backprojected += detail::ParacatadioptricModel<double>::unproject(intrinsics.params(), q).allFinite();
+        if (backprojected < 2)
+            CV_Error(Error::StsBadArg, cv::format("fitLineImage: only %d of the points "
+                                                  "back-project through the camera's distortion "
+                                                  "and xi; it needs 2", backprojected));
+    }
     const Eigen::Vector3d n = detail::fitLineImage(p, intrinsics);
     return Vec3d(n.x(), n.y(), n.z());
 }

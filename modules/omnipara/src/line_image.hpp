@@ -9,7 +9,9 @@ namespace cv {
 namespace omnipara {
 namespace detail {
 
-/// fitLineImage on parsed points: the unit normal with n_z >= 0.
+/// fitLineImage on parsed points: the unit normal with n_z >= 0. For a camera with distortion
+/// or xi != 1, pixels that do not back-project are left out, and the ideal camera's fit is
+/// returned when fewer than 2 do (the public fitLineImage throws then).
 Eigen::Vector3d fitLineImage(const Points2d& pixels, const Intrinsics& intrinsics);
 
 /// The signed pixel distance of each pixel to the line image of `normal` (see
