@@ -37,6 +37,9 @@ export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 #   Pipeline, OmniparaCalibrateImage, OmniparaRectify and rectification tests): Table 1's six
 #   grids, the real picture under seven detector settings, the CLI on a real picture with its
 #   overlay, both real corridor pictures calibrated and rectified, the detector on the 1024 px
-#   corridor and ceiling renders, and on the two real pictures under parameter changes.
-excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSixGridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*)$'
+#   corridor and ceiling renders, and on the two real pictures under parameter changes. Likewise
+#   the two omnipara_calibrate --distortion runs on whole pictures (the distorted room twice, a
+#   real picture), whose detection with a distorted camera runs here on the same render
+#   (DistortedRender.DetectionWithTheDistortedCameraFollowsItsLineImages).
+excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSixGridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*|DistortedRender\.ThePipelineEstimatesTheDistortionWithinItsDeviations|RealPicture\.TheFullDistortionCameraFileIsUsedByOmnidirAsIs)$'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$excluded"
