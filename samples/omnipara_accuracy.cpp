@@ -3,13 +3,14 @@
 // honest, how long it takes, and how CALIB_ROBUST copes with point sets that are not line
 // images.
 //
-//   omnipara_accuracy [--trials=1000]
+//   omnipara_accuracy [--trials=1000] [--distortion]
 //
 // Every configuration (5, 10 or 20 lines; aspect ratio known or estimated) calibrates the same
 // simulated scenes with the closed form alone (CALIB_CLOSED_FORM) and with the refinement, and
 // evaluates the Cramer-Rao bound on their noise-free points. A sequential pass on the first
 // scenes times the calls. The last experiment replaces 6 of 20 line images by arcs of random
-// circles. The tables go to stdout.
+// circles. The tables go to stdout. --distortion runs the study of a real device's calibration
+// with xi and lens distortion instead (accuracy_distortion.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +26,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "accuracy_distortion.hpp"
 #include "sample_utils.hpp"
 
 namespace {
@@ -38,7 +40,9 @@ using omnipara_samples::rms;
 
 const char* const kKeys =
         "{help h usage ? |      | print this message }"
-        "{trials         | 1000 | simulated scenes per configuration (1 to 1000000) }";
+        "{trials         | 1000 | simulated scenes per configuration (1 to 1000000) }"
+        "{distortion     |      | the study of xi and lens distortion instead (identifiability, "
+        "Monte Carlo against the bound, the ideal model's bias) }";
 
 const cv::TermCriteria kCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
 
@@ -688,6 +692,11 @@ int run(const cv::CommandLineParser& parser)
     if (trials < 1 || trials > kMaxTrials)
         throw std::runtime_error(cv::format("--trials must be in [1, %d], got %d", kMaxTrials,
                                             trials));
+    if (parser.has("distortion"))
+    {
+        omnipara_samples::distortion_study::run(trials);
+        return 0;
+    }
 
     const int64 start = cv::getTickCount();
     printProtocol(trials);

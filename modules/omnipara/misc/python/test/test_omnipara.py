@@ -895,5 +895,113 @@ class DetectionTest(unittest.TestCase):
         assert_raises_cv(self, "minArcLength", op.detectLineImages, self.image, None, params=p)
 
 
+
+class DistortionCalibrationTest(unittest.TestCase):
+    """calibration.hpp and simulation.hpp with xi and lens distortion (issue 12)."""
+
+    DISTORTION = (-0.06, 0.005, 0.001, -0.0007)
+    FULL = op.CALIB_RADIAL_DISTORTION | op.CALIB_TANGENTIAL_DISTORTION
+
+    def test_flags_keep_their_cpp_values(self):
+        self.assertEqual([op.CALIB_ESTIMATE_XI, op.CALIB_RADIAL_DISTORTION,
+                          op.CALIB_TANGENTIAL_DISTORTION], [64, 128, 256])
+
+    def test_simulation_fields(self):
+        params = op.SimulationParams()
+        self.assertEqual(params.xi, 1)
+        self.assertEqual(tuple(params.distortion), (0, 0, 0, 0))
+        params.xi = 0.9
+        params.distortion = self.DISTORTION
+        self.assertEqual(params.xi, 0.9)
+        np.testing.assert_allclose(params.distortion, self.DISTORTION)
+        # The same rays through the distorted camera: projectPoints of the ideal scene's rays.
+        _, K, _, ideal = simulate(seed=3, numLines=4)
+        _, K2, _, distorted = simulate(seed=3, numLines=4, xi=0.9, distortion=self.DISTORTION)
+        np.testing.assert_array_equal(K, K2)
+        rays = op.backprojectPoints(ideal[0], K)
+        expected = op.projectPoints(rays, K, np.array(self.DISTORTION), 0.9)[0]
+        np.testing.assert_allclose(expected.reshape(-1, 2), distorted[0], atol=1e-9)
+        self.assertGreater(np.abs(ideal[0] - distorted[0]).max(), 1)
+
+    def test_recovers_distortion_without_noise(self):
+        _, trueK, _, clean = simulate(seed=2, noiseSigma=0, distortion=self.DISTORTION)
+        criteria = (cv.TERM_CRITERIA_COUNT + cv.TERM_CRITERIA_EPS, 200, 1e-15)
+        rms, K, D, xi, sd, per_line, inliers = op.calibrateParacatadioptric(
+            clean, None, None, 1.0, KNOWN_ASPECT | self.FULL, criteria)
+        self.assertLess(rms, 1e-8)
+        self.assertEqual(D.shape, (1, 4))
+        self.assertEqual(D.dtype, np.float64)
+        np.testing.assert_allclose(D.ravel(), self.DISTORTION, atol=1e-6)
+        np.testing.assert_allclose(K, trueK, atol=1e-5)
+        self.assertEqual(xi, 1.0)
+        self.assertEqual(sd.shape, (10, 1))
+        self.assertEqual(per_line.shape, (20, 1))
+        self.assertEqual(inliers.ravel().tolist(), [1] * 20)
+
+    def test_xi_is_an_argument_and_a_returned_value(self):
+        # CV_IN_OUT double& xi: passed in, read with CALIB_USE_INTRINSIC_GUESS, returned.
+        _, trueK, _, clean = simulate(seed=4, noiseSigma=0, xi=0.85)
+        criteria = (cv.TERM_CRITERIA_COUNT + cv.TERM_CRITERIA_EPS, 200, 1e-15)
+        result = op.calibrateParacatadioptric(clean, None, None, 1.0,
+                                              KNOWN_ASPECT | op.CALIB_ESTIMATE_XI, criteria)
+        self.assertEqual(len(result), 7)
+        rms, K, D, xi = result[:4]
+        self.assertIsInstance(xi, float)
+        self.assertAlmostEqual(xi, 0.85, places=6)
+        # A fixed xi keeps the guess passed in.
+        _, _, _, kept, _, _, _ = op.calibrateParacatadioptric(
+            clean, trueK, np.zeros(4), 0.85, KNOWN_ASPECT | op.CALIB_USE_INTRINSIC_GUESS)
+        self.assertEqual(kept, 0.85)
+        # Keywords reach the overload too.
+        _, _, _, xi_kw, _, _, _ = op.calibrateParacatadioptric(
+            clean, None, D=None, xi=1.0, flags=KNOWN_ASPECT | op.CALIB_ESTIMATE_XI,
+            criteria=criteria)
+        self.assertAlmostEqual(xi_kw, 0.85, places=6)
+
+    def test_the_ideal_overload_is_unchanged(self):
+        lines, _, _, _ = simulate(seed=1)
+        rms, K, sd, _, _ = op.calibrateParacatadioptric(lines, None, KNOWN_ASPECT, CRITERIA)
+        rms2, K2, D, xi, sd2, _, _ = op.calibrateParacatadioptric(lines, None, None, 1.0,
+                                                                  KNOWN_ASPECT, CRITERIA)
+        self.assertEqual(rms, rms2)
+        np.testing.assert_array_equal(K, K2)
+        np.testing.assert_array_equal(sd.ravel(), sd2.ravel()[:5])
+        np.testing.assert_array_equal(D, np.zeros((1, 4)))
+        self.assertEqual(xi, 1.0)
+
+    def test_cramer_rao_bound_with_distortion(self):
+        _, K, _, clean = simulate(seed=5, distortion=self.DISTORTION)
+        sd, covariance = op.computeCramerRaoBound(clean, K, np.array(self.DISTORTION), 1.0, 1.0,
+                                                  KNOWN_ASPECT | self.FULL)
+        self.assertEqual(sd.shape, (10, 1))
+        self.assertEqual(covariance.shape, (10, 10))
+        self.assertTrue(np.all(sd.ravel()[[0, 1, 2, 6, 7, 8, 9]] > 0))
+        self.assertTrue(np.all(sd.ravel()[[3, 4, 5]] == 0))
+        np.testing.assert_allclose(np.sqrt(np.diag(covariance)), sd.ravel(), rtol=1e-12)
+        # The ideal overload still gives the 5 parameters.
+        sd5, cov5 = op.computeCramerRaoBound(clean, K, 1.0, KNOWN_ASPECT)
+        self.assertEqual((sd5.shape, cov5.shape), ((5, 1), (5, 5)))
+
+    def test_errors_are_raised_with_their_reason(self):
+        lines, K, _, clean = simulate(seed=6, distortion=self.DISTORTION)
+        assert_raises_cv(self, "need the overload with the outputs D and xi",
+                         op.calibrateParacatadioptric, lines, None,
+                         KNOWN_ASPECT | op.CALIB_RADIAL_DISTORTION)
+        assert_raises_cv(self, "do not determine xi together with the radial distortion",
+                         op.calibrateParacatadioptric, lines, None, None, 1.0,
+                         op.CALIB_ESTIMATE_XI | op.CALIB_RADIAL_DISTORTION)
+        guess = KNOWN_ASPECT | op.CALIB_USE_INTRINSIC_GUESS
+        assert_raises_cv(self, "distortion D must hold 4 values", op.calibrateParacatadioptric,
+                         lines, K, np.zeros(3), 1.0, guess)
+        assert_raises_cv(self, "xi must be finite and >= 0", op.calibrateParacatadioptric,
+                         lines, K, np.zeros(4), float("nan"), guess)
+        assert_raises_cv(self, "do not determine the combination of f, xi, k1",
+                         op.computeCramerRaoBound, simulate(seed=6)[3], K, None, 1.0, 1.0,
+                         KNOWN_ASPECT | op.CALIB_ESTIMATE_XI | op.CALIB_RADIAL_DISTORTION)
+        params = op.SimulationParams()
+        params.distortion = (-0.4, 0, 0, 0)
+        assert_raises_cv(self, "folds the image over", op.simulateLineImages, params)
+
+
 if __name__ == "__main__":
     unittest.main()
