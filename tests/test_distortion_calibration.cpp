@@ -1,6 +1,8 @@
 // calibrateParacatadioptric with xi and lens distortion (issue 12): noise-free recovery,
 // the refusals, the simulator's new fields, and the Cramer-Rao bound of the unified model.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -287,6 +289,142 @@ TEST(DistortionSimulation, RefusesCamerasThatAreNotOneToOne)
     p.xi = NAN;
     expectThrowWith([&] { op::simulateLineImages(p, lines, K, normals); },
                     "xi must be finite");
+}
+
+/// RMS over trials of (estimate - truth) / sd, per parameter, against the scene's bound and
+/// against the deviations the calibration reports.
+struct Efficiency
+{
+    cv::Vec<double, 10> bound = cv::Vec<double, 10>::all(0), reported = cv::Vec<double, 10>::all(0);
+    int trials = 0;
+};
+
+Efficiency measureEfficiency(AnnulusParams p, int flags, int trials, int firstSeed)
+{
+    Efficiency e;
+    for (int t = 0; t < trials; ++t)
+    {
+        p.seed = firstSeed + t;
+        const AnnulusScene s = annulusScene(p);
+        cv::Mat bound, reported, D;
+        op::computeCramerRaoBound(s.clean, s.K, s.distortion, s.xi, p.sigma, flags, bound);
+        cv::Matx33d K;
+        double xi = 1;
+        op::calibrateParacatadioptric(s.noisy, K, D, xi, flags,
+                                      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
+                                                       100, 1e-10),
+                                      reported);
+        const cv::Vec<double, 10> error =
+                parametersOf(K, D, xi) - parametersOf(s.K, cv::Mat(s.distortion), s.xi);
+        for (int k = 0; k < 10; ++k)
+            if (bound.at<double>(k) > 0)
+            {
+                e.bound[k] += std::pow(error[k] / bound.at<double>(k), 2);
+                e.reported[k] += std::pow(error[k] / reported.at<double>(k), 2);
+            }
+        ++e.trials;
+    }
+    for (int k = 0; k < 10; ++k)
+    {
+        e.bound[k] = std::sqrt(e.bound[k] / trials);
+        e.reported[k] = std::sqrt(e.reported[k] / trials);
+    }
+    return e;
+}
+
+// Efficiency at the Cramer-Rao bound, and honest deviations, on 100 or 200 scenes of a real
+// device. The RMS of 100 standard normals has a spread of 0.071: [0.78, 1.22] is a band of 3 of
+// them around 1, which a 1.5x loss of accuracy (or deviations 1.5x off) leaves with a
+// probability above 99 %. omnipara_accuracy --distortion runs 1000 trials: there the RMS errors of xi and
+// (p1, p2) at sigma = 1 px are 0.96 to 1.02 times their bound, and those of f, k1 and k2 with
+// the radial distortion free are 1.22 to 1.33 times it at 1 px (the estimator is not yet
+// linear along the valley of f and k1; the same from a start at the truth) and 0.91 to 0.96
+// at 0.3 and 0.5 px: that case is held here at 0.3 px.
+const double kLow = 0.78, kHigh = 1.22;
+
+void expectEfficient(const Efficiency& e, int flags)
+{
+    const char* const names[10] = {"f", "cx", "cy", "a", "beta", "xi", "k1", "k2", "p1", "p2"};
+    std::vector<int> free = {0, 1, 2};
+    if (flags & op::CALIB_ESTIMATE_XI)
+        free.push_back(5);
+    if (flags & op::CALIB_RADIAL_DISTORTION)
+        free.insert(free.end(), {6, 7});
+    if (flags & op::CALIB_TANGENTIAL_DISTORTION)
+        free.insert(free.end(), {8, 9});
+    for (int k : free)
+    {
+        std::printf("%-3s RMS of error / bound %.3f, / reported deviation %.3f\n", names[k],
+                    e.bound[k], e.reported[k]);
+        EXPECT_GT(e.bound[k], kLow) << names[k] << " beats the bound";
+        EXPECT_LT(e.bound[k], kHigh) << names[k] << " is less accurate than the bound";
+        EXPECT_GT(e.reported[k], kLow) << names[k] << "'s reported deviation is too large";
+        EXPECT_LT(e.reported[k], kHigh) << names[k] << "'s reported deviation is too small";
+    }
+}
+
+TEST(DistortionCalibration, ReachesTheBoundWithXiAndTangentialDistortionAtOnePixel)
+{
+    AnnulusParams p;
+    p.sigma = 1;
+    p.xi = 0.9;
+    p.distortion = cv::Vec4d(0, 0, 0.001, -0.0007);
+    const int flags = kKnownAspect | op::CALIB_ESTIMATE_XI | op::CALIB_TANGENTIAL_DISTORTION;
+    expectEfficient(measureEfficiency(p, flags, 100, 30000000), flags);
+}
+
+TEST(DistortionCalibration, ReachesTheBoundWithFullDistortion)
+{
+    AnnulusParams p;
+    p.sigma = 0.3;
+    p.distortion = cv::Vec4d(-0.06, 0.005, 0.001, -0.0007);
+    const int flags = kKnownAspect | kFull;
+    // 200 scenes: this case sits below 1 (0.91 on 200 other scenes), nearer the lower limit.
+    expectEfficient(measureEfficiency(p, flags, 200, 31000000), flags);
+}
+
+TEST(DistortionCalibration, RobustCalibrationKeepsDistortedLineImagesAndRejectsArcs)
+{
+    // CALIB_ROBUST with the distortion free: RANSAC on the ideal model, then the robust
+    // refinement with the distortion, its tests on the undistorted sets. 4 of 20 sets are
+    // arcs of random circles.
+    AnnulusParams p;
+    p.sigma = 0.3;
+    p.seed = 9;
+    const AnnulusScene s = annulusScene(p);
+    std::vector<cv::Mat> data = s.noisy;
+    cv::RNG rng(9);
+    const std::vector<int> impostors = {2, 7, 12, 17};
+    for (int i : impostors)
+    {
+        const cv::Point2d c(640 + rng.uniform(-300.0, 300.0), 512 + rng.uniform(-300.0, 300.0));
+        const double radius = rng.uniform(60.0, 300.0), start = rng.uniform(0.0, 2 * CV_PI);
+        cv::Mat arc(40, 2, CV_64F);
+        for (int j = 0; j < 40; ++j)
+        {
+            const double t = start + 1.2 * j / 39;
+            arc.at<double>(j, 0) = c.x + radius * std::cos(t) + rng.gaussian(0.3);
+            arc.at<double>(j, 1) = c.y + radius * std::sin(t) + rng.gaussian(0.3);
+        }
+        data[i] = arc;
+    }
+    cv::Matx33d K;
+    cv::Mat D, mask, sd;
+    double xi = 1;
+    op::calibrateParacatadioptric(data, K, D, xi, kKnownAspect | kFull | op::CALIB_ROBUST,
+                                  kTight, sd, cv::noArray(), mask);
+    int kept = 0, flagged = 0;
+    for (int i = 0; i < 20; ++i)
+    {
+        const bool impostor = std::find(impostors.begin(), impostors.end(), i) != impostors.end();
+        (impostor ? flagged : kept) += impostor ? mask.at<uchar>(i) == 0 : mask.at<uchar>(i) == 1;
+    }
+    EXPECT_EQ(flagged, 4);
+    EXPECT_GE(kept, 15);
+    // The estimate is as good as its deviations say.
+    const cv::Vec<double, 10> error = parametersOf(K, D, xi) - parametersOf(s.K, cv::Mat(s.distortion), 1);
+    for (int k : {0, 1, 2, 6, 7})
+        EXPECT_LT(std::abs(error[k]), 4 * sd.at<double>(k)) << k;
 }
 
 }  // namespace
