@@ -105,7 +105,8 @@ double calibrate(InputArrayOfArrays lineImagePoints, InputOutputArray K, InputAr
                                     "the overload with the outputs D and xi");
     // At xi = 1 and D = 0 a change of xi is to first order exactly one of f and k1, and
     // nearly so elsewhere (at xi = 0.9, k1 = -0.06, 20 long line images of 40 points and 0.3 px
-    // give a bound of 1.0 on xi and 113 px on f): the line images do not determine them.
+    // give a bound of 0.15 on xi and 19 px on f, the median of 50 scenes): the line images do
+    // not determine them.
     if ((flags & CALIB_ESTIMATE_XI) && (flags & CALIB_RADIAL_DISTORTION))
         CV_Error(Error::StsBadFlag, "calibrateParacatadioptric: line images do not determine xi "
                                     "together with the radial distortion (a change of xi is one "

@@ -156,9 +156,10 @@ points, 25 to 98 degrees off the axis, f = 200 px, k1 = -0.06, sigma = 0.3 px (o
   images must reach it. At sigma = 1 px the estimates of f, k1 and k2 are 1.2 to 1.3 times their
   bound (the problem is not yet linear there; at 0.3 to 0.5 px they are at it) and the reported
   deviations stay honest.
-- the tangential distortion with the center: yes; the center's bound grows by 15 % and the
-  correlations of (p1, p2) with (cx, cy) stay below 0.6.
-- xi with f (no radial distortion): yes, with a correlation of 0.98: xi to 0.006, f to 1.4 px.
+- the tangential distortion with the center: yes; the center's bound grows by 15 to 18 % and
+  the largest correlation of (p1, p2) with (cx, cy) is about 0.55.
+- xi with f (no radial distortion): yes, with a correlation of 0.98: at xi = 1, xi to 0.006 and
+  f to 1.4 px.
 - xi with the radial distortion: no. At xi = 1 and D = 0 a change of xi is, to first order,
   exactly one of f and k1 (\f$\partial \log r / \partial \xi = -(1 + r^2)/2\f$ with r the
   normalised radius), so the Fisher information is singular; elsewhere it is nearly so (at
