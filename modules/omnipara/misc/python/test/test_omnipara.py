@@ -919,7 +919,8 @@ class DistortionCalibrationTest(unittest.TestCase):
         _, K2, _, distorted = simulate(seed=3, numLines=4, xi=0.9, distortion=self.DISTORTION)
         np.testing.assert_array_equal(K, K2)
         rays = op.backprojectPoints(ideal[0], K)
-        expected = op.projectPoints(rays, K, np.array(self.DISTORTION), 0.9)[0]
+        # D and xi by keyword: the optional output imagePoints comes first in Python.
+        expected = op.projectPoints(rays, K, D=np.array(self.DISTORTION), xi=0.9)[0]
         np.testing.assert_allclose(expected.reshape(-1, 2), distorted[0], atol=1e-9)
         self.assertGreater(np.abs(ideal[0] - distorted[0]).max(), 1)
 
