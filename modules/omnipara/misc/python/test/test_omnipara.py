@@ -1004,8 +1004,9 @@ class DistortionApiTest(unittest.TestCase):
             assert_raises_cv(self, "readCameraFile(filename, K, D, xi, imageSize)",
                              op.readCameraFile, path)
 
-            # Keywords and a list D reach the (K, D, xi) form too.
-            op.writeCameraFile(path, self.K, D=list(self.D), xi=1.0, imageSize=(64, 48))
+            # Keywords reach the (K, D, xi) form too (D a numpy array: OpenCV 4.6's bindings
+            # take no Python list of numbers for an InputArray).
+            op.writeCameraFile(path, self.K, D=np.array(self.D), xi=1.0, imageSize=(64, 48))
             _, D3, xi3, _ = op.readCameraFile(path, D=None)
             np.testing.assert_array_equal(D3.ravel(), self.D)
             self.assertEqual(xi3, 1.0)
