@@ -336,3 +336,22 @@ TEST(UnifiedModel, LineImageDistancesAreSignedPixelDistancesToFirstOrder)
         }
     }
 }
+
+TEST(UnifiedModel, FitLineImageRefusesPointsThatDoNotBackproject)
+{
+    // Beyond the fold of a strong barrel distortion (|m| > 1.83 for k1 = -0.1) no pixel
+    // back-projects: the fit says so instead of fitting the ideal camera silently.
+    const cv::Matx33d K = op::composeCameraMatrix(100, {0, 0});
+    const std::vector<cv::Vec2d> far = {{2000, 0}, {2000, 50}, {1990, 100}};
+    try
+    {
+        op::fitLineImage(far, K, cv::Vec4d(-0.1, 0, 0, 0), 1.0);
+        ADD_FAILURE() << "fitLineImage accepted points that do not back-project";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("back-project"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(op::lineImageDistances(far, cv::Vec3d(0, 0, 1), K, cv::Vec4d(-0.1, 0, 0, 0), 1.0),
+                 cv::Exception);
+}
