@@ -242,8 +242,8 @@ void projectViewRow(const ViewGeometry& g, int row, int u0, int n, Out* x, Out* 
     {
         Out bx[V::nlanes], by[V::nlanes];
         projectViewRowWhole<T>(g, row, u0 + whole, n - whole, bx, by);
-        std::copy(bx, bx + n - whole, x + whole);
-        std::copy(by, by + n - whole, y + whole);
+        std::copy(bx, bx + (n - whole), x + whole);
+        std::copy(by, by + (n - whole), y + whole);
     }
 }
 
