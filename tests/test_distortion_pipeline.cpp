@@ -1,7 +1,8 @@
 // Real devices on a render: the room seen through a lens with the distortion of a real device
 // (data/render/detect_room_distorted.*, k1 = -0.06). Detection with the distorted camera,
 // omnipara_calibrate --image with and without --distortion against the truth, and the
-// straightness of the true edges in perspective views unwarped with each estimate.
+// straightness of the true edges in perspective views unwarped with each estimate; the real
+// picture's --distortion=full camera in cv::omnidir; the CLI's refusals in one line.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -289,4 +290,50 @@ TEST(RealPicture, TheFullDistortionCameraFileIsUsedByOmnidirAsIs)
                        ux, uy);
     EXPECT_LT(cv::norm(ox, ux, cv::NORM_INF), 1e-3);
     EXPECT_LT(cv::norm(oy, uy, cv::NORM_INF), 1e-3);
+}
+
+TEST(OmniparaCalibrateDistortion, RefusesWhatItCannotEstimateInOneLine)
+{
+    const std::string points = std::string(OMNIPARA_DATA_DIR) + "/simulated_lines.yml";
+    const std::string camera = tempPath("refused.yml");
+    omnipara_test::expectOneLineError(
+            runSample("omnipara_calibrate", "--points=" + points + " --distortion=bogus --output=" + camera),
+            "unknown --distortion 'bogus'");
+    omnipara_test::expectOneLineError(
+            runSample("omnipara_calibrate", "--points=" + points +
+                                                    " --distortion=radial --estimate-xi --output=" + camera),
+            "do not determine xi together with the radial distortion");
+    omnipara_test::expectOneLineError(
+            runSample("omnipara_calibrate", "--points=" + points +
+                                                    " --method=closed-form --distortion=full --output=" + camera),
+            "CALIB_CLOSED_FORM");
+    omnipara_test::expectOneLineError(
+            runSample("omnipara_calibrate", "--image=" + kRender +
+                                                    ".png --method=mirror-boundary --fov=210 --distortion=radial --output=" +
+                                                    camera),
+            "mirror-boundary estimates f and the center only");
+}
+
+TEST(OmniparaCalibrateDistortion, WritesTheEstimatedDistortionFromPoints)
+{
+    // --points with --distortion=full: the file carries D, xi = 1 and ten deviations, the
+    // distortion's nonzero, and it reads back as the camera that was printed.
+    const std::string points = std::string(OMNIPARA_DATA_DIR) + "/simulated_lines.yml";
+    const std::string camera = tempPath("full.yml");
+    const SampleRun run = runSample("omnipara_calibrate", "--points=" + points +
+                                                                  " --distortion=full --output=" + camera);
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find("distortion (k1, k2, p1, p2)"), std::string::npos) << run.out;
+    cv::Mat K, D, sd;
+    double xi = 0;
+    cv::Size size;
+    op::readCameraFile(camera, K, D, xi, size);
+    EXPECT_EQ(xi, 1);
+    EXPECT_GT(cv::norm(D), 0);
+    cv::FileStorage fs(camera, cv::FileStorage::READ);
+    fs["std_deviations"] >> sd;
+    ASSERT_EQ(sd.total(), 10u);
+    for (int i = 6; i < 10; ++i)
+        EXPECT_GT(sd.at<double>(i), 0) << "the distortion is estimated: entry " << i;
+    EXPECT_EQ(sd.at<double>(5), 0);  // xi fixed
 }
