@@ -337,3 +337,26 @@ TEST(OmniparaCalibrateDistortion, WritesTheEstimatedDistortionFromPoints)
         EXPECT_GT(sd.at<double>(i), 0) << "the distortion is estimated: entry " << i;
     EXPECT_EQ(sd.at<double>(5), 0);  // xi fixed
 }
+
+TEST(OmniparaCalibrateDistortion, EstimatesXiFromPoints)
+{
+    // --estimate-xi frees xi alone: the file carries the estimate and its deviation, and no
+    // distortion.
+    const std::string points = std::string(OMNIPARA_DATA_DIR) + "/simulated_lines.yml";
+    const std::string camera = tempPath("xi.yml");
+    const SampleRun run = runSample("omnipara_calibrate", "--points=" + points +
+                                                                  " --estimate-xi --output=" + camera);
+    ASSERT_EQ(run.status, 0) << run.err;
+    cv::Mat K, D, sd;
+    double xi = 0;
+    cv::Size size;
+    op::readCameraFile(camera, K, D, xi, size);
+    EXPECT_NE(xi, 1);
+    EXPECT_EQ(cv::norm(D), 0);
+    cv::FileStorage fs(camera, cv::FileStorage::READ);
+    fs["std_deviations"] >> sd;
+    ASSERT_EQ(sd.total(), 10u);
+    EXPECT_GT(sd.at<double>(5), 0);
+    // The truth is xi = 1: the estimate lies within a few of its deviations.
+    EXPECT_LT(std::abs(xi - 1), 4 * sd.at<double>(5)) << xi << " +- " << sd.at<double>(5);
+}
