@@ -35,7 +35,10 @@ for harness in "${harnesses[@]}"; do
       # these two harnesses fuzz in a child process (-fork=1) that may time out without
       # failing the run. Crashes, sanitizer reports, leaks and memory blow-ups still fail it,
       # and our own reader code has no loop but over the nodes that the parser made.
-      options+=(-dict="$root/fuzz/file_storage.dict" -fork=1 -ignore_timeouts=1) ;;
+      # The parent exits with the code of its last child, so a child that timed out just as
+      # the time ran out ends the run with -timeout_exitcode: accepted below like the others.
+      options+=(-dict="$root/fuzz/file_storage.dict" -fork=1 -ignore_timeouts=1
+                -timeout_exitcode=70) ;;
   esac
   mkdir -p "$scratch/$harness"
   log="$root/$build/$harness.log"
@@ -50,6 +53,11 @@ for harness in "${harnesses[@]}"; do
     [ -n "$runs" ] && rate=$((runs / seconds))
     timeouts=$(sed -n 's/.*oom\/timeout\/crash: \([0-9]*\/[0-9]*\/[0-9]*\).*/\1/p' "$log" | tail -1)
     [ -n "$timeouts" ] && echo "test_fuzz: $harness: oom/timeout/crash $timeouts (timeouts: OpenCV's parser)"
+  fi
+  if [ "$status" -eq 70 ] && [[ " ${options[*]} " == *" -ignore_timeouts=1 "* ]] &&
+     ! grep -qE "ERROR|runtime error" "$log"; then
+    echo "test_fuzz: $harness: its last child timed out (ignored, as above)"
+    status=0
   fi
   corpus=$(find "$scratch/$harness" -type f | wc -l)
   echo "test_fuzz: $harness: ${runs:-?} runs in ${seconds} s, ${rate:-?} exec/s, $corpus new corpus inputs, exit $status"
