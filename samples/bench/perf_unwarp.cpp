@@ -1,8 +1,9 @@
 // Google Benchmark of the unwarping (unwarp.hpp) beside its references, in one run so that the
 // ratios mean something on a shared machine: building the maps (ours against
-// cv::omnidir::initUndistortRectifyMap), and one frame (Unwarper::apply from CV_32FC1 maps,
-// cv::remap with CV_32FC1 and with CV_16SC2 maps, the createView Unwarper re-aimed before every
-// frame and not, and a memcpy of the output's bytes as the floor).
+// cv::omnidir::initUndistortRectifyMap, and writing the maps' bytes as the floor), and one
+// frame (Unwarper::apply from CV_32FC1 maps, cv::remap with CV_32FC1 and with CV_16SC2 maps,
+// the createView Unwarper re-aimed before every frame and not, and a memcpy of the output's
+// bytes as the floor).
 //
 // Camera: f = 500, mirror center (1023.5, 1023.5), xi = 1, no distortion, 220 degrees, a
 // 2048x2048 random source. Views: 1920x1080 perspective of 90 degrees, tilted 45 degrees off
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <string>
@@ -28,9 +30,10 @@ namespace op = cv::omnipara;
 
 const cv::Size kSourceSize(2048, 2048);
 const double kFieldOfView = 220;
-/// Each benchmark runs this many times; the table shows their mean, median and spread, and the
-/// ratios use the medians (the machine is shared: single runs are noisy).
-const int kRepetitions = 3;
+/// Each benchmark runs this many times unless --benchmark_repetitions says otherwise; the table
+/// shows their mean, median and spread, and the ratios use the medians (the machine is shared:
+/// single runs are noisy).
+int repetitions = 5;
 
 struct Camera
 {
@@ -84,6 +87,9 @@ void ourMaps(const Camera& cam, const View& v, cv::Mat& x, cv::Mat& y)
                        kFieldOfView);
 }
 
+/// The fastest repetition: on a shared machine the one least disturbed by the others' work.
+double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
 void setBytes(benchmark::State& state, const cv::Mat& out)
 {
     state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(out.total() * out.elemSize()));
@@ -112,6 +118,21 @@ void BM_Maps_omnidir(benchmark::State& state, const Camera& cam, const View& v)
         cv::omnidir::initUndistortRectifyMap(cam.K, cam.D, xi, v.R, v.newK, v.size, CV_32FC1, x, y,
                                              v.view);
         benchmark::DoNotOptimize(x.data);
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(v.size.area()) * 8);
+}
+
+/// The floor of building CV_32FC1 maps: writing their bytes (two float planes of the view).
+void BM_Maps_write(benchmark::State& state, const Camera&, const View& v)
+{
+    cv::Mat x(v.size, CV_32FC1), y(v.size, CV_32FC1);
+    for (auto _ : state)
+    {
+        x.setTo(cv::Scalar::all(-1));
+        y.setTo(cv::Scalar::all(-1));
+        benchmark::DoNotOptimize(x.data);
+        benchmark::DoNotOptimize(y.data);
         benchmark::ClobberMemory();
     }
     state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(v.size.area()) * 8);
@@ -224,13 +245,22 @@ public:
     void ReportRuns(const std::vector<Run>& reports) override
     {
         for (const Run& run : reports)
-            if (!run.error_occurred &&
-                (run.run_type == Run::RT_Iteration ? run.repetitions <= 1
-                                                   : run.aggregate_name == "median"))
+        {
+            if (run.error_occurred)
+                continue;
+            const bool single = run.run_type == Run::RT_Iteration && run.repetitions <= 1;
+            if (single || (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median"))
                 realMs[baseName(run.benchmark_name())] = run.GetAdjustedRealTime();
+            if (single || (run.run_type == Run::RT_Aggregate && run.aggregate_name == "min"))
+                cpuMs[baseName(run.benchmark_name())] = run.GetAdjustedCPUTime();
+        }
         ConsoleReporter::ReportRuns(reports);
     }
     std::map<std::string, double> realMs;
+    /// The least CPU time of the calling thread over the repetitions: with
+    /// OPENCV_FOR_THREADS_NUM=1 the work of a frame, which a machine loaded by others stretches
+    /// less than the real time (it takes the processor from us, and real time counts the wait).
+    std::map<std::string, double> cpuMs;
 
 private:
     /// The name without the suffixes that Google Benchmark adds ("/repeats:3", "/real_time",
@@ -244,16 +274,19 @@ private:
 
 void printRatios(const RecordingReporter& reporter)
 {
-    std::map<std::string, double> t = reporter.realMs;
+    std::map<std::string, double> t = reporter.realMs, c = reporter.cpuMs;
     auto ratio = [&](const std::string& a, const std::string& b, const char* label) {
-        if (t.count(a) && t.count(b) && t[b] > 0)
-            std::printf("  %-44s %-40s %7.2f\n", a.c_str(), label, t[a] / t[b]);
+        if (t.count(a) && t.count(b) && t[b] > 0 && c.count(a) && c.count(b) && c[b] > 0)
+            std::printf("  %-44s %-36s %7.2f %7.2f\n", a.c_str(), label, t[a] / t[b], c[a] / c[b]);
     };
-    std::printf("\nRatios of median real time per iteration, from the runs above (< 1: the first "
-                "is faster):\n");
+    std::printf("\nRatios from the runs above (< 1: the first is faster), of the median real time "
+                "and of the least CPU time\n(the second is the work per frame when "
+                "OPENCV_FOR_THREADS_NUM=1; with threads it counts the calling thread only):\n"
+                "  %-44s %-36s %7s %7s\n", "", "", "real", "cpu");
     for (const View& v : views())
     {
         ratio("BM_Maps/omnipara/" + v.name, "BM_Maps/omnidir/" + v.name, "/ omnidir maps");
+        ratio("BM_Maps/omnipara/" + v.name, "BM_Maps/write/" + v.name, "/ writing the maps' bytes");
         for (int type : {CV_8UC1, CV_8UC3, CV_8UC4})
         {
             const std::string tail = "/" + typeName(type) + "/" + v.name;
@@ -264,6 +297,7 @@ void printRatios(const RecordingReporter& reporter)
             ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/remap_32F" + tail, "/ remap 32F maps");
             ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/view_fixed" + tail,
                   "/ same view not re-aimed");
+            ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/omnipara" + tail, "/ Unwarper from maps");
             ratio("BM_Frame/view_fixed" + tail, "BM_Frame/omnipara" + tail, "/ Unwarper from maps");
             ratio("BM_Frame/omnipara" + tail, "BM_Frame/memcpy" + tail, "/ memcpy of the output");
         }
@@ -274,16 +308,22 @@ void printRatios(const RecordingReporter& reporter)
 
 int main(int argc, char** argv)
 {
+    for (int i = 1; i < argc; ++i)
+        if (std::strncmp(argv[i], "--benchmark_repetitions=", 24) == 0)
+            repetitions = std::max(1, std::atoi(argv[i] + 24));
     static const Camera cam;
     static const std::vector<View> vs = views();
     for (const View& v : vs)
     {
         benchmark::RegisterBenchmark(("BM_Maps/omnipara/" + v.name).c_str(), BM_Maps_omnipara, cam,
                                      v)
-                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
+                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
+                ->ReportAggregatesOnly(true);
+        benchmark::RegisterBenchmark(("BM_Maps/write/" + v.name).c_str(), BM_Maps_write, cam, v)
+                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
         benchmark::RegisterBenchmark(("BM_Maps/omnidir/" + v.name).c_str(), BM_Maps_omnidir, cam, v)
-                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
+                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
         const std::vector<int> types = v.view == op::VIEW_PERSPECTIVE
                                                ? std::vector<int>{CV_8UC3, CV_8UC1, CV_8UC4}
@@ -301,7 +341,7 @@ int main(int argc, char** argv)
                     {"BM_Frame/memcpy", BM_Frame_memcpy}};
             for (const auto& f : frames)
                 benchmark::RegisterBenchmark((f.first + tail).c_str(), f.second, cam, v, type)
-                        ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
+                        ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
         }
     }

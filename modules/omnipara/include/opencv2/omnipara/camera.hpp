@@ -44,72 +44,141 @@ CV_EXPORTS_W void decomposeCameraMatrix(InputArray K, CV_OUT double& f, CV_OUT P
 
 /** @brief Projects 3D points or directions given in the camera frame to pixels.
 
-A point \f$X = (x, y, z)\f$ with \f$\rho = \|X\|\f$ projects through the parabolic mirror to
+The camera model is the unified model of `cv::omnidir` (Mei and Rives), whose default, xi = 1
+without distortion, is the paracatadioptric camera of the paper. A point
+\f$X = (x, y, z)\f$ with \f$\rho = \|X\|\f$ projects to
 \f[
-m = \frac{1}{z + \rho} \begin{pmatrix} x \\ y \end{pmatrix}, \qquad
-\begin{pmatrix} u \\ v \\ 1 \end{pmatrix} = K \begin{pmatrix} m \\ 1 \end{pmatrix},
+m = \frac{1}{z + \xi\rho} \begin{pmatrix} x \\ y \end{pmatrix}, \qquad
+d = m\,(1 + k_1 r^2 + k_2 r^4) + \begin{pmatrix} 2 p_1 m_x m_y + p_2 (r^2 + 2 m_x^2) \\
+p_1 (r^2 + 2 m_y^2) + 2 p_2 m_x m_y \end{pmatrix}, \qquad
+\begin{pmatrix} u \\ v \\ 1 \end{pmatrix} = K \begin{pmatrix} d \\ 1 \end{pmatrix},
 \f]
-which is eq. 1 of the paper with its \f$z\f$ axis reversed, and `cv::omnidir::projectPoints`
-with `xi = 1`, no rotation, no translation and no distortion. Only the direction of
-\f$X\f$ matters. The projection is defined everywhere except on the half axis
-\f$x = y = 0,\ z \le 0\f$ (the point behind the mirror's vertex, which images at infinity).
+with \f$r^2 = \|m\|^2\f$. At xi = 1 and no distortion this is eq. 1 of the paper with its
+\f$z\f$ axis reversed; in all cases it is `cv::omnidir::projectPoints` with no rotation and no
+translation. Only the direction of \f$X\f$ matters. A point projects where
+\f$z + \xi\rho > 0\f$: at xi = 1 everywhere except on the half axis \f$x = y = 0,\ z \le 0\f$
+(the point behind the mirror's vertex, which images at infinity).
 
 @param objectPoints N points: Nx3 single-channel, or Nx1 / 1xN 3-channel, CV_32F or CV_64F.
 @param imagePoints Output Nx1 2-channel array of pixels, of the depth of objectPoints. Points
 that do not project get NaN coordinates and a zero in validMask.
 @param K Camera matrix (see composeCameraMatrix).
-@param jacobian Optional output, 2N x 8 CV_64F: rows \f$2i, 2i+1\f$ are the derivatives of
-\f$(u_i, v_i)\f$ with respect to \f$(x_i, y_i, z_i, f, c_x, c_y, a, \beta)\f$. Rows of points
-that do not project are zero.
+@param D Lens distortion \f$(k_1, k_2, p_1, p_2)\f$ as `cv::omnidir` takes it (4 values in any
+layout, CV_32F or CV_64F), or empty for none.
+@param xi The mirror parameter \f$\xi\f$ of the unified model (finite, >= 0): 1 for a
+parabolic mirror seen through an orthographic lens.
+@param jacobian Optional output, 2N x 13 CV_64F: rows \f$2i, 2i+1\f$ are the derivatives of
+\f$(u_i, v_i)\f$ with respect to
+\f$(x_i, y_i, z_i, f, c_x, c_y, a, \beta, \xi, k_1, k_2, p_1, p_2)\f$. Rows of points that do
+not project are zero.
 @param validMask Optional output, Nx1 CV_8U: 255 where the point projects, 0 where not.
  */
 CV_EXPORTS_W void projectPoints(InputArray objectPoints, OutputArray imagePoints, InputArray K,
+                                InputArray D = noArray(), double xi = 1.0,
                                 OutputArray jacobian = noArray(),
                                 OutputArray validMask = noArray());
 
 /** @brief Back-projects pixels to unit rays through the single viewpoint.
 
-The inverse of projectPoints: with \f$m\f$ from \f$K^{-1}(u, v, 1)^T\f$,
+The inverse of projectPoints: the distortion is inverted by Newton's method from
+\f$d = K^{-1}(u, v, 1)^T\f$, and then
 \f[
-X = \frac{1}{1 + \|m\|^2} \begin{pmatrix} 2 m \\ 1 - \|m\|^2 \end{pmatrix},
+X = \eta \begin{pmatrix} m \\ 1 \end{pmatrix} - \begin{pmatrix} 0 \\ 0 \\ \xi \end{pmatrix},
+\qquad \eta = \frac{\xi + \sqrt{1 + (1 - \xi^2)\|m\|^2}}{1 + \|m\|^2},
 \f]
-a unit vector. Every finite pixel back-projects.
+a unit vector; at xi = 1, \f$X = (2m, 1 - \|m\|^2) / (1 + \|m\|^2)\f$. Without distortion and
+with \f$\xi \le 1\f$ every finite pixel back-projects. A pixel whose distortion does not
+invert (beyond the radius where the distortion folds over) or, for \f$\xi > 1\f$, that lies
+outside the image of the sphere's outline gets a NaN ray.
 
 @param imagePoints N pixels: Nx2 single-channel or Nx1 / 1xN 2-channel, CV_32F or CV_64F.
 @param rays Output Nx1 3-channel array of unit vectors, of the depth of imagePoints.
 @param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion, as in projectPoints, or empty for none.
+@param xi The mirror parameter, as in projectPoints.
  */
-CV_EXPORTS_W void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K);
+CV_EXPORTS_W void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K,
+                                    InputArray D = noArray(), double xi = 1.0);
 
 /** @brief Writes a camera file with cv::FileStorage (YAML, JSON or XML by the extension).
 
 The file holds `camera_model: paracatadioptric`, `image_width` and `image_height` (when
 imageSize is not empty), `camera_matrix`, `f`, `cx`, `cy`, `aspect_ratio`, `skew`, `rms` (when
-not negative), `std_deviations` (when given), and `xi: 1` with `distortion_coefficients: [0, 0, 0, 0]`, so that the
-`cv::omnidir` functions read the same intrinsics.
+not negative), `std_deviations` (when given), and `xi: 1` with
+`distortion_coefficients: [0, 0, 0, 0]` (a 1x4 matrix), so that the `cv::omnidir` functions
+read the same intrinsics. The overload with D and xi writes a camera with lens distortion or
+another xi.
 
 @param filename Path of the file to write. Failing to open it throws.
 @param K Camera matrix (see composeCameraMatrix).
 @param imageSize Size of the images, or Size() when unknown.
 @param rms RMS error of the calibration in pixels, or a negative value to leave it out.
-@param stdDeviations Optional 5x1 standard deviations of \f$(f, c_x, c_y, a, \beta)\f$ (the
-output of calibrateParacatadioptric), written as `std_deviations`.
+@param stdDeviations Optional standard deviations written as `std_deviations`: 5 values of
+\f$(f, c_x, c_y, a, \beta)\f$ (the output of calibrateParacatadioptric) or 10 of
+\f$(f, c_x, c_y, a, \beta, \xi, k_1, k_2, p_1, p_2)\f$ (the output of its overload with D and
+xi).
  */
 CV_EXPORTS_W void writeCameraFile(const String& filename, InputArray K, Size imageSize = Size(),
                                   double rms = -1.0, InputArray stdDeviations = noArray());
 
+/** @overload
+
+Writes the camera of the unified model, K with the lens distortion D and the mirror parameter
+xi, as `camera_matrix`, `distortion_coefficients` (1x4, the values of D, zeros when D is empty)
+and `xi`: the keys and the forms in which `cv::omnidir::calibrate`'s users keep K, D and xi, so
+that `cv::omnidir::projectPoints` and `cv::omnidir::initUndistortRectifyMap` take what they read
+as it is.
+
+@param filename Path of the file to write.
+@param K Camera matrix (see composeCameraMatrix).
+@param D Lens distortion \f$(k_1, k_2, p_1, p_2)\f$ (4 values, CV_32F or CV_64F), or empty
+for none.
+@param xi The mirror parameter (finite, >= 0), 1 for the paracatadioptric camera.
+@param imageSize Size of the images, or Size() when unknown.
+@param rms RMS error of the calibration in pixels, or a negative value to leave it out.
+@param stdDeviations Optional 5 or 10 standard deviations, as above.
+
+In Python the two forms are told apart by their arguments: pass D as an array
+(`np.zeros(4)` for none), or by keyword, to reach this one.
+ */
+CV_EXPORTS_W void writeCameraFile(const String& filename, InputArray K, InputArray D, double xi,
+                                  Size imageSize = Size(), double rms = -1.0,
+                                  InputArray stdDeviations = noArray());
+
 /** @brief Reads the camera matrix and image size from a camera file written by
-writeCameraFile.
+writeCameraFile, of an ideal camera.
 
 @param filename Path of the file (YAML, JSON or XML). A missing, empty or unparsable file, a
 directory, a `camera_model` other than `paracatadioptric`, a missing or malformed
 `camera_matrix`, or an `image_width` and `image_height` that are not both positive integers
 throws, with a message that names the file and the key. A `camera_matrix` of an integer
-depth (`dt: i`) is accepted and converted.
+depth (`dt: i`) is accepted and converted. A file whose `distortion_coefficients` are not all
+zero or whose `xi` is not 1 throws too, since K alone would describe another camera: read it
+with the overload that returns D and xi.
 @param K Output camera matrix, 3x3 CV_64F.
 @param imageSize Output image size, Size() when the file gives neither width nor height.
  */
 CV_EXPORTS_W void readCameraFile(const String& filename, OutputArray K, CV_OUT Size& imageSize);
+
+/** @overload
+
+Reads the camera of the unified model: K, the lens distortion and xi. A file without
+`distortion_coefficients` has no distortion and one without `xi` has xi = 1 (the ideal
+camera, as written before these keys). A `distortion_coefficients` that is not a matrix or a
+sequence of 4 finite numbers, or an `xi` that is not a finite number >= 0, throws, naming the
+file and the key; everything else as above.
+
+@param filename Path of the file (YAML, JSON or XML).
+@param K Output camera matrix, 3x3 CV_64F.
+@param D Output lens distortion \f$(k_1, k_2, p_1, p_2)\f$, 1x4 CV_64F (zeros for none).
+@param xi Output mirror parameter.
+@param imageSize Output image size, Size() when the file gives neither width nor height.
+
+In Python, where K, D, xi and imageSize are all returned, name an output to reach this form:
+`K, D, xi, imageSize = cv.omnipara.readCameraFile(path, D=None)`.
+ */
+CV_EXPORTS_W void readCameraFile(const String& filename, OutputArray K, OutputArray D,
+                                 CV_OUT double& xi, CV_OUT Size& imageSize);
 
 //! @}
 

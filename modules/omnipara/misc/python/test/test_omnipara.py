@@ -152,7 +152,7 @@ class CameraTest(unittest.TestCase):
         rays = random_directions(50)
         pixels, jacobian, valid = op.projectPoints(rays, self.K)
         self.assertEqual(pixels.shape, (50, 1, 2))
-        self.assertEqual(jacobian.shape, (100, 8))
+        self.assertEqual(jacobian.shape, (100, 13))
         self.assertTrue(np.all(valid == 255))
         back = op.backprojectPoints(pixels, self.K)
         self.assertEqual(back.shape, (50, 1, 3))
@@ -922,6 +922,316 @@ class DetectionTest(unittest.TestCase):
         p = op.LineImageDetectorParams()
         p.minArcLength = 1
         assert_raises_cv(self, "minArcLength", op.detectLineImages, self.image, None, params=p)
+
+
+class UnifiedModelTest(unittest.TestCase):
+    """The camera model with xi and cv::omnidir's distortion (camera.hpp, line_image.hpp)."""
+    K = op.composeCameraMatrix(180.0, (512.0, 500.0), 1.02, 0.01)
+    D = np.array([-0.06, 0.005, 0.001, -0.0005])
+    xi = 0.95
+
+    def unified(self, rays):
+        """The unified model of cv::omnidir, written out in numpy."""
+        x, y, z = rays.T
+        denom = z + self.xi * np.linalg.norm(rays, axis=1)
+        mx, my = x / denom, y / denom
+        k1, k2, p1, p2 = self.D
+        r2 = mx * mx + my * my
+        radial = 1 + k1 * r2 + k2 * r2 * r2
+        dx = mx * radial + 2 * p1 * mx * my + p2 * (r2 + 2 * mx * mx)
+        dy = my * radial + p1 * (r2 + 2 * my * my) + 2 * p2 * mx * my
+        K = np.asarray(self.K)
+        return np.stack([K[0, 0] * dx + K[0, 1] * dy + K[0, 2], K[1, 1] * dy + K[1, 2]], axis=1)
+
+    def test_projection_follows_the_unified_model(self):
+        rays = random_directions(100)
+        pixels, jacobian, valid = op.projectPoints(rays, self.K, D=self.D, xi=self.xi)
+        np.testing.assert_allclose(pixels.reshape(-1, 2), self.unified(rays), rtol=1e-12)
+        self.assertEqual(jacobian.shape, (200, 13))
+        self.assertTrue(np.all(valid == 255))
+        ideal, _, _ = op.projectPoints(rays, self.K)
+        self.assertGreater(np.abs(ideal - pixels).max(), 1.0)
+
+    def test_backprojection_inverts_the_projection(self):
+        rays = random_directions(100)
+        pixels, _, _ = op.projectPoints(rays, self.K, D=self.D, xi=self.xi)
+        back = op.backprojectPoints(pixels, self.K, D=self.D, xi=self.xi)
+        np.testing.assert_allclose(back.reshape(-1, 3), rays, atol=1e-10)
+
+    def test_line_images_are_fitted_through_the_distortion(self):
+        n = np.array([0.3, -0.4, 0.8])
+        n /= np.linalg.norm(n)
+        e1 = np.array([0.0, 0, 1]) - n[2] * n
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        t = np.linspace(-1, 1, 40)[:, None]
+        rays = np.cos(t) * e1 + np.sin(t) * e2
+        pixels, _, _ = op.projectPoints(rays, self.K, D=self.D, xi=self.xi)
+        np.testing.assert_allclose(op.fitLineImage(pixels, self.K, self.D, self.xi), n, atol=1e-9)
+        rms, distances = op.lineImageDistances(pixels, n, self.K, self.D, self.xi)
+        self.assertLess(rms, 1e-9)
+        self.assertEqual(distances.shape, (40, 1))
+        self.assertGreater(op.lineImageDistances(pixels, op.fitLineImage(pixels, self.K),
+                                                 self.K)[0], 0.05)
+
+    def test_detection_takes_the_rough_camera_with_its_distortion(self):
+        image = read_grey_png(os.path.join(DATA_DIR, "render", "detect_grid.png"))
+        fs = cv.FileStorage(os.path.join(DATA_DIR, "render", "detect_grid.yml.gz"),
+                            cv.FILE_STORAGE_READ)
+        K = fs.getNode("camera_matrix").mat()
+        p = op.LineImageDetectorParams()
+        p.maxLineImages = 10
+        ideal = op.detectLineImages(image, None, K=K, params=p)
+        explicit = op.detectLineImages(image, None, K, np.zeros(4), 1.0, params=p)
+        self.assertEqual(len(ideal), len(explicit))
+        for a, b in zip(ideal, explicit):
+            np.testing.assert_array_equal(a, b)
+        assert_raises_cv(self, "need the camera matrix", op.detectLineImages, image, None, None,
+                         self.D, 1.0)
+
+    def test_bad_distortion_and_xi_are_refused(self):
+        rays = random_directions(3)
+        # D and xi follow the outputs in Python's order of the optional arguments: by keyword.
+        assert_raises_cv(self, "4 values", op.projectPoints, rays, self.K, D=np.zeros(5))
+        assert_raises_cv(self, "xi", op.projectPoints, rays, self.K, xi=-1.0)
+        assert_raises_cv(self, "NaN", op.backprojectPoints, np.zeros((2, 2)), self.K,
+                         D=np.array([0, np.nan, 0, 0]))
+
+
+class DistortionApiTest(unittest.TestCase):
+    """Issue 12's camera of the unified model (K, D, xi) through the camera files and the
+    rectification: both forms of readCameraFile and writeCameraFile reached from Python, the
+    distortion and xi written under cv::omnidir's keys, and the plane found through them."""
+
+    K = op.composeCameraMatrix(150.0, (320.4, 239.7), 1.01, 0.003)
+    D = np.array([-0.06, 0.005, 0.0015, -0.001])
+    xi = 0.93
+
+    def test_camera_file_forms_resolve_by_their_arguments(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "camera.yml")
+            deviations = np.arange(1, 11) * 0.1
+            # The (K, D, xi) form, positional: D an array.
+            op.writeCameraFile(path, self.K, self.D, self.xi, (640, 480), 0.34, deviations)
+            K, D, xi, size = op.readCameraFile(path, D=None)
+            np.testing.assert_array_equal(K, self.K)
+            self.assertEqual(D.shape, (1, 4))
+            np.testing.assert_array_equal(D.ravel(), self.D)
+            self.assertEqual(xi, self.xi)
+            self.assertEqual(tuple(size), (640, 480))
+            # Positional outputs reach the same form.
+            K2, D2, xi2, size2 = op.readCameraFile(path, None, None)
+            np.testing.assert_array_equal(D2, D)
+            # cv::omnidir's keys, with their values.
+            fs = cv.FileStorage(path, cv.FILE_STORAGE_READ)
+            np.testing.assert_array_equal(fs.getNode("distortion_coefficients").mat().ravel(),
+                                          self.D)
+            self.assertEqual(fs.getNode("xi").real(), self.xi)
+            np.testing.assert_array_equal(fs.getNode("std_deviations").mat().ravel(), deviations)
+            fs.release()
+            # The form that returns K alone refuses the camera instead of reading it as ideal.
+            assert_raises_cv(self, "readCameraFile(filename, K, D, xi, imageSize)",
+                             op.readCameraFile, path)
+
+            # Keywords reach the (K, D, xi) form too (D a numpy array: OpenCV 4.6's bindings
+            # take no Python list of numbers for an InputArray).
+            op.writeCameraFile(path, self.K, D=np.array(self.D), xi=1.0, imageSize=(64, 48))
+            _, D3, xi3, _ = op.readCameraFile(path, D=None)
+            np.testing.assert_array_equal(D3.ravel(), self.D)
+            self.assertEqual(xi3, 1.0)
+
+            # The old form, positional as before, writes and reads the ideal camera.
+            op.writeCameraFile(path, self.K, (640, 480), 0.25, deviations[:5])
+            K4, size4 = op.readCameraFile(path)
+            np.testing.assert_array_equal(K4, self.K)
+            self.assertEqual(tuple(size4), (640, 480))
+            _, D4, xi4, _ = op.readCameraFile(path, D=None)
+            np.testing.assert_array_equal(D4, np.zeros((1, 4)))
+            self.assertEqual(xi4, 1.0)
+            fs = cv.FileStorage(path, cv.FILE_STORAGE_READ)
+            self.assertEqual(fs.getNode("rms").real(), 0.25)
+            fs.release()
+
+    def test_camera_file_errors_name_the_key(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "camera.yml")
+            assert_raises_cv(self, "xi", op.writeCameraFile, path, self.K, self.D, -1.0)
+            assert_raises_cv(self, "distortion D must hold 4 values", op.writeCameraFile, path,
+                             self.K, np.zeros(5), 1.0)
+            assert_raises_cv(self, "stdDeviations", op.writeCameraFile, path, self.K, self.D,
+                             self.xi, (0, 0), -1.0, np.ones(7))
+            fs = cv.FileStorage(path, cv.FILE_STORAGE_WRITE)
+            fs.write("camera_model", "paracatadioptric")
+            fs.write("camera_matrix", np.asarray(self.K))
+            fs.write("distortion_coefficients", np.zeros((1, 3)))
+            fs.release()
+            assert_raises_cv(self, "`distortion_coefficients` must hold 4 values",
+                             op.readCameraFile, path, D=None)
+
+    def plane(self, D, xi, sigma=0.0, seed=0):
+        """RectificationTest's plane seen through K, D and xi."""
+        rng = np.random.default_rng(seed)
+        t = np.radians(25)
+        N = np.array([0.0, np.sin(t), -np.cos(t)])
+        e1 = np.array([1.0, 0.0, 0.0])
+        e2 = np.cross(N, e1)
+        lines, groups = [], []
+        for g, phi in enumerate([0.4, 0.4 + np.radians(70)]):
+            u = np.cos(phi) * e1 + np.sin(phi) * e2
+            w = np.cross(N, u)
+            for k in range(6):
+                base = -1.5 * N + (0.13 + 0.6 * (k - 3)) * w
+                X = base + np.linspace(-6, 6, 40)[:, None] * u
+                X = X[X[:, 2] > 0.05 * np.linalg.norm(X, axis=1)]
+                pixels, _, _ = op.projectPoints(X, self.K, D=D, xi=xi)
+                lines.append(pixels.reshape(-1, 2) + rng.normal(0, sigma, (len(X), 2)))
+                groups.append(g)
+        return lines, np.array(groups, np.int32), N
+
+    def test_rectification_takes_the_distortion_and_xi(self):
+        lines, groups, N = self.plane(self.D, self.xi)
+        rms, normal, std, vps, horizon = op.estimatePlaneOrientation(lines, groups, self.K,
+                                                                     self.D, self.xi)
+        self.assertLess(rms, 1e-6)
+        angle = np.degrees(np.arccos(min(1.0, float(normal.ravel() @ N))))
+        self.assertLess(angle, 1e-5)
+        self.assertIsNone(horizon)  # no conic through distortion
+        self.assertEqual(vps.shape[0], 4)
+        # K alone (the form without D and xi) bends the line images: the normal is off.
+        _, ignoring, _, _, ideal_horizon = op.estimatePlaneOrientation(lines, groups, self.K)
+        self.assertGreater(np.degrees(np.arccos(min(1.0, float(ignoring.ravel() @ N)))), 0.5)
+        self.assertEqual(ideal_horizon.shape, (3, 3))
+        # Keywords and flags reach the same form.
+        _, closed, _, _, _ = op.estimatePlaneOrientation(lines, groups, self.K, D=self.D,
+                                                         xi=self.xi, flags=op.PLANE_CLOSED_FORM)
+        self.assertLess(np.degrees(np.arccos(min(1.0, float(closed.ravel() @ N)))), 1e-5)
+
+        count, found, directions = op.groupParallelLineImages(lines, self.K, self.D, self.xi)
+        self.assertEqual(count, 2)
+        found = found.ravel()
+        self.assertTrue(np.all((found == found[0]) == (groups == groups[0])))
+        # The form without D and xi still resolves: a label per line image.
+        _, found_ideal, _ = op.groupParallelLineImages(lines, self.K)
+        self.assertEqual(found_ideal.size, len(lines))
+
+        size = (200, 150)
+        map1, map2, newK, R = op.initRectifyMaps(self.K, self.D, self.xi, normal, size, 120.0,
+                                                 cv.CV_32FC1)
+        u1, u2 = op.initUnwarpMaps(self.K, self.D, self.xi, R, newK, size, cv.CV_32FC1)
+        np.testing.assert_array_equal(map1, u1)
+        np.testing.assert_array_equal(map2, u2)
+        i1, _, _, _ = op.initRectifyMaps(self.K, normal, size, 120.0, cv.CV_32FC1)
+        self.assertGreater(np.abs(i1 - map1).max(), 1.0)
+        assert_raises_cv(self, "xi", op.estimatePlaneOrientation, lines, groups, self.K, self.D,
+                         -1.0)
+
+
+class DistortionCalibrationTest(unittest.TestCase):
+    """calibration.hpp and simulation.hpp with xi and lens distortion (issue 12)."""
+
+    DISTORTION = (-0.06, 0.005, 0.001, -0.0007)
+    FULL = op.CALIB_RADIAL_DISTORTION | op.CALIB_TANGENTIAL_DISTORTION
+
+    def test_flags_keep_their_cpp_values(self):
+        self.assertEqual([op.CALIB_ESTIMATE_XI, op.CALIB_RADIAL_DISTORTION,
+                          op.CALIB_TANGENTIAL_DISTORTION], [64, 128, 256])
+
+    def test_simulation_fields(self):
+        params = op.SimulationParams()
+        self.assertEqual(params.xi, 1)
+        self.assertEqual(tuple(params.distortion), (0, 0, 0, 0))
+        params.xi = 0.9
+        params.distortion = self.DISTORTION
+        self.assertEqual(params.xi, 0.9)
+        np.testing.assert_allclose(params.distortion, self.DISTORTION)
+        # The same rays through the distorted camera: projectPoints of the ideal scene's rays.
+        _, K, _, ideal = simulate(seed=3, numLines=4)
+        _, K2, _, distorted = simulate(seed=3, numLines=4, xi=0.9, distortion=self.DISTORTION)
+        np.testing.assert_array_equal(K, K2)
+        rays = op.backprojectPoints(ideal[0], K)
+        # D and xi by keyword: the optional output imagePoints comes first in Python.
+        expected = op.projectPoints(rays, K, D=np.array(self.DISTORTION), xi=0.9)[0]
+        np.testing.assert_allclose(expected.reshape(-1, 2), distorted[0], atol=1e-9)
+        self.assertGreater(np.abs(ideal[0] - distorted[0]).max(), 1)
+
+    def test_recovers_distortion_without_noise(self):
+        _, trueK, _, clean = simulate(seed=2, noiseSigma=0, distortion=self.DISTORTION)
+        criteria = (cv.TERM_CRITERIA_COUNT + cv.TERM_CRITERIA_EPS, 200, 1e-15)
+        rms, K, D, xi, sd, per_line, inliers = op.calibrateParacatadioptric(
+            clean, None, None, 1.0, KNOWN_ASPECT | self.FULL, criteria)
+        self.assertLess(rms, 1e-8)
+        self.assertEqual(D.shape, (1, 4))
+        self.assertEqual(D.dtype, np.float64)
+        np.testing.assert_allclose(D.ravel(), self.DISTORTION, atol=1e-6)
+        np.testing.assert_allclose(K, trueK, atol=1e-5)
+        self.assertEqual(xi, 1.0)
+        self.assertEqual(sd.shape, (10, 1))
+        self.assertEqual(per_line.shape, (20, 1))
+        self.assertEqual(inliers.ravel().tolist(), [1] * 20)
+
+    def test_xi_is_an_argument_and_a_returned_value(self):
+        # CV_IN_OUT double& xi: passed in, read with CALIB_USE_INTRINSIC_GUESS, returned.
+        _, trueK, _, clean = simulate(seed=4, noiseSigma=0, xi=0.85)
+        criteria = (cv.TERM_CRITERIA_COUNT + cv.TERM_CRITERIA_EPS, 200, 1e-15)
+        result = op.calibrateParacatadioptric(clean, None, None, 1.0,
+                                              KNOWN_ASPECT | op.CALIB_ESTIMATE_XI, criteria)
+        self.assertEqual(len(result), 7)
+        rms, K, D, xi = result[:4]
+        self.assertIsInstance(xi, float)
+        self.assertAlmostEqual(xi, 0.85, places=6)
+        # A fixed xi keeps the guess passed in.
+        _, _, _, kept, _, _, _ = op.calibrateParacatadioptric(
+            clean, trueK, np.zeros(4), 0.85, KNOWN_ASPECT | op.CALIB_USE_INTRINSIC_GUESS)
+        self.assertEqual(kept, 0.85)
+        # Keywords reach the overload too.
+        _, _, _, xi_kw, _, _, _ = op.calibrateParacatadioptric(
+            clean, None, D=None, xi=1.0, flags=KNOWN_ASPECT | op.CALIB_ESTIMATE_XI,
+            criteria=criteria)
+        self.assertAlmostEqual(xi_kw, 0.85, places=6)
+
+    def test_the_ideal_overload_is_unchanged(self):
+        lines, _, _, _ = simulate(seed=1)
+        rms, K, sd, _, _ = op.calibrateParacatadioptric(lines, None, KNOWN_ASPECT, CRITERIA)
+        rms2, K2, D, xi, sd2, _, _ = op.calibrateParacatadioptric(lines, None, None, 1.0,
+                                                                  KNOWN_ASPECT, CRITERIA)
+        self.assertEqual(rms, rms2)
+        np.testing.assert_array_equal(K, K2)
+        np.testing.assert_array_equal(sd.ravel(), sd2.ravel()[:5])
+        np.testing.assert_array_equal(D, np.zeros((1, 4)))
+        self.assertEqual(xi, 1.0)
+
+    def test_cramer_rao_bound_with_distortion(self):
+        _, K, _, clean = simulate(seed=5, distortion=self.DISTORTION)
+        sd, covariance = op.computeCramerRaoBound(clean, K, np.array(self.DISTORTION), 1.0, 1.0,
+                                                  KNOWN_ASPECT | self.FULL)
+        self.assertEqual(sd.shape, (10, 1))
+        self.assertEqual(covariance.shape, (10, 10))
+        self.assertTrue(np.all(sd.ravel()[[0, 1, 2, 6, 7, 8, 9]] > 0))
+        self.assertTrue(np.all(sd.ravel()[[3, 4, 5]] == 0))
+        np.testing.assert_allclose(np.sqrt(np.diag(covariance)), sd.ravel(), rtol=1e-12)
+        # The ideal overload still gives the 5 parameters.
+        sd5, cov5 = op.computeCramerRaoBound(clean, K, 1.0, KNOWN_ASPECT)
+        self.assertEqual((sd5.shape, cov5.shape), ((5, 1), (5, 5)))
+
+    def test_errors_are_raised_with_their_reason(self):
+        lines, K, _, clean = simulate(seed=6, distortion=self.DISTORTION)
+        assert_raises_cv(self, "need the overload with the outputs D and xi",
+                         op.calibrateParacatadioptric, lines, None,
+                         KNOWN_ASPECT | op.CALIB_RADIAL_DISTORTION)
+        assert_raises_cv(self, "do not determine xi together with the radial distortion",
+                         op.calibrateParacatadioptric, lines, None, None, 1.0,
+                         op.CALIB_ESTIMATE_XI | op.CALIB_RADIAL_DISTORTION)
+        guess = KNOWN_ASPECT | op.CALIB_USE_INTRINSIC_GUESS
+        assert_raises_cv(self, "distortion D must hold 4 values", op.calibrateParacatadioptric,
+                         lines, K, np.zeros(3), 1.0, guess)
+        assert_raises_cv(self, "xi must be finite and >= 0", op.calibrateParacatadioptric,
+                         lines, K, np.zeros(4), float("nan"), guess)
+        assert_raises_cv(self, "do not determine the combination of f, xi, k1",
+                         op.computeCramerRaoBound, simulate(seed=6)[3], K, None, 1.0, 1.0,
+                         KNOWN_ASPECT | op.CALIB_ESTIMATE_XI | op.CALIB_RADIAL_DISTORTION)
+        params = op.SimulationParams()
+        params.distortion = (-0.4, 0, 0, 0)
+        assert_raises_cv(self, "folds the image over", op.simulateLineImages, params)
 
 
 if __name__ == "__main__":
