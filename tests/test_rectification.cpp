@@ -130,10 +130,12 @@ std::vector<cv::Point2d> toRectified(const cv::Mat& pixels, const cv::Matx33d& K
 /// The angle in degrees between the two families in the rectified view: a straight line
 /// fitted to each line in the view, the mean direction of each family (axial, so doubled
 /// angles), then their difference. Also the largest RMS distance of a line's points from its
-/// straight line.
+/// straight line. With a view size, only the points inside the view count, and only the lines
+/// with at least 10 of them.
 double rectifiedAngle(const std::vector<cv::Mat>& lines, const std::vector<int>& groups,
                       int g0, int g1, const cv::Matx33d& K, const cv::Matx33d& R,
-                      const cv::Matx33d& newK, double* worstStraightness = nullptr)
+                      const cv::Matx33d& newK, double* worstStraightness = nullptr,
+                      const cv::Size& view = cv::Size())
 {
     double c[2] = {0, 0}, s[2] = {0, 0};
     double worst = 0;
@@ -142,7 +144,16 @@ double rectifiedAngle(const std::vector<cv::Mat>& lines, const std::vector<int>&
         const int slot = groups[j] == g0 ? 0 : groups[j] == g1 ? 1 : -1;
         if (slot < 0)
             continue;
-        const std::vector<cv::Point2d> q = toRectified(lines[j], K, R, newK);
+        std::vector<cv::Point2d> q = toRectified(lines[j], K, R, newK);
+        if (!view.empty())
+        {
+            const cv::Rect2d inside(0, 0, view.width, view.height);
+            q.erase(std::remove_if(q.begin(), q.end(),
+                                   [&](const cv::Point2d& p) { return !inside.contains(p); }),
+                    q.end());
+            if (q.size() < 10)
+                continue;
+        }
         cv::Vec4d line;
         cv::fitLine(q, line, cv::DIST_L2, 0, 1e-9, 1e-9);
         double sum2 = 0;
@@ -1149,13 +1160,16 @@ TEST(RectifyRealPictures, CorridorCeilingTilesMeetAtRightAngles)
         op::backprojectPoints(vps, rays, K);
         const double angle = angleDeg(rays.at<cv::Vec3d>(0), rays.at<cv::Vec3d>(2));
         EXPECT_NEAR(std::min(angle, 180 - angle), 90, 0.5);
-        // The same measured in the rectified view, from the line images' points.
+        // The same measured in the rectified view, from the line images' points that it shows
+        // (beyond it, towards the plane's horizon, a pixel of the picture spans many of the
+        // view's, and the joints seen there are no straighter than the ideal model is true).
+        const cv::Size view(800, 800);
         cv::Mat newK, R, map1, map2;
-        op::initRectifyMaps(K, normal, cv::Size(800, 800), 107, CV_32FC1, map1, map2, 0,
-                            cv::Point2d(), 360, newK, R);
+        op::initRectifyMaps(K, normal, view, 107, CV_32FC1, map1, map2, 0, cv::Point2d(), 360,
+                            newK, R);
         std::vector<int> g(groups.begin<int>(), groups.end<int>());
         const double viewAngle = rectifiedAngle(lines, g, chosen[0], chosen[1], K,
-                                                cv::Matx33d(R), cv::Matx33d(newK));
+                                                cv::Matx33d(R), cv::Matx33d(newK), nullptr, view);
         EXPECT_NEAR(viewAngle, 90, 0.5);
         std::printf("[ info     ] %s: normal %.3f deg from the mirror axis (std %.3f deg), tile "
                     "joints at %.3f deg (vanishing points), %.3f deg (rectified points)\n",
