@@ -528,7 +528,7 @@ double medianEdgeOffset(const std::string& image, const std::string& truth,
         for (const cv::Vec3d& n : scene.normals)
         {
             cv::Mat d;
-            const double rms = op::lineImageDistances(set, n, scene.K, d);
+            const double rms = op::lineImageDistances(set, n, scene.K, cv::noArray(), 1, d);
             if (rms < best)
             {
                 best = rms;
