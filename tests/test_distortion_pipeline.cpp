@@ -220,10 +220,12 @@ TEST(DistortedRender, FromTheTrueEdgesTheDistortionModelRecoversTheCameraAndTheI
 
 TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
 {
-    // omnipara_calibrate --image --distortion=radial on the render. Measured: f 182.62 +- 1.21
-    // (truth 180), k1 -0.088 +- 0.013 (truth -0.06), center 0.46 px off; the ideal model gives
-    // f 172.6. f and k1 are strongly correlated from line images (README, "Calibrating real
-    // devices"), and the detector's edges lie about 0.4 px off the true ones here.
+    // omnipara_calibrate --image --distortion=radial on the render. Measured: f 182.03 +- 1.49
+    // (truth 180), k1 -0.082 +- 0.016 (truth -0.06), center 0.47 px off; the ideal model gives
+    // f 172.5. f and k1 are strongly correlated from line images (README, "Calibrating real
+    // devices"). The true edges unwarped with the radial camera are straight to 0.059 px RMS,
+    // with the ideal one to 0.227 px (before the detector corrected thin stripes: 0.264 and
+    // 0.234 px, its edges were 0.4 px off the true ones here).
     const DistortedRender& r = distortedRender();
     double fTrue, aspect, skew;
     cv::Point2d cTrue;
@@ -262,6 +264,13 @@ TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
     EXPECT_LT(std::abs(f - fTrue), 0.5 * std::abs(fi - fTrue)) << f << " against the ideal " << fi;
     cv::FileStorage a(camera, cv::FileStorage::READ), b(idealCamera, cv::FileStorage::READ);
     EXPECT_LT(static_cast<double>(a["rms"]), 0.9 * static_cast<double>(b["rms"]));
+    // What a user sees: straight edges in the unwarped views.
+    const double straightness = straightnessRms(r, cv::Matx33d(K), D, xi);
+    const double idealStraightness = straightnessRms(r, cv::Matx33d(Ki), cv::Mat(), 1.0);
+    EXPECT_LT(straightness, 0.085);
+    EXPECT_LT(straightness, 0.5 * idealStraightness);
+    std::printf("[ info     ] unwarped true edges straight to %.4f px RMS (radial), %.4f px (ideal)\n",
+                straightness, idealStraightness);
 }
 
 TEST(RealPicture, TheFullDistortionCameraFileIsUsedByOmnidirAsIs)
