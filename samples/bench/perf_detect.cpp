@@ -1,7 +1,8 @@
 // Google Benchmark of line-image extraction (detection.hpp) beside cv::Canny, in one run so
 // that the ratio means something on a shared machine: detectLineImages without K (the first
-// pass of a calibration from a picture) and with K (the second), and cv::Canny alone with the
-// detector's thresholds (20, 50, L2 gradient) on the same image, its first stage.
+// pass of a calibration from a picture), with K (the second) and without K and without the
+// correction of thin stripes, and cv::Canny alone with the detector's thresholds (20, 50, L2
+// gradient) on the same image, its first stage.
 //
 // Images: the bundled 1024x1024 renders data/render/detect_room.png and detect_corridor.png
 // (scripts/make_render_data.sh), K their true camera matrix.
@@ -58,13 +59,15 @@ void BM_Canny(benchmark::State& state, const Scene& s)
     }
 }
 
-void BM_Detect(benchmark::State& state, const Scene& s, bool withK)
+void BM_Detect(benchmark::State& state, const Scene& s, bool withK, bool stripeCorrection)
 {
+    op::LineImageDetectorParams params;
+    params.stripeCorrection = stripeCorrection;
     std::vector<cv::Mat> sets;
     for (auto _ : state)
     {
         op::detectLineImages(s.image, cv::noArray(), sets,
-                             withK ? cv::_InputArray(s.K) : cv::_InputArray());
+                             withK ? cv::_InputArray(s.K) : cv::_InputArray(), params);
         benchmark::DoNotOptimize(sets.data());
     }
     state.counters["line_images"] = static_cast<double>(sets.size());
@@ -96,11 +99,17 @@ int main(int argc, char** argv)
         benchmark::RegisterBenchmark(("BM_Canny/" + std::string(name)).c_str(), BM_Canny, s)
                 ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
                 ->ReportAggregatesOnly(true);
-        benchmark::RegisterBenchmark(("BM_Detect/" + std::string(name)).c_str(), BM_Detect, s, false)
+        benchmark::RegisterBenchmark(("BM_Detect/" + std::string(name)).c_str(), BM_Detect, s, false,
+                                     true)
                 ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
                 ->ReportAggregatesOnly(true);
         benchmark::RegisterBenchmark(("BM_DetectWithK/" + std::string(name)).c_str(), BM_Detect, s,
-                                     true)
+                                     true, true)
+                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
+                ->ReportAggregatesOnly(true);
+        // The cost of LineImageDetectorParams::stripeCorrection: the same without it.
+        benchmark::RegisterBenchmark(("BM_DetectNoStripeCorrection/" + std::string(name)).c_str(),
+                                     BM_Detect, s, false, false)
                 ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(kRepetitions)
                 ->ReportAggregatesOnly(true);
     }
@@ -115,7 +124,7 @@ int main(int argc, char** argv)
         const auto canny = reporter.medians.find("BM_Canny/" + n);
         if (canny == reporter.medians.end())
             continue;
-        for (const char* kind : {"BM_Detect/", "BM_DetectWithK/"})
+        for (const char* kind : {"BM_Detect/", "BM_DetectWithK/", "BM_DetectNoStripeCorrection/"})
         {
             const auto detect = reporter.medians.find(kind + n);
             if (detect != reporter.medians.end())
