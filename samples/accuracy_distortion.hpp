@@ -366,6 +366,14 @@ inline void run(int trials)
                     runMonteCarlo(noisy, kKnown | R | T, trials, kSeedBase + 100000));
     printMonteCarlo("Monte Carlo, sigma = 1 px, f, c, k1, k2 free", kKnown | R,
                     runMonteCarlo(noisy, kKnown | R, trials, kSeedBase + 200000));
+    // At 1 px and 40 points a line f, k1 and k2 lie above the bound: the likelihood is not yet
+    // quadratic along the valley of f and k1 over the errors' range. With lines as dense as
+    // the line images of a real picture (one point a pixel along an arc: 60 to 500) the
+    // information grows and the estimate reaches the bound.
+    AnnulusParams dense = noisy;
+    dense.pointsPerLine = 160;
+    printMonteCarlo("Monte Carlo, sigma = 1 px, 160 points a line, f, c, k1, k2, p1, p2 free",
+                    kKnown | R | T, runMonteCarlo(dense, kKnown | R | T, trials, kSeedBase + 500000));
     // xi with the radial distortion is not determined (section 1): the cameras with a free xi
     // have no radial distortion, or a known one.
     AnnulusParams withXi = noisy;

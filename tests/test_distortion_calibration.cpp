@@ -337,9 +337,10 @@ Efficiency measureEfficiency(AnnulusParams p, int flags, int trials, int firstSe
 // them around 1, which a 1.5x loss of accuracy (or deviations 1.5x off) leaves with a
 // probability above 99 %. omnipara_accuracy --distortion runs 1000 trials: there the RMS errors of xi and
 // (p1, p2) at sigma = 1 px are 0.96 to 1.02 times their bound, and those of f, k1 and k2 with
-// the radial distortion free are 1.22 to 1.33 times it at 1 px (the estimator is not yet
-// linear along the valley of f and k1; the same from a start at the truth) and 0.91 to 0.96
-// at 0.3 and 0.5 px: that case is held here at 0.3 px.
+// the radial distortion free are 1.22 to 1.33 times it at 1 px and 40 points a line (the
+// estimator is not yet linear along the valley of f and k1; the same from a start at the
+// truth) and 0.91 to 0.96 at 0.3 and 0.5 px: that case is held here at 0.3 px, and at 1 px on
+// lines of 160 points, as dense as a real picture's.
 const double kLow = 0.78, kHigh = 1.22;
 
 void expectEfficient(const Efficiency& e, int flags)
@@ -381,6 +382,16 @@ TEST(DistortionCalibration, ReachesTheBoundWithFullDistortion)
     const int flags = kKnownAspect | kFull;
     // 200 scenes: this case sits below 1 (0.91 on 200 other scenes), nearer the lower limit.
     expectEfficient(measureEfficiency(p, flags, 200, 31000000), flags);
+}
+
+TEST(DistortionCalibration, ReachesTheBoundWithFullDistortionAtOnePixelOnDenseLines)
+{
+    AnnulusParams p;
+    p.sigma = 1;
+    p.pointsPerLine = 160;
+    p.distortion = cv::Vec4d(-0.06, 0.005, 0.001, -0.0007);
+    const int flags = kKnownAspect | kFull;
+    expectEfficient(measureEfficiency(p, flags, 200, 32000000), flags);
 }
 
 TEST(DistortionCalibration, RobustCalibrationKeepsDistortedLineImagesAndRejectsArcs)
