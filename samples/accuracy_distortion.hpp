@@ -35,17 +35,6 @@ const int kSeedBase = 20000000;
 
 using Params10 = cv::Vec<double, 10>;
 
-inline Params10 parametersOf(const cv::Matx33d& K, const cv::Mat& D, double xi)
-{
-    double f, aspect, skew;
-    cv::Point2d c;
-    op::decomposeCameraMatrix(K, f, c, aspect, skew);
-    cv::Vec4d d(0, 0, 0, 0);
-    if (!D.empty())
-        D.reshape(1, 4).convertTo(d, CV_64F);
-    return Params10(f, c.x, c.y, aspect, skew, xi, d[0], d[1], d[2], d[3]);
-}
-
 /// The free parameters of a flag combination (f, cx, cy always).
 inline std::vector<int> freeOf(int flags)
 {

@@ -27,6 +27,19 @@ struct AnnulusParams
     int seed = 0;
 };
 
+/// The ten parameters of a camera in the order of calibrateParacatadioptric's deviations:
+/// (f, cx, cy, a, beta, xi, k1, k2, p1, p2); an empty D is no distortion.
+inline cv::Vec<double, 10> parametersOf(const cv::Matx33d& K, const cv::Mat& D, double xi)
+{
+    double f, aspect, skew;
+    cv::Point2d c;
+    cv::omnipara::decomposeCameraMatrix(K, f, c, aspect, skew);
+    cv::Vec4d d(0, 0, 0, 0);
+    if (!D.empty())
+        D.reshape(1, 4).convertTo(d, CV_64F);
+    return cv::Vec<double, 10>(f, c.x, c.y, aspect, skew, xi, d[0], d[1], d[2], d[3]);
+}
+
 struct AnnulusScene
 {
     std::vector<cv::Mat> noisy, clean;  ///< pointsPerLine x 2 CV_64F each

@@ -606,4 +606,42 @@ TEST(StripeCorrection, UsesTheGivenBlurOfThePicture)
     EXPECT_LT(e, b);
 }
 
+/// The sets of the picture with these parameters, all their points in one matrix.
+cv::Mat allPoints(const cv::Mat& image, const op::LineImageDetectorParams& params)
+{
+    std::vector<cv::Mat> sets;
+    op::detectLineImages(image, cv::noArray(), sets, cv::noArray(), params);
+    cv::Mat all;
+    if (!sets.empty())
+        cv::vconcat(sets, all);
+    return all;
+}
+
+/// Beyond a total blur of 3 px (the picture's and blurSigma) the shifts are not simulated and
+/// no edge moves; within it they do.
+TEST(StripeCorrection, LeavesPicturesBlurredBeyondItsRangeAlone)
+{
+    const cv::Mat image = cv::imread(renderPath("table1/grid_clean_2.png"), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(image.empty());
+    op::LineImageDetectorParams off, beyond, within;
+    off.stripeCorrection = false;
+    beyond.imageBlurSigma = 10;
+    within.imageBlurSigma = 2.9;
+    const cv::Mat uncorrected = allPoints(image, off);
+    ASSERT_GT(uncorrected.rows, 1000);
+    const cv::Mat a = allPoints(image, beyond);
+    ASSERT_EQ(a.size(), uncorrected.size());
+    EXPECT_EQ(cv::norm(a, uncorrected, cv::NORM_INF), 0);
+    const cv::Mat b = allPoints(image, within);
+    EXPECT_TRUE(b.size() != uncorrected.size() || cv::norm(b, uncorrected, cv::NORM_INF) > 0.1);
+    // The smoothing counts towards the 3 px.
+    off.blurSigma = 3.5;
+    beyond.blurSigma = 3.5;
+    beyond.imageBlurSigma = 0;
+    const cv::Mat smoothed = allPoints(image, off);
+    const cv::Mat c = allPoints(image, beyond);
+    ASSERT_EQ(c.size(), smoothed.size());
+    EXPECT_EQ(cv::norm(c, smoothed, cv::NORM_INF), 0);
+}
+
 }  // namespace

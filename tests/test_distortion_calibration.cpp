@@ -18,22 +18,11 @@ namespace op = cv::omnipara;
 using omnipara_samples::AnnulusParams;
 using omnipara_samples::AnnulusScene;
 using omnipara_samples::annulusScene;
+using omnipara_samples::parametersOf;
 
 const int kKnownAspect = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW;
 const int kFull = op::CALIB_RADIAL_DISTORTION | op::CALIB_TANGENTIAL_DISTORTION;
 const cv::TermCriteria kTight(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-15);
-
-/// (f, cx, cy, a, beta, xi, k1, k2, p1, p2).
-cv::Vec<double, 10> parametersOf(const cv::Matx33d& K, const cv::Mat& D, double xi)
-{
-    double f, aspect, skew;
-    cv::Point2d c;
-    op::decomposeCameraMatrix(K, f, c, aspect, skew);
-    cv::Vec4d d(0, 0, 0, 0);
-    if (!D.empty())
-        D.reshape(1, 4).convertTo(d, CV_64F);
-    return cv::Vec<double, 10>(f, c.x, c.y, aspect, skew, xi, d[0], d[1], d[2], d[3]);
-}
 
 /// Calibrates the noise-free points of a scene and checks every parameter within 1e-6 (pixels
 /// for f and the center).

@@ -101,6 +101,15 @@ double totalBlur(double imageBlur, const LineImageDetectorParams& params)
     return std::sqrt(imageBlur * imageBlur + params.blurSigma * params.blurSigma);
 }
 
+/// Stripes are corrected up to this total blur (px), the range of the blur's estimate. Beyond
+/// it the simulated stripes would outgrow their 64 px picture, and the tables would take
+/// seconds to simulate (10 s at a blur of 50 px).
+const double kMaxCorrectedBlur = 3;
+
+/// The simulated tables are kept once per process for each blur and thresholds; a process that
+/// varies them without end keeps this many at most.
+const size_t kMaxCachedTables = 32;
+
 /// The distance along the gradient from edge point k to the nearest edge point of the other
 /// polarity straight across it on the side `side` (-1: the dark side, +1: the bright side),
 /// or 0 when there is none within maxDistance. "Straight across": its gradient within 60
@@ -335,6 +344,8 @@ double estimateImageBlur(const EdgeMap& edges, const std::vector<float>& spread,
         auto it = tables.find(params.blurSigma);
         if (it == tables.end())
         {
+            if (tables.size() >= kMaxCachedTables)
+                tables.clear();
             std::vector<std::pair<float, float>> t;
             const float maxWidth = maxStripeWidth(totalBlur(1, params));
             for (double blur = 0; blur <= 3.001; blur += 0.1)
@@ -436,7 +447,11 @@ const StripeShiftTable& stripeShiftTable(double imageBlur, const LineImageDetect
     std::lock_guard<std::mutex> lock(mutex);
     auto it = tables.find(key);
     if (it == tables.end())
+    {
+        if (tables.size() >= kMaxCachedTables)
+            tables.clear();
         it = tables.emplace(key, simulateStripeShifts(blur, params)).first;
+    }
     return it->second;
 }
 
@@ -501,7 +516,7 @@ EdgeMap detectEdges(const Mat& grey, const Mat& usable, const LineImageDetectorP
     const int border = std::max(2, params.maskMargin);
     std::vector<float> spread;
     peakPoints(dx, dy, edges, valid, border, out, spread);
-    if (params.stripeCorrection)
+    if (params.stripeCorrection && params.blurSigma <= kMaxCorrectedBlur)
     {
         // Isolated edges (for the blur's estimate) have no partner as far as a blur of 1 px
         // reaches; a blurrier picture needs a wider search.
@@ -510,10 +525,13 @@ EdgeMap detectEdges(const Mat& grey, const Mat& usable, const LineImageDetectorP
         const double imageBlur = params.imageBlurSigma >= 0
                                          ? params.imageBlurSigma
                                          : estimateImageBlur(out, spread, stripes, params);
-        const float maxWidth = maxStripeWidth(totalBlur(imageBlur, params));
-        if (maxWidth > reach)
-            stripes = measureStripes(out, maxWidth);
-        correctStripes(out, stripes, maxWidth, imageBlur, params);
+        if (totalBlur(imageBlur, params) <= kMaxCorrectedBlur)
+        {
+            const float maxWidth = maxStripeWidth(totalBlur(imageBlur, params));
+            if (maxWidth > reach)
+                stripes = measureStripes(out, maxWidth);
+            correctStripes(out, stripes, maxWidth, imageBlur, params);
+        }
     }
     return out;
 }

@@ -96,7 +96,8 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     polarity straight across it by the mean shift that the detector's own simulation of such a
     stripe gives for the measured distance (with this blur of the picture and blurSigma). Stripes
     narrower than about 1.5 px, whose edges no detector can tell apart from a fainter stripe,
-    are moved as much as one 1.5 px wide. */
+    are moved as much as one 1.5 px wide. No edge moves when the picture's blur and blurSigma
+    together exceed 3 px, the range over which the blur is estimated and the shifts simulated. */
     CV_PROP_RW bool stripeCorrection;
     /** @brief The blur that the picture already has (optics, defocus, demosaicing, JPEG), as
     the standard deviation in pixels of a Gaussian, for stripeCorrection. Negative (the
