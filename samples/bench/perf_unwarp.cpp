@@ -257,8 +257,8 @@ public:
         ConsoleReporter::ReportRuns(reports);
     }
     std::map<std::string, double> realMs;
-    /// The least CPU time of the calling thread over the repetitions: with
-    /// OPENCV_FOR_THREADS_NUM=1 the work of a frame, which a machine loaded by others stretches
+    /// The least CPU time of the calling thread over the repetitions: with --threads=1 the
+    /// work of a frame, which a machine loaded by others stretches
     /// less than the real time (it takes the processor from us, and real time counts the wait).
     std::map<std::string, double> cpuMs;
 
@@ -280,8 +280,8 @@ void printRatios(const RecordingReporter& reporter)
             std::printf("  %-44s %-36s %7.2f %7.2f\n", a.c_str(), label, t[a] / t[b], c[a] / c[b]);
     };
     std::printf("\nRatios from the runs above (< 1: the first is faster), of the median real time "
-                "and of the least CPU time\n(the second is the work per frame when "
-                "OPENCV_FOR_THREADS_NUM=1; with threads it counts the calling thread only):\n"
+                "and of the least CPU time\n(the second is the work per frame with "
+                "--threads=1; with threads it counts the calling thread only):\n"
                 "  %-44s %-36s %7s %7s\n", "", "", "real", "cpu");
     for (const View& v : views())
     {
@@ -308,9 +308,30 @@ void printRatios(const RecordingReporter& reporter)
 
 int main(int argc, char** argv)
 {
+    // --threads=N: cv::setNumThreads(N) before the run, so that with N = 1 every parallel_for_
+    // runs in the calling thread and its CPU time is the whole work. (OPENCV_FOR_THREADS_NUM=1
+    // alone does not do that with Debian's TBB backend: the work is shared between the calling
+    // thread and a worker, one at a time, and the calling thread's CPU time counts about half.)
+    int kept = 1;
     for (int i = 1; i < argc; ++i)
+    {
         if (std::strncmp(argv[i], "--benchmark_repetitions=", 24) == 0)
             repetitions = std::max(1, std::atoi(argv[i] + 24));
+        if (std::strncmp(argv[i], "--threads=", 10) == 0)
+        {
+            const int threads = std::atoi(argv[i] + 10);
+            if (threads < 1)
+            {
+                std::fprintf(stderr, "omnipara_perf_unwarp: --threads needs a positive count, got '%s'\n",
+                             argv[i] + 10);
+                return 1;
+            }
+            cv::setNumThreads(threads);
+            continue;
+        }
+        argv[kept++] = argv[i];
+    }
+    argc = kept;
     static const Camera cam;
     static const std::vector<View> vs = views();
     for (const View& v : vs)
