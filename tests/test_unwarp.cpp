@@ -565,6 +565,41 @@ TEST(InitUnwarpMaps, MatchesOmnidirStereographicForLargeImages)
     expectMapsMatchOmnidir(op::VIEW_STEREOGRAPHIC, true);
 }
 
+// Rows of every length the kernels split differently (vectors of 8 and 16, steps of 32 with
+// masked stores at the end): every pixel written (the maps start as NaN, which the comparison
+// counts as the worst error) and equal to omnidir's.
+TEST(InitUnwarpMaps, MatchesOmnidirAtEveryRowLength)
+{
+    const int widths[] = {1, 2, 7, 8, 9, 15, 16, 17, 24, 31, 32, 33, 40, 47, 63, 64, 65, 97};
+    for (int view : kViews)
+    {
+        cv::RNG rng(77 + view);
+        for (int i = 0; i < 4; ++i)
+            for (int w : widths)
+            {
+                ViewCase s = randomSetup(rng, view, i);
+                s.size = cv::Size(w, 5);
+                s.newK = randomViewMatrix(rng, view, cv::Size(w + 40, 5));  // not too narrow
+                SCOPED_TRACE("width " + std::to_string(w) + ", case " + std::to_string(i) + ": " +
+                             s.describe());
+                cv::Mat ourX(s.size, CV_32FC1, cv::Scalar(std::nan(""))), ourY = ourX.clone();
+                const uchar* before = ourX.data;
+                ourMaps(s, CV_32FC1, ourX, ourY);
+                ASSERT_EQ(ourX.data, before);  // written in place, so the NaN test holds
+                cv::Mat refX, refY;
+                omnidirMaps(s, refX, refY);
+                const MapComparison c = compareWithOmnidir(ourX, ourY, refX, refY);
+                EXPECT_LE(c.worstExcess, 1.0)
+                        << "error " << c.worstError << " px at view pixel " << c.worst << ": ours "
+                        << c.oursAtWorst << ", omnidir " << c.refAtWorst;
+                for (int y = 0; y < s.size.height; ++y)
+                    for (int x = 0; x < w; ++x)
+                        ASSERT_FALSE(std::isnan(ourX.at<float>(y, x)) || std::isnan(ourY.at<float>(y, x)))
+                                << "pixel (" << x << ", " << y << ") not written";
+            }
+    }
+}
+
 TEST(InitUnwarpMaps, ViewValuesAreOmnidirRectifyFlags)
 {
     EXPECT_EQ(int(op::VIEW_PERSPECTIVE), int(cv::omnidir::RECTIFY_PERSPECTIVE));

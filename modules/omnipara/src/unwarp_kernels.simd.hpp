@@ -330,6 +330,148 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
     projectRaysOf(camera, ray, n, xOut, yOut);
 }
 
+#if CV_AVX512_SKX
+/// VIEW_PERSPECTIVE without distortion, AVX-512, stored as float (the CV_32F maps): the
+/// projection of projectRays with its constants folded into the row. Along a row the ray
+/// (X, Y, Z) is affine in u, and so are X' = fx X + s Y and Y' = fy Y, and |ray|^2 is a
+/// quadratic in u: per pixel x = X' / (Z + xi rho) + cx, y = Y' / (Z + xi rho) + cy, with
+/// rho = sqrt(q) and the division from the 14-bit estimates and one Newton step each (as
+/// inverseSqrt and reciprocal), masks in mask registers, and no select where every lane is
+/// valid. All in double precision; the estimates after their Newton step (below 2^-27
+/// relative each, and xi rho <= Z + xi rho in front of the mirror) move a coordinate by less
+/// than 1.5e-8 |x - cx|, 3e-5 px where |x - cx| < 2000. A vector with a ray behind the mirror's horizon (z < 0) or an
+/// invalid one goes through projectRays. Writes exactly n values of x and y.
+void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
+                             float* yOut)
+{
+    const double* Ki = g.newKInv;
+    const double* Rinv = g.Rinv;
+    const double v = row;
+    double at0[3], perU[3];
+    for (int i = 0; i < 3; ++i)
+    {
+        double a = 0, b = 0;
+        for (int k = 0; k < 3; ++k)
+        {
+            a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
+            b += Rinv[3 * i + k] * Ki[3 * k];
+        }
+        at0[i] = a, perU[i] = b;
+    }
+    const CameraConstants<double> camera(g);
+    const __m512d x0 = _mm512_set1_pd(at0[0]), xu = _mm512_set1_pd(perU[0]);
+    const __m512d y0 = _mm512_set1_pd(at0[1]), yu = _mm512_set1_pd(perU[1]);
+    const __m512d z0 = _mm512_set1_pd(at0[2]), zu = _mm512_set1_pd(perU[2]);
+    const __m512d a0 = _mm512_set1_pd(g.fx * at0[0] + g.s * at0[1]);
+    const __m512d au = _mm512_set1_pd(g.fx * perU[0] + g.s * perU[1]);
+    const __m512d b0 = _mm512_set1_pd(g.fy * at0[1]), bu = _mm512_set1_pd(g.fy * perU[1]);
+    const __m512d cx = _mm512_set1_pd(g.cx), cy = _mm512_set1_pd(g.cy), xi = _mm512_set1_pd(g.xi);
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.);
+    const __m512d minusHalf = _mm512_set1_pd(-0.5), threeHalves = _mm512_set1_pd(1.5);
+    const __m512d cosHalfFov = _mm512_set1_pd(g.cosHalfFov), tiny = _mm512_set1_pd(1e-12);
+    // In front (z >= 0) a ray is valid when it projects (rho > 0) if the field of view is at
+    // least a hemisphere and xi > 0: then z >= rho cosHalfFov and z + xi rho > tiny rho hold.
+    const bool frontValid = g.cosHalfFov <= 0 && g.xi > 1e-12;
+    const __m512d lanes = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
+    // 32 pixels a step, stage by stage over four vectors: the chain of a vector is long (two
+    // estimates and their Newton steps), and four of them side by side keep both vector ports
+    // busy where one after the other would wait on it.
+    constexpr int H = 4;
+    auto store = [&](int k, const __m256* xs, const __m256* ys) {
+        for (int j = 0; j < H / 2 && k + 16 * j < n; ++j)
+        {
+            const int at = k + 16 * j;
+            const __m512 xv = _mm512_insertf32x8(_mm512_castps256_ps512(xs[2 * j]), xs[2 * j + 1], 1);
+            const __m512 yv = _mm512_insertf32x8(_mm512_castps256_ps512(ys[2 * j]), ys[2 * j + 1], 1);
+            if (at + 16 <= n)
+            {
+                _mm512_storeu_ps(xOut + at, xv);
+                _mm512_storeu_ps(yOut + at, yv);
+            }
+            else
+            {
+                const __mmask16 m = static_cast<__mmask16>((1u << (n - at)) - 1);
+                _mm512_mask_storeu_ps(xOut + at, m, xv);
+                _mm512_mask_storeu_ps(yOut + at, m, yv);
+            }
+        }
+    };
+    // The first stage of a vector: u, z, the denominator z + xi rho, and whether every lane
+    // is in front and valid.
+    // q > 0 along the whole row unless its least value, qc - qb^2 / (4 qa) at u = -qb / (2 qa),
+    // is not clearly above the rounding of the quadratic's terms (1e-15 of their sizes): then
+    // rho > 0 needs no test per vector.
+    const double qA = perU[0] * perU[0] + perU[1] * perU[1] + perU[2] * perU[2];
+    const double qB = 2 * (at0[0] * perU[0] + at0[1] * perU[1] + at0[2] * perU[2]);
+    const double qC = at0[0] * at0[0] + at0[1] * at0[1] + at0[2] * at0[2];
+    const double uMax = std::max(std::abs(double(u0)), std::abs(double(u0) + n + 32));
+    const bool positive = qA > 0 && qC - qB * qB / (4 * qA) > 1e-8 * (qA * uMax * uMax + std::abs(qB) * uMax + qC);
+    const __m512d qa = _mm512_set1_pd(qA), qb = _mm512_set1_pd(qB), qc = _mm512_set1_pd(qC);
+    auto front = [&](const __m512d& vu, __m512d& Z, __m512d& num) {
+        Z = _mm512_fmadd_pd(vu, zu, z0);
+        const __m512d q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa, qb), vu, qc);
+        // rho = q / sqrt(q): t = q y0 and y0 (1.5 - 0.5 q y0^2) = y0 (1.5 - 0.5 t y0).
+        const __m512d y = _mm512_rsqrt14_pd(q);
+        const __m512d t = _mm512_mul_pd(q, y);
+        const __m512d rho = _mm512_mul_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), minusHalf, threeHalves));
+        num = _mm512_fmadd_pd(xi, rho, Z);
+        // q > 0: rho > 0 (and not NaN).
+        __mmask8 ok = _mm512_cmp_pd_mask(Z, zero, _CMP_GE_OQ);
+        if (!positive)
+            ok &= _mm512_cmp_pd_mask(q, zero, _CMP_GT_OQ);
+        if (!frontValid)
+            ok &= _mm512_cmp_pd_mask(Z, _mm512_mul_pd(rho, cosHalfFov), _CMP_GE_OQ) &
+                  _mm512_cmp_pd_mask(num, _mm512_mul_pd(rho, tiny), _CMP_GT_OQ);
+        return ok;
+    };
+    auto finish = [&](const __m512d& vu, const __m512d& num, __m256& xs, __m256& ys) {
+        const __m512d r = _mm512_rcp14_pd(num);
+        const __m512d inv = _mm512_fmadd_pd(r, _mm512_fnmadd_pd(num, r, one), r);
+        xs = _mm512_cvtpd_ps(_mm512_fmadd_pd(_mm512_fmadd_pd(vu, au, a0), inv, cx));
+        ys = _mm512_cvtpd_ps(_mm512_fmadd_pd(_mm512_fmadd_pd(vu, bu, b0), inv, cy));
+    };
+    // The columns u of the step's first vector, and what the others add (integers: exact).
+    __m512d vu0 = _mm512_add_pd(lanes, _mm512_set1_pd(u0));
+    const __m512d eight = _mm512_set1_pd(8), sixteen = _mm512_set1_pd(16);
+    const __m512d twentyFour = _mm512_set1_pd(24), thirtyTwo = _mm512_set1_pd(32);
+    for (int k = 0; k < n; k += 8 * H, vu0 = _mm512_add_pd(vu0, thirtyTwo))
+    {
+        const __m512d vu1 = _mm512_add_pd(vu0, eight), vu2 = _mm512_add_pd(vu0, sixteen);
+        const __m512d vu3 = _mm512_add_pd(vu0, twentyFour);
+        __m512d Z0, Z1, Z2, Z3, num0, num1, num2, num3;
+        const __mmask8 ok0 = front(vu0, Z0, num0), ok1 = front(vu1, Z1, num1);
+        const __mmask8 ok2 = front(vu2, Z2, num2), ok3 = front(vu3, Z3, num3);
+        __m256 xs[H], ys[H];
+        if ((ok0 & ok1 & ok2 & ok3) == 0xff)  // the common case
+        {
+            finish(vu0, num0, xs[0], ys[0]);
+            finish(vu1, num1, xs[1], ys[1]);
+            finish(vu2, num2, xs[2], ys[2]);
+            finish(vu3, num3, xs[3], ys[3]);
+            store(k, xs, ys);
+            continue;
+        }
+        // A ray behind the horizon or an invalid one: those vectors through projectRays.
+        for (int h = 0; h < H; ++h)
+        {
+            const __m512d vu = _mm512_add_pd(vu0, _mm512_set1_pd(8. * h));
+            __m512d Z, num;
+            if (front(vu, Z, num) == 0xff)
+            {
+                finish(vu, num, xs[h], ys[h]);
+                continue;
+            }
+            alignas(32) float bx[8], by[8];
+            const v_float64 X(_mm512_fmadd_pd(vu, xu, x0)), Y(_mm512_fmadd_pd(vu, yu, y0));
+            const v_float64 Zv(Z);
+            projectRays<1>(camera, &X, &Y, &Zv, bx, by);
+            xs[h] = _mm256_load_ps(bx), ys[h] = _mm256_load_ps(by);
+        }
+        store(k, xs, ys);
+    }
+}
+#endif  // CV_AVX512_SKX
+
 /// (32 - f, f) repeated, as 16-bit and as 8-bit pairs: the weights of two neighbours at the
 /// fraction f / 32.
 struct PairWeights
@@ -666,6 +808,13 @@ void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, f
 
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
+#if CV_AVX512_SKX
+    if (g.view == 1 && !g.distorted)
+    {
+        perspectiveMapRowAvx512(g, row, u0, n, x, y);
+        return;
+    }
+#endif
     projectViewRow<double>(g, row, u0, n, x, y);
 }
 
