@@ -407,15 +407,29 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
     const double uMax = std::max(std::abs(double(u0)), std::abs(double(u0) + n + 32));
     const bool positive = qA > 0 && qC - qB * qB / (4 * qA) > 1e-8 * (qA * uMax * uMax + std::abs(qB) * uMax + qC);
     const __m512d qa = _mm512_set1_pd(qA), qb = _mm512_set1_pd(qB), qc = _mm512_set1_pd(qC);
-    auto front = [&](const __m512d& vu, __m512d& Z, __m512d& num) {
-        Z = _mm512_fmadd_pd(vu, zu, z0);
-        const __m512d q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa, qb), vu, qc);
-        // rho = q / sqrt(q): t = q y0 and y0 (1.5 - 0.5 q y0^2) = y0 (1.5 - 0.5 t y0).
+    // rho = q / sqrt(q) and the denominator z + xi rho: t = q y0 and
+    // y0 (1.5 - 0.5 q y0^2) = y0 (1.5 - 0.5 t y0).
+    auto denominator = [&](const __m512d& vu, const __m512d& Z, __m512d& q, __m512d& rho) {
+        q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa, qb), vu, qc);
         const __m512d y = _mm512_rsqrt14_pd(q);
         const __m512d t = _mm512_mul_pd(q, y);
-        const __m512d rho = _mm512_mul_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), minusHalf, threeHalves));
-        num = _mm512_fmadd_pd(xi, rho, Z);
+        rho = _mm512_mul_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), minusHalf, threeHalves));
+        return _mm512_fmadd_pd(xi, rho, Z);
+    };
+    // The same for xi = 1 (the paracatadioptric camera): z + t (1.5 - 0.5 t y0), one product less.
+    auto unitDenominator = [&](const __m512d& vu, const __m512d& Z) {
+        const __m512d q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa, qb), vu, qc);
+        const __m512d y = _mm512_rsqrt14_pd(q);
+        const __m512d t = _mm512_mul_pd(q, y);
+        return _mm512_fmadd_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), minusHalf, threeHalves), Z);
+    };
+    const bool unitXi = g.xi == 1;
+    auto front = [&](const __m512d& vu, __m512d& Z, __m512d& num) {
+        Z = _mm512_fmadd_pd(vu, zu, z0);
+        __m512d q, rho;
+        num = denominator(vu, Z, q, rho);
         // q > 0: rho > 0 (and not NaN).
+        (void)rho;
         __mmask8 ok = _mm512_cmp_pd_mask(Z, zero, _CMP_GE_OQ);
         if (!positive)
             ok &= _mm512_cmp_pd_mask(q, zero, _CMP_GT_OQ);
@@ -438,6 +452,36 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
     {
         const __m512d vu1 = _mm512_add_pd(vu0, eight), vu2 = _mm512_add_pd(vu0, sixteen);
         const __m512d vu3 = _mm512_add_pd(vu0, twentyFour);
+        // z is affine in u and its rounding monotonic: z >= 0 at the step's first and last
+        // columns is z >= 0 in all its lanes. Then if every ray in front is valid there is
+        // nothing to test.
+        if (frontValid && positive && std::fma(double(u0 + k), perU[2], at0[2]) >= 0 &&
+            std::fma(double(u0 + k + 8 * H - 1), perU[2], at0[2]) >= 0)
+        {
+            __m512d n0, n1, n2, n3;
+            if (unitXi)
+            {
+                n0 = unitDenominator(vu0, _mm512_fmadd_pd(vu0, zu, z0));
+                n1 = unitDenominator(vu1, _mm512_fmadd_pd(vu1, zu, z0));
+                n2 = unitDenominator(vu2, _mm512_fmadd_pd(vu2, zu, z0));
+                n3 = unitDenominator(vu3, _mm512_fmadd_pd(vu3, zu, z0));
+            }
+            else
+            {
+                __m512d q, rho;
+                n0 = denominator(vu0, _mm512_fmadd_pd(vu0, zu, z0), q, rho);
+                n1 = denominator(vu1, _mm512_fmadd_pd(vu1, zu, z0), q, rho);
+                n2 = denominator(vu2, _mm512_fmadd_pd(vu2, zu, z0), q, rho);
+                n3 = denominator(vu3, _mm512_fmadd_pd(vu3, zu, z0), q, rho);
+            }
+            __m256 xs[H], ys[H];
+            finish(vu0, n0, xs[0], ys[0]);
+            finish(vu1, n1, xs[1], ys[1]);
+            finish(vu2, n2, xs[2], ys[2]);
+            finish(vu3, n3, xs[3], ys[3]);
+            store(k, xs, ys);
+            continue;
+        }
         __m512d Z0, Z1, Z2, Z3, num0, num1, num2, num3;
         const __mmask8 ok0 = front(vu0, Z0, num0), ok1 = front(vu1, Z1, num1);
         const __mmask8 ok2 = front(vu2, Z2, num2), ok3 = front(vu3, Z3, num3);
