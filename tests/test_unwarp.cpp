@@ -1125,6 +1125,33 @@ TEST(Unwarper, FromFixedPointMapsMatchesRemap)
 // CV_16SC2 without fractions samples the integer positions. (cv::remap of OpenCV 4.6 with
 // INTER_LINEAR reads such a map as floats, so the reference here is INTER_NEAREST, which is
 // what "nearest positions" means.)
+// Maps whose every entry lies whole inside the source, at random positions and fractions: the
+// rows go through the vector kernels in whole groups (the hand-made maps above put a border
+// entry in most groups, which the scalar code takes), and the output is cv::remap's bit for bit.
+TEST(Unwarper, MatchesRemapExactlyWhereEveryEntryIsInside)
+{
+    cv::RNG rng(36);
+    const cv::Size srcSize(301, 203), size(259, 37);
+    for (int type : kSourceTypes)
+    {
+        SCOPED_TRACE(typeName(type));
+        cv::Mat x(size, CV_32FC1), y(size, CV_32FC1);
+        rng.fill(x, cv::RNG::UNIFORM, 1.0, srcSize.width - 4.0);
+        rng.fill(y, cv::RNG::UNIFORM, 1.0, srcSize.height - 3.0);
+        const cv::Mat src = noiseImage(srcSize, type, rng);
+        cv::Mat fixed, frac;
+        cv::convertMaps(x, y, fixed, frac, CV_16SC2);
+        for (int k = 0; k < 2; ++k)
+        {
+            const cv::Mat& m1 = k == 0 ? x : fixed;
+            const cv::Mat& m2 = k == 0 ? y : frac;
+            cv::Mat dst;
+            op::Unwarper::create(m1, m2, srcSize, type)->apply(src, dst);
+            EXPECT_EQ(maxAbsDiff(dst, remapReference(src, m1, m2)), 0) << typeName(m1.type());
+        }
+    }
+}
+
 TEST(Unwarper, FromIntegerMapSamplesTheIntegerPositions)
 {
     cv::RNG rng(34);

@@ -87,7 +87,7 @@ inline int entryOffset(int x0, int y0, const detail::SourceLayout& L)
     return detail::kOutside;
 }
 
-/// Applies a table: per output row, paddedLength(width) offsets and fraction indices.
+/// Applies a table: per output row, paddedLength(width) offsets and weight words.
 class TableUnwarper CV_FINAL : public Unwarper
 {
 public:
@@ -122,13 +122,13 @@ public:
         const detail::SourceLayout L = layoutOf(srcSize, srcType, srcSize.width * CV_MAT_CN(srcType));
         rowLength_ = paddedLength(dstSize_.width);
         offsets_.assign(static_cast<size_t>(rowLength_) * dstSize_.height, detail::kOutside);
-        fractions_.assign(offsets_.size(), 0);
+        weights_.assign(offsets_.size(), detail::weightWord(0, 0));
         parallel_for_(Range(0, dstSize_.height), [&](const Range& rows) {
             std::vector<float> x(rowLength_, -1.f), y(rowLength_, -1.f);
             for (int r = rows.start; r < rows.end; ++r)
             {
                 int* ofs = &offsets_[static_cast<size_t>(r) * rowLength_];
-                uint16_t* fr = &fractions_[static_cast<size_t>(r) * rowLength_];
+                uint32_t* fr = &weights_[static_cast<size_t>(r) * rowLength_];
                 if (fixed)
                 {
                     const short* xy = m1.ptr<short>(r);
@@ -136,7 +136,8 @@ public:
                     for (int u = 0; u < dstSize_.width; ++u)
                     {
                         ofs[u] = entryOffset(xy[2 * u], xy[2 * u + 1], L);
-                        fr[u] = f ? static_cast<uint16_t>(f[u] & (INTER_TAB_SIZE2 - 1)) : 0;
+                        const int index = f ? f[u] & (INTER_TAB_SIZE2 - 1) : 0;
+                        fr[u] = detail::weightWord(index & 31, index >> 5);
                     }
                     continue;
                 }
@@ -176,7 +177,7 @@ public:
                         const size_t at = static_cast<size_t>(r) * rowLength_ + u;
                         // The same row of the next column block, read after this block.
                         const int nAhead = std::max(0, std::min(kTileColumns, dstSize_.width - u - kTileColumns));
-                        detail::remapRow8u(s.data, L, &offsets_[at], &fractions_[at], n,
+                        detail::remapRow8u(s.data, L, &offsets_[at], &weights_[at], n,
                                            d.ptr(r) + static_cast<size_t>(u) * L.channels,
                                            nAhead > 0 ? &offsets_[at + kTileColumns] : nullptr, nAhead);
                     }
@@ -200,7 +201,7 @@ private:
     int srcType_;
     int rowLength_ = 0;
     std::vector<int> offsets_;
-    std::vector<uint16_t> fractions_;
+    std::vector<uint32_t> weights_;
 };
 
 /// A view whose rows are projected, encoded and interpolated on the fly: no table to read or
@@ -231,13 +232,13 @@ public:
             const int n = paddedLength(kTileColumns);
             std::vector<float> coordinates(2 * n, -1.f);
             std::vector<int> offsets(2 * kTileRows * n);
-            std::vector<uint16_t> fractions(offsets.size());
+            std::vector<uint32_t> weights(offsets.size());
             // Block b's entries of the tile's row k are at slot(b % 2, k).
             auto slot = [&](int parity, int k) { return (parity * kTileRows + k) * n; };
             auto encode = [&](int r, int u, int count, int at) {
                 detail::projectViewRow32(g, r, u, count, coordinates.data(), coordinates.data() + n);
                 detail::encodeRow(coordinates.data(), coordinates.data() + n, count, L,
-                                  &offsets[at], &fractions[at]);
+                                  &offsets[at], &weights[at]);
             };
             for (int tile = range.start; tile < range.end; ++tile)
             {
@@ -255,7 +256,7 @@ public:
                         const int here = slot(b % 2, r - rowStart), ahead = slot((b + 1) % 2, r - rowStart);
                         if (nextCount > 0)
                             encode(r, next, nextCount, ahead);
-                        detail::remapRow8u(s.data, L, &offsets[here], &fractions[here], count,
+                        detail::remapRow8u(s.data, L, &offsets[here], &weights[here], count,
                                            d.ptr(r) + static_cast<size_t>(u) * L.channels,
                                            &offsets[ahead], nextCount);
                     }

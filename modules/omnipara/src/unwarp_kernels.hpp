@@ -61,6 +61,14 @@ struct SourceLayout
 const int kOutside = -1;
 const int kPartialBase = -2;
 
+/// A remap table entry's weights: the fractions fx, fy (0 to 31, in 1/32 pixel, cv::remap's
+/// rounding) as the bytes (32 - fx, fx, 32 - fy, fy) from the lowest, the weight pairs that the
+/// kernels spread over their lanes as they are.
+inline uint32_t weightWord(int fx, int fy)
+{
+    return static_cast<uint32_t>((32 - fx) | (fx << 8) | ((32 - fy) << 16) | (fy << 24));
+}
+
 /// Every kernel works on rows padded to a multiple of this many elements.
 const int kRowPadding = 64;
 

@@ -34,16 +34,16 @@ void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* 
 /// fy * 32 + fx. x and y hold paddedLength(n) values; xy receives 2n and fractions n.
 void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions);
 
-/// The remap table entries (offset, fraction index fy * 32 + fx) of the coordinates: cv::remap's
+/// The remap table entries (offset, weight word, see weightWord) of the coordinates: cv::remap's
 /// rounding to 1/32 pixel. All arrays hold paddedLength(n) values.
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
-               uint16_t* fractions);
+               uint32_t* weights);
 
 /// Bilinear interpolation of an 8-bit image with src.channels channels (1, 3 or 4) at n table
 /// entries, zero outside: dst receives n pixels. The first nAhead entries of `ahead` (those that
 /// the next call will read, or none) are prefetched on the way.
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead);
+                const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
@@ -571,10 +571,14 @@ inline uint16_t load16(const uint8_t* p)
     return v;
 }
 
+/// The fractions fx, fy (0 to 31, in 1/32 pixel) of a weight word.
+inline int weightFx(uint32_t w) { return static_cast<int>((w >> 8) & 0xff); }
+inline int weightFy(uint32_t w) { return static_cast<int>(w >> 24); }
+
 /// One pixel of a table entry, scalar, for every kind of entry: cv::remap's bilinear weights
 /// (1024 in all, exactly 1/32 of its 15-bit ones) and its zero border.
-inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offset, int frac,
-                             uint8_t* dst)
+inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offset,
+                             uint32_t weights, uint8_t* dst)
 {
     const int cn = L.channels;
     if (offset == kOutside)
@@ -583,7 +587,7 @@ inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offs
             dst[c] = 0;
         return;
     }
-    const int fx = frac & 31, fy = frac >> 5;
+    const int fx = weightFx(weights), fy = weightFy(weights);
     const int w[4] = {(32 - fx) * (32 - fy), fx * (32 - fy), (32 - fx) * fy, fx * fy};
     const uint8_t* p[4];
     if (offset >= 0)
@@ -616,13 +620,13 @@ inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offs
 /// column side by side for a dot product; then the columns x0 and x0 + 1 of each channel, cn
 /// lanes apart, are paired for the second.
 template <int cn>
-inline v_int32x4 bilinearSum(const uint8_t* p, int step, int frac)
+inline v_int32x4 bilinearSum(const uint8_t* p, int step, uint32_t weights)
 {
     const v_uint8x16 top = v_reinterpret_as_u8(v_uint64x2(load64(p), 0));
     const v_uint8x16 bottom = v_reinterpret_as_u8(v_uint64x2(load64(p + step), 0));
     v_uint8x16 pairs, unused;
     v_zip(top, bottom, pairs, unused);
-    const int fy = frac >> 5, fx = frac & 31;
+    const int fy = weightFy(weights), fx = weightFx(weights);
     // Lanes: c0 .. c(cn-1) of column x0, then of column x0 + 1.
     const v_int16x8 columns = dotprodBytes(pairs, kPairWeights.w[fy], kPairWeights.w8[fy]);
     v_int16x8 sides;
@@ -637,7 +641,7 @@ inline v_int32x4 bilinearSum(const uint8_t* p, int step, int frac)
 }
 
 template <int cn>
-void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint16_t* fr,
+void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint32_t* fr,
                    int n, uint8_t* dst)
 {
     const v_int32x4 half = v_setall_s32(512);
@@ -665,11 +669,12 @@ void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, co
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i * cn);
 }
 
-void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint16_t* fr,
+void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint32_t* fr,
                   int n, uint8_t* dst)
 {
-    const v_uint16x8 mask5 = v_setall_u16(31), thirtyTwo = v_setall_u16(32);
+    const v_uint16x8 thirtyTwo = v_setall_u16(32);
     const v_uint16x8 lowByte = v_setall_u16(0xff);
+    const v_uint32x4 byteMask = v_setall_u32(0xff);
     const v_int32x4 half = v_setall_s32(512);
     int i = 0;
     for (; i + 8 <= n; i += 8)
@@ -689,8 +694,9 @@ void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, con
             top[k] = load16(src + ofs[i + k]);
             bottom[k] = load16(src + ofs[i + k] + L.step);
         }
-        const v_uint16x8 f = v_load(fr + i);
-        const v_uint16x8 fx = f & mask5, fy = f >> 5;
+        const v_uint32x4 words0 = v_load(fr + i), words1 = v_load(fr + i + 4);
+        const v_uint16x8 fx = v_pack((words0 >> 8) & byteMask, (words1 >> 8) & byteMask);
+        const v_uint16x8 fy = v_pack(words0 >> 24, words1 >> 24);
         const v_uint16x8 ax = thirtyTwo - fx, ay = thirtyTwo - fy;
         // Little-endian pairs: the left neighbour in the low byte. Sums below 8161 fit 16 bits.
         const v_uint16x8 t = v_load(top), b = v_load(bottom);
@@ -735,23 +741,18 @@ inline __m512i pairChannels(const __m512i& v)
 
 /// 8 pixels whose entries are all whole inside, as 8 x 4 bytes (3 channels: the 4th is spare).
 template <int cn>
-inline __m256i bilinear8(const uint8_t* src, int step, const int* ofs, const uint16_t* fr)
+inline __m256i bilinear8(const uint8_t* src, int step, const int* ofs, const uint32_t* fr)
 {
     const __m256i index = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ofs));
     const __m512i top = _mm512_i32gather_epi64(index, src, 1);
     const __m512i bottom = _mm512_i32gather_epi64(index, src + step, 1);
-    // One 64-bit element per pixel: bytes 0-1 (32 - fx, fx), bytes 4-7 the 16-bit (32 - fy, fy).
-    const __m512i f = _mm512_cvtepu16_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(fr)));
-    const __m512i fx = _mm512_and_si512(f, _mm512_set1_epi64(31)), fy = _mm512_srli_epi64(f, 5);
-    const __m512i thirtyTwo = _mm512_set1_epi64(32);
-    const __m512i wx = _mm512_or_si512(_mm512_slli_epi64(fx, 8), _mm512_sub_epi64(thirtyTwo, fx));
-    const __m512i wy = _mm512_or_si512(_mm512_slli_epi64(fy, 48),
-                                       _mm512_slli_epi64(_mm512_sub_epi64(thirtyTwo, fy), 32));
-    const __m512i w = _mm512_or_si512(wx, wy);
+    // One 64-bit element per pixel, its weight word in bytes 0-3: (32 - fx, fx, 32 - fy, fy).
+    const __m512i w = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(fr)));
     const __m512i wxLanes = _mm512_shuffle_epi8(w, _mm512_set4_epi32(0x09080908, 0x09080908,
                                                                       0x01000100, 0x01000100));
-    const __m512i wyEven = _mm512_shuffle_epi8(w, _mm512_set1_epi32(0x07060504));
-    const __m512i wyOdd = _mm512_shuffle_epi8(w, _mm512_set1_epi32(0x0f0e0d0c));
+    // The 16-bit (32 - fy, fy) of pixel 2k (bytes 2, 3 of the lane) and of pixel 2k + 1 (10, 11).
+    const __m512i wyEven = _mm512_shuffle_epi8(w, _mm512_set1_epi32(int(0x80038002u)));
+    const __m512i wyOdd = _mm512_shuffle_epi8(w, _mm512_set1_epi32(int(0x800b800au)));
     // Per channel t_l (32 - fx) + t_r fx, and the same of the bottom row (at most 8160).
     const __m512i ht = _mm512_maddubs_epi16(pairChannels<cn>(top), wxLanes);
     const __m512i hb = _mm512_maddubs_epi16(pairChannels<cn>(bottom), wxLanes);
@@ -768,7 +769,7 @@ inline __m256i bilinear8(const uint8_t* src, int step, const int* ofs, const uin
 
 template <int cn>
 void remapRowColorAvx512(const uint8_t* src, const SourceLayout& L, const int* ofs,
-                         const uint16_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
+                         const uint32_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
     int i = 0;
     for (; i + 8 <= n; i += 8)
@@ -803,10 +804,12 @@ void remapRowColorAvx512(const uint8_t* src, const SourceLayout& L, const int* o
 /// One channel, 16 pixels at a time: a 32-bit gather per row reads the left and right
 /// neighbours (and two bytes more, which lastWholeX leaves room for).
 void remapRowGrayAvx512(const uint8_t* src, const SourceLayout& L, const int* ofs,
-                        const uint16_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
+                        const uint32_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
-    const __m512i mask5 = _mm512_set1_epi32(31), thirtyTwo = _mm512_set1_epi32(32);
-    const __m512i half = _mm512_set1_epi32(512);
+    const __m512i half = _mm512_set1_epi32(512), lowWord = _mm512_set1_epi32(0xffff);
+    // The 16-bit (32 - fy, fy) of each weight word (its bytes 2 and 3).
+    const __m512i verticalOrder = _mm512_set4_epi32(int(0x800f800eu), int(0x800b800au),
+                                                    int(0x80078006u), int(0x80038002u));
     int i = 0;
     for (; i + 16 <= n; i += 16)
     {
@@ -821,12 +824,10 @@ void remapRowGrayAvx512(const uint8_t* src, const SourceLayout& L, const int* of
         }
         const __m512i top = _mm512_i32gather_epi32(index, src, 1);
         const __m512i bottom = _mm512_i32gather_epi32(index, src + L.step, 1);
-        const __m512i f =
-                _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(fr + i)));
-        const __m512i fx = _mm512_and_si512(f, mask5), fy = _mm512_srli_epi32(f, 5);
+        const __m512i w = _mm512_loadu_si512(fr + i);
         // (32 - fx, fx, 0, 0): the two spare bytes of each element weigh nothing.
-        const __m512i wx = _mm512_or_si512(_mm512_slli_epi32(fx, 8), _mm512_sub_epi32(thirtyTwo, fx));
-        const __m512i wy = _mm512_or_si512(_mm512_slli_epi32(fy, 16), _mm512_sub_epi32(thirtyTwo, fy));
+        const __m512i wx = _mm512_and_si512(w, lowWord);
+        const __m512i wy = _mm512_shuffle_epi8(w, verticalOrder);
         const __m512i ht = _mm512_maddubs_epi16(top, wx), hb = _mm512_maddubs_epi16(bottom, wx);
         const __m512i pairs = _mm512_or_si512(ht, _mm512_slli_epi32(hb, 16));
         const __m512i sums =
@@ -894,7 +895,7 @@ void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t*
 }
 
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int* offsets,
-               uint16_t* fractions)
+               uint32_t* weights)
 {
     using V = v_float32;
     using VI = v_int32;
@@ -902,6 +903,7 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int
     // Coordinates far outside are clamped first so that rounding them cannot overflow.
     const V scale = vx_setall_f32(32.f), lo = vx_setall_f32(-1e6f), hi = vx_setall_f32(1e6f);
     const VI mask5 = vx_setall_s32(31), minusOne = vx_setall_s32(-1), zero = vx_setall_s32(0);
+    const VI thirtyTwo = vx_setall_s32(32);
     const VI lastX = vx_setall_s32(L.width - 1), lastY = vx_setall_s32(L.height - 1);
     const VI lastFastX = vx_setall_s32(L.lastWholeX);
     const VI lastFastY = vx_setall_s32(L.height - 2);
@@ -915,7 +917,8 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int
             const VI ix = v_round(v_min(v_max(vx_load(x + i + h * lanes) * scale, lo), hi));
             const VI iy = v_round(v_min(v_max(vx_load(y + i + h * lanes) * scale, lo), hi));
             const VI x0 = ix >> 5, y0 = iy >> 5;
-            frac[h] = ((iy & mask5) << 5) | (ix & mask5);
+            const VI fx = ix & mask5, fy = iy & mask5;
+            frac[h] = (thirtyTwo - fx) | (fx << 8) | ((thirtyTwo - fy) << 16) | (fy << 24);
             const VI whole = (x0 >= zero) & (x0 <= lastFastX) & (y0 >= zero) & (y0 <= lastFastY);
             code[h] = y0 * step + x0 * cn;
             if (v_check_all(whole))  // the common case: no border to encode
@@ -926,19 +929,20 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int
         }
         v_store(offsets + i, code[0]);
         v_store(offsets + i + lanes, code[1]);
-        v_store(fractions + i, v_pack(v_reinterpret_as_u32(frac[0]), v_reinterpret_as_u32(frac[1])));
+        v_store(weights + i, v_reinterpret_as_u32(frac[0]));
+        v_store(weights + i + lanes, v_reinterpret_as_u32(frac[1]));
     }
 }
 
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead)
+                const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
 #if CV_AVX512_SKX
     switch (layout.channels)
     {
-    case 1: remapRowGrayAvx512(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
-    case 3: remapRowColorAvx512<3>(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
-    default: remapRowColorAvx512<4>(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
+    case 1: remapRowGrayAvx512(src, layout, offsets, weights, n, dst, ahead, nAhead); break;
+    case 3: remapRowColorAvx512<3>(src, layout, offsets, weights, n, dst, ahead, nAhead); break;
+    default: remapRowColorAvx512<4>(src, layout, offsets, weights, n, dst, ahead, nAhead); break;
     }
     return;
 #else
@@ -946,9 +950,9 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
 #endif
     switch (layout.channels)
     {
-    case 1: remapRowGray(src, layout, offsets, fractions, n, dst); break;
-    case 3: remapRowColor<3>(src, layout, offsets, fractions, n, dst); break;
-    default: remapRowColor<4>(src, layout, offsets, fractions, n, dst); break;
+    case 1: remapRowGray(src, layout, offsets, weights, n, dst); break;
+    case 3: remapRowColor<3>(src, layout, offsets, weights, n, dst); break;
+    default: remapRowColor<4>(src, layout, offsets, weights, n, dst); break;
     }
 }
 

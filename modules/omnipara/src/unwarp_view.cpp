@@ -196,15 +196,15 @@ void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t*
 }
 
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
-               uint16_t* fractions)
+               uint32_t* weights)
 {
-    CV_CPU_DISPATCH(encodeRow, (x, y, n, src, offsets, fractions), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(encodeRow, (x, y, n, src, offsets, weights), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead)
+                const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
-    CV_CPU_DISPATCH(remapRow8u, (src, layout, offsets, fractions, n, dst, ahead, nAhead),
+    CV_CPU_DISPATCH(remapRow8u, (src, layout, offsets, weights, n, dst, ahead, nAhead),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 

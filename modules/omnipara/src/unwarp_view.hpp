@@ -63,9 +63,9 @@ void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, f
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
 void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions);
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
-               uint16_t* fractions);
+               uint32_t* weights);
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead);
+                const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
 
 }  // namespace detail
 }  // namespace omnipara
