@@ -87,7 +87,12 @@ inline int entryOffset(int x0, int y0, const detail::SourceLayout& L)
     return detail::kOutside;
 }
 
-/// Applies a table: per output row, paddedLength(width) offsets and weight words.
+/// Applies a table of offsets and weight words stored tile by tile in the order apply() reads
+/// them: the tiles of kTileRows rows one after the other, in each its column blocks of
+/// kTileColumns, in each block its rows (kTileColumns entries each, the last block's padded).
+/// Read row by row instead, each tile's block would read kTileRows short runs of the table far
+/// apart, which the hardware prefetchers do not follow (measured: a quarter of a panorama's
+/// frame waited on the table).
 class TableUnwarper CV_FINAL : public Unwarper
 {
 public:
@@ -120,24 +125,26 @@ public:
 
         // Offsets for continuous sources; apply() copies the others.
         const detail::SourceLayout L = layoutOf(srcSize, srcType, srcSize.width * CV_MAT_CN(srcType));
-        rowLength_ = paddedLength(dstSize_.width);
-        offsets_.assign(static_cast<size_t>(rowLength_) * dstSize_.height, detail::kOutside);
+        blocks_ = (dstSize_.width + kTileColumns - 1) / kTileColumns;
+        const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
+        offsets_.assign(static_cast<size_t>(tiles) * blocks_ * kTileRows * kTileColumns,
+                        detail::kOutside);
         weights_.assign(offsets_.size(), detail::weightWord(0, 0));
+        const int rowLength = paddedLength(dstSize_.width);
         parallel_for_(Range(0, dstSize_.height), [&](const Range& rows) {
-            std::vector<float> x(rowLength_, -1.f), y(rowLength_, -1.f);
+            std::vector<float> x(rowLength, -1.f), y(rowLength, -1.f);
             for (int r = rows.start; r < rows.end; ++r)
             {
-                int* ofs = &offsets_[static_cast<size_t>(r) * rowLength_];
-                uint32_t* fr = &weights_[static_cast<size_t>(r) * rowLength_];
                 if (fixed)
                 {
                     const short* xy = m1.ptr<short>(r);
                     const ushort* f = m2.empty() ? nullptr : m2.ptr<ushort>(r);
                     for (int u = 0; u < dstSize_.width; ++u)
                     {
-                        ofs[u] = entryOffset(xy[2 * u], xy[2 * u + 1], L);
+                        const size_t at = entry(r, u);
+                        offsets_[at] = entryOffset(xy[2 * u], xy[2 * u + 1], L);
                         const int index = f ? f[u] & (INTER_TAB_SIZE2 - 1) : 0;
-                        fr[u] = detail::weightWord(index & 31, index >> 5);
+                        weights_[at] = detail::weightWord(index & 31, index >> 5);
                     }
                     continue;
                 }
@@ -152,7 +159,14 @@ public:
                     for (int u = 0; u < dstSize_.width; ++u)
                         x[u] = xy[2 * u], y[u] = xy[2 * u + 1];
                 }
-                detail::encodeRow(x.data(), y.data(), dstSize_.width, L, ofs, fr);
+                // Block by block (encodeRow writes whole vectors, within a block's padding).
+                for (int u = 0; u < dstSize_.width; u += kTileColumns)
+                {
+                    const size_t at = entry(r, u);
+                    detail::encodeRow(x.data() + u, y.data() + u,
+                                      std::min(kTileColumns, dstSize_.width - u), L,
+                                      &offsets_[at], &weights_[at]);
+                }
             }
         }, stripesFor(dstSize_.height));
     }
@@ -174,12 +188,13 @@ public:
                     const int n = std::min(kTileColumns, dstSize_.width - u);
                     for (int r = tile * kTileRows; r < rowEnd; ++r)
                     {
-                        const size_t at = static_cast<size_t>(r) * rowLength_ + u;
+                        const size_t at = entry(r, u);
                         // The same row of the next column block, read after this block.
                         const int nAhead = std::max(0, std::min(kTileColumns, dstSize_.width - u - kTileColumns));
                         detail::remapRow8u(s.data, L, &offsets_[at], &weights_[at], n,
                                            d.ptr(r) + static_cast<size_t>(u) * L.channels,
-                                           nAhead > 0 ? &offsets_[at + kTileColumns] : nullptr, nAhead);
+                                           nAhead > 0 ? &offsets_[at + kTileRows * kTileColumns] : nullptr,
+                                           nAhead);
                     }
                 }
             }
@@ -197,9 +212,17 @@ public:
     int srcType() const CV_OVERRIDE { return srcType_; }
 
 private:
+    /// Where the entry of output pixel (u, r) is.
+    size_t entry(int r, int u) const
+    {
+        const int tile = r / kTileRows, block = u / kTileColumns;
+        return ((static_cast<size_t>(tile) * blocks_ + block) * kTileRows + r % kTileRows) * kTileColumns +
+               u % kTileColumns;
+    }
+
     Size dstSize_, srcSize_;
     int srcType_;
-    int rowLength_ = 0;
+    int blocks_ = 0;  ///< column blocks of a row
     std::vector<int> offsets_;
     std::vector<uint32_t> weights_;
 };
