@@ -381,15 +381,17 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
         for (int j = 0; j < H / 2 && k + 16 * j < n; ++j)
         {
             const int at = k + 16 * j;
-            const __m512 xv = _mm512_insertf32x8(_mm512_castps256_ps512(xs[2 * j]), xs[2 * j + 1], 1);
-            const __m512 yv = _mm512_insertf32x8(_mm512_castps256_ps512(ys[2 * j]), ys[2 * j + 1], 1);
-            if (at + 16 <= n)
+            if (at + 16 <= n)  // two 256-bit stores each: no shuffle to join them
             {
-                _mm512_storeu_ps(xOut + at, xv);
-                _mm512_storeu_ps(yOut + at, yv);
+                _mm256_storeu_ps(xOut + at, xs[2 * j]);
+                _mm256_storeu_ps(xOut + at + 8, xs[2 * j + 1]);
+                _mm256_storeu_ps(yOut + at, ys[2 * j]);
+                _mm256_storeu_ps(yOut + at + 8, ys[2 * j + 1]);
             }
             else
             {
+                const __m512 xv = _mm512_insertf32x8(_mm512_castps256_ps512(xs[2 * j]), xs[2 * j + 1], 1);
+                const __m512 yv = _mm512_insertf32x8(_mm512_castps256_ps512(ys[2 * j]), ys[2 * j + 1], 1);
                 const __mmask16 m = static_cast<__mmask16>((1u << (n - at)) - 1);
                 _mm512_mask_storeu_ps(xOut + at, m, xv);
                 _mm512_mask_storeu_ps(yOut + at, m, yv);
