@@ -516,6 +516,106 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
         store(k, xs, ys);
     }
 }
+
+/// VIEW_PERSPECTIVE without distortion in single precision, AVX-512, for the views computed on
+/// the fly (createView): projectRays' projection with X' = fx X + s Y and Y' = fy Y affine in
+/// u, 16 pixels a vector, the estimates and their Newton steps as above. |ray|^2 is summed from
+/// the components (as projectRays does: the quadratic in u would cancel in single precision).
+/// Steps of 32 columns wholly in front where every ray in front is valid need no test; the
+/// others go through projectRays. Writes exactly n values of x and y.
+void perspectiveViewRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
+                              float* yOut)
+{
+    const double* Ki = g.newKInv;
+    const double* Rinv = g.Rinv;
+    const double v = row;
+    double at0[3], perU[3];
+    for (int i = 0; i < 3; ++i)
+    {
+        double a = 0, b = 0;
+        for (int k = 0; k < 3; ++k)
+        {
+            a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
+            b += Rinv[3 * i + k] * Ki[3 * k];
+        }
+        at0[i] = a, perU[i] = b;
+    }
+    const CameraConstants<float> camera(g);
+    const float z0s = static_cast<float>(at0[2]), zus = static_cast<float>(perU[2]);
+    const __m512 x0 = _mm512_set1_ps(static_cast<float>(at0[0])), xu = _mm512_set1_ps(static_cast<float>(perU[0]));
+    const __m512 y0 = _mm512_set1_ps(static_cast<float>(at0[1])), yu = _mm512_set1_ps(static_cast<float>(perU[1]));
+    const __m512 z0 = _mm512_set1_ps(z0s), zu = _mm512_set1_ps(zus);
+    const __m512 a0 = _mm512_set1_ps(static_cast<float>(g.fx * at0[0] + g.s * at0[1]));
+    const __m512 au = _mm512_set1_ps(static_cast<float>(g.fx * perU[0] + g.s * perU[1]));
+    const __m512 b0 = _mm512_set1_ps(static_cast<float>(g.fy * at0[1]));
+    const __m512 bu = _mm512_set1_ps(static_cast<float>(g.fy * perU[1]));
+    const __m512 cx = _mm512_set1_ps(static_cast<float>(g.cx)), cy = _mm512_set1_ps(static_cast<float>(g.cy));
+    const __m512 xi = _mm512_set1_ps(static_cast<float>(g.xi)), one = _mm512_set1_ps(1.f);
+    const __m512 minusHalf = _mm512_set1_ps(-0.5f), threeHalves = _mm512_set1_ps(1.5f);
+    // As in perspectiveMapRowAvx512: |ray|^2 > 0 needs no test where the row's least |ray|^2
+    // is far above the rounding of its single-precision components (1e-3 of their squares).
+    const bool frontValid = g.cosHalfFov <= 0 && g.xi > 1e-6;
+    const double qA = perU[0] * perU[0] + perU[1] * perU[1] + perU[2] * perU[2];
+    const double qB = 2 * (at0[0] * perU[0] + at0[1] * perU[1] + at0[2] * perU[2]);
+    const double qC = at0[0] * at0[0] + at0[1] * at0[1] + at0[2] * at0[2];
+    const double uMax = std::max(std::abs(double(u0)), std::abs(double(u0) + n + 32));
+    const bool positive = qA > 0 && qC - qB * qB / (4 * qA) > 1e-3 * (qC + qA * uMax * uMax);
+    const bool unitXi = g.xi == 1;
+    const __m512 lanes = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    auto project = [&](const __m512& vu, __m512& xs, __m512& ys) {
+        const __m512 X = _mm512_fmadd_ps(vu, xu, x0), Y = _mm512_fmadd_ps(vu, yu, y0);
+        const __m512 Z = _mm512_fmadd_ps(vu, zu, z0);
+        const __m512 q = _mm512_fmadd_ps(X, X, _mm512_fmadd_ps(Y, Y, _mm512_mul_ps(Z, Z)));
+        const __m512 y = _mm512_rsqrt14_ps(q);
+        const __m512 t = _mm512_mul_ps(q, y);
+        const __m512 c = _mm512_fmadd_ps(_mm512_mul_ps(t, y), minusHalf, threeHalves);
+        const __m512 num = unitXi ? _mm512_fmadd_ps(t, c, Z) : _mm512_fmadd_ps(xi, _mm512_mul_ps(t, c), Z);
+        const __m512 r = _mm512_rcp14_ps(num);
+        const __m512 inv = _mm512_fmadd_ps(r, _mm512_fnmadd_ps(num, r, one), r);
+        xs = _mm512_fmadd_ps(_mm512_fmadd_ps(vu, au, a0), inv, cx);
+        ys = _mm512_fmadd_ps(_mm512_fmadd_ps(vu, bu, b0), inv, cy);
+    };
+    auto store = [&](int at, const __m512& xs, const __m512& ys) {
+        if (at + 16 <= n)
+        {
+            _mm512_storeu_ps(xOut + at, xs);
+            _mm512_storeu_ps(yOut + at, ys);
+        }
+        else if (at < n)
+        {
+            const __mmask16 m = static_cast<__mmask16>((1u << (n - at)) - 1);
+            _mm512_mask_storeu_ps(xOut + at, m, xs);
+            _mm512_mask_storeu_ps(yOut + at, m, ys);
+        }
+    };
+    const __m512 sixteen = _mm512_set1_ps(16), thirtyTwo = _mm512_set1_ps(32);
+    __m512 vu0 = _mm512_add_ps(lanes, _mm512_set1_ps(static_cast<float>(u0)));
+    for (int k = 0; k < n; k += 32, vu0 = _mm512_add_ps(vu0, thirtyTwo))
+    {
+        const __m512 vu1 = _mm512_add_ps(vu0, sixteen);
+        // z >= 0 at the step's first and last columns (the same single-precision fma as the
+        // lanes', monotonic in u): z >= 0 in every lane.
+        if (frontValid && positive && std::fma(float(u0 + k), zus, z0s) >= 0 &&
+            std::fma(float(u0 + k + 31), zus, z0s) >= 0)
+        {
+            __m512 xs0, ys0, xs1, ys1;
+            project(vu0, xs0, ys0);
+            project(vu1, xs1, ys1);
+            store(k, xs0, ys0);
+            store(k + 16, xs1, ys1);
+            continue;
+        }
+        for (int h = 0; h < 2 && k + 16 * h < n; ++h)
+        {
+            const __m512 vu = h ? vu1 : vu0;
+            const v_float32 X(_mm512_fmadd_ps(vu, xu, x0)), Y(_mm512_fmadd_ps(vu, yu, y0));
+            const v_float32 Z(_mm512_fmadd_ps(vu, zu, z0));
+            alignas(64) float bx[16], by[16];
+            projectRays<1>(camera, &X, &Y, &Z, bx, by);
+            store(k + 16 * h, _mm512_load_ps(bx), _mm512_load_ps(by));
+        }
+    }
+}
 #endif  // CV_AVX512_SKX
 
 /// (32 - f, f) repeated, as 16-bit and as 8-bit pairs: the weights of two neighbours at the
@@ -850,6 +950,13 @@ void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, 
 
 void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
+#if CV_AVX512_SKX
+    if (g.view == 1 && !g.distorted)
+    {
+        perspectiveViewRowAvx512(g, row, u0, n, x, y);
+        return;
+    }
+#endif
     projectViewRow<float>(g, row, u0, n, x, y);
 }
 
