@@ -565,6 +565,41 @@ TEST(InitUnwarpMaps, MatchesOmnidirStereographicForLargeImages)
     expectMapsMatchOmnidir(op::VIEW_STEREOGRAPHIC, true);
 }
 
+// Rows of every length the kernels split differently (vectors of 8 and 16, steps of 32 with
+// masked stores at the end): every pixel written (the maps start as NaN, which the comparison
+// counts as the worst error) and equal to omnidir's.
+TEST(InitUnwarpMaps, MatchesOmnidirAtEveryRowLength)
+{
+    const int widths[] = {1, 2, 7, 8, 9, 15, 16, 17, 24, 31, 32, 33, 40, 47, 63, 64, 65, 97};
+    for (int view : kViews)
+    {
+        cv::RNG rng(77 + view);
+        for (int i = 0; i < 4; ++i)
+            for (int w : widths)
+            {
+                ViewCase s = randomSetup(rng, view, i);
+                s.size = cv::Size(w, 5);
+                s.newK = randomViewMatrix(rng, view, cv::Size(w + 40, 5));  // not too narrow
+                SCOPED_TRACE("width " + std::to_string(w) + ", case " + std::to_string(i) + ": " +
+                             s.describe());
+                cv::Mat ourX(s.size, CV_32FC1, cv::Scalar(std::nan(""))), ourY = ourX.clone();
+                const uchar* before = ourX.data;
+                ourMaps(s, CV_32FC1, ourX, ourY);
+                ASSERT_EQ(ourX.data, before);  // written in place, so the NaN test holds
+                cv::Mat refX, refY;
+                omnidirMaps(s, refX, refY);
+                const MapComparison c = compareWithOmnidir(ourX, ourY, refX, refY);
+                EXPECT_LE(c.worstExcess, 1.0)
+                        << "error " << c.worstError << " px at view pixel " << c.worst << ": ours "
+                        << c.oursAtWorst << ", omnidir " << c.refAtWorst;
+                for (int y = 0; y < s.size.height; ++y)
+                    for (int x = 0; x < w; ++x)
+                        ASSERT_FALSE(std::isnan(ourX.at<float>(y, x)) || std::isnan(ourY.at<float>(y, x)))
+                                << "pixel (" << x << ", " << y << ") not written";
+            }
+    }
+}
+
 TEST(InitUnwarpMaps, ViewValuesAreOmnidirRectifyFlags)
 {
     EXPECT_EQ(int(op::VIEW_PERSPECTIVE), int(cv::omnidir::RECTIFY_PERSPECTIVE));
@@ -1090,6 +1125,33 @@ TEST(Unwarper, FromFixedPointMapsMatchesRemap)
 // CV_16SC2 without fractions samples the integer positions. (cv::remap of OpenCV 4.6 with
 // INTER_LINEAR reads such a map as floats, so the reference here is INTER_NEAREST, which is
 // what "nearest positions" means.)
+// Maps whose every entry lies whole inside the source, at random positions and fractions: the
+// rows go through the vector kernels in whole groups (the hand-made maps above put a border
+// entry in most groups, which the scalar code takes), and the output is cv::remap's bit for bit.
+TEST(Unwarper, MatchesRemapExactlyWhereEveryEntryIsInside)
+{
+    cv::RNG rng(36);
+    const cv::Size srcSize(301, 203), size(259, 37);
+    for (int type : kSourceTypes)
+    {
+        SCOPED_TRACE(typeName(type));
+        cv::Mat x(size, CV_32FC1), y(size, CV_32FC1);
+        rng.fill(x, cv::RNG::UNIFORM, 1.0, srcSize.width - 4.0);
+        rng.fill(y, cv::RNG::UNIFORM, 1.0, srcSize.height - 3.0);
+        const cv::Mat src = noiseImage(srcSize, type, rng);
+        cv::Mat fixed, frac;
+        cv::convertMaps(x, y, fixed, frac, CV_16SC2);
+        for (int k = 0; k < 2; ++k)
+        {
+            const cv::Mat& m1 = k == 0 ? x : fixed;
+            const cv::Mat& m2 = k == 0 ? y : frac;
+            cv::Mat dst;
+            op::Unwarper::create(m1, m2, srcSize, type)->apply(src, dst);
+            EXPECT_EQ(maxAbsDiff(dst, remapReference(src, m1, m2)), 0) << typeName(m1.type());
+        }
+    }
+}
+
 TEST(Unwarper, FromIntegerMapSamplesTheIntegerPositions)
 {
     cv::RNG rng(34);

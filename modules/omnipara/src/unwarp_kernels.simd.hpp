@@ -34,16 +34,16 @@ void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* 
 /// fy * 32 + fx. x and y hold paddedLength(n) values; xy receives 2n and fractions n.
 void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions);
 
-/// The remap table entries (offset, fraction index fy * 32 + fx) of the coordinates: cv::remap's
+/// The remap table entries (offset, weight word, see weightWord) of the coordinates: cv::remap's
 /// rounding to 1/32 pixel. All arrays hold paddedLength(n) values.
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
-               uint16_t* fractions);
+               uint32_t* weights);
 
 /// Bilinear interpolation of an 8-bit image with src.channels channels (1, 3 or 4) at n table
 /// entries, zero outside: dst receives n pixels. The first nAhead entries of `ahead` (those that
 /// the next call will read, or none) are prefetched on the way.
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead);
+                const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
@@ -330,6 +330,294 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
     projectRaysOf(camera, ray, n, xOut, yOut);
 }
 
+#if CV_AVX512_SKX
+/// VIEW_PERSPECTIVE without distortion, AVX-512, stored as float (the CV_32F maps): the
+/// projection of projectRays with its constants folded into the row. Along a row the ray
+/// (X, Y, Z) is affine in u, and so are X' = fx X + s Y and Y' = fy Y, and |ray|^2 is a
+/// quadratic in u: per pixel x = X' / (Z + xi rho) + cx, y = Y' / (Z + xi rho) + cy, with
+/// rho = sqrt(q) and the division from the 14-bit estimates and one Newton step each (as
+/// inverseSqrt and reciprocal), masks in mask registers, and no select where every lane is
+/// valid. All in double precision; the estimates after their Newton step (below 2^-27
+/// relative each, and xi rho <= Z + xi rho in front of the mirror) move a coordinate by less
+/// than 1.5e-8 |x - cx|, 3e-5 px where |x - cx| < 2000. A vector with a ray behind the mirror's horizon (z < 0) or an
+/// invalid one goes through projectRays. Writes exactly n values of x and y.
+void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
+                             float* yOut)
+{
+    const double* Ki = g.newKInv;
+    const double* Rinv = g.Rinv;
+    const double v = row;
+    double at0[3], perU[3];
+    for (int i = 0; i < 3; ++i)
+    {
+        double a = 0, b = 0;
+        for (int k = 0; k < 3; ++k)
+        {
+            a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
+            b += Rinv[3 * i + k] * Ki[3 * k];
+        }
+        at0[i] = a, perU[i] = b;
+    }
+    const CameraConstants<double> camera(g);
+    const __m512d x0 = _mm512_set1_pd(at0[0]), xu = _mm512_set1_pd(perU[0]);
+    const __m512d y0 = _mm512_set1_pd(at0[1]), yu = _mm512_set1_pd(perU[1]);
+    const __m512d z0 = _mm512_set1_pd(at0[2]), zu = _mm512_set1_pd(perU[2]);
+    const __m512d a0 = _mm512_set1_pd(g.fx * at0[0] + g.s * at0[1]);
+    const __m512d au = _mm512_set1_pd(g.fx * perU[0] + g.s * perU[1]);
+    const __m512d b0 = _mm512_set1_pd(g.fy * at0[1]), bu = _mm512_set1_pd(g.fy * perU[1]);
+    const __m512d cx = _mm512_set1_pd(g.cx), cy = _mm512_set1_pd(g.cy), xi = _mm512_set1_pd(g.xi);
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.);
+    const __m512d minusHalf = _mm512_set1_pd(-0.5), threeHalves = _mm512_set1_pd(1.5);
+    const __m512d cosHalfFov = _mm512_set1_pd(g.cosHalfFov), tiny = _mm512_set1_pd(1e-12);
+    // In front (z >= 0) a ray is valid when it projects (rho > 0) if the field of view is at
+    // least a hemisphere and xi > 0: then z >= rho cosHalfFov and z + xi rho > tiny rho hold.
+    const bool frontValid = g.cosHalfFov <= 0 && g.xi > 1e-12;
+    const __m512d lanes = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
+    // 32 pixels a step, stage by stage over four vectors: the chain of a vector is long (two
+    // estimates and their Newton steps), and four of them side by side keep both vector ports
+    // busy where one after the other would wait on it.
+    constexpr int H = 4;
+    auto store = [&](int k, const __m256* xs, const __m256* ys) {
+        for (int j = 0; j < H / 2 && k + 16 * j < n; ++j)
+        {
+            const int at = k + 16 * j;
+            if (at + 16 <= n)  // two 256-bit stores each: no shuffle to join them
+            {
+                _mm256_storeu_ps(xOut + at, xs[2 * j]);
+                _mm256_storeu_ps(xOut + at + 8, xs[2 * j + 1]);
+                _mm256_storeu_ps(yOut + at, ys[2 * j]);
+                _mm256_storeu_ps(yOut + at + 8, ys[2 * j + 1]);
+            }
+            else
+            {
+                const __m512 xv = _mm512_insertf32x8(_mm512_castps256_ps512(xs[2 * j]), xs[2 * j + 1], 1);
+                const __m512 yv = _mm512_insertf32x8(_mm512_castps256_ps512(ys[2 * j]), ys[2 * j + 1], 1);
+                const __mmask16 m = static_cast<__mmask16>((1u << (n - at)) - 1);
+                _mm512_mask_storeu_ps(xOut + at, m, xv);
+                _mm512_mask_storeu_ps(yOut + at, m, yv);
+            }
+        }
+    };
+    // The first stage of a vector: u, z, the denominator z + xi rho, and whether every lane
+    // is in front and valid.
+    // q > 0 along the whole row unless its least value, qc - qb^2 / (4 qa) at u = -qb / (2 qa),
+    // is not clearly above the rounding of the quadratic's terms (1e-15 of their sizes): then
+    // rho > 0 needs no test per vector.
+    const double qA = perU[0] * perU[0] + perU[1] * perU[1] + perU[2] * perU[2];
+    const double qB = 2 * (at0[0] * perU[0] + at0[1] * perU[1] + at0[2] * perU[2]);
+    const double qC = at0[0] * at0[0] + at0[1] * at0[1] + at0[2] * at0[2];
+    const double uMax = std::max(std::abs(double(u0)), std::abs(double(u0) + n + 32));
+    const bool positive = qA > 0 && qC - qB * qB / (4 * qA) > 1e-8 * (qA * uMax * uMax + std::abs(qB) * uMax + qC);
+    const __m512d qa = _mm512_set1_pd(qA), qb = _mm512_set1_pd(qB), qc = _mm512_set1_pd(qC);
+    // rho = q / sqrt(q) and the denominator z + xi rho: t = q y0 and
+    // y0 (1.5 - 0.5 q y0^2) = y0 (1.5 - 0.5 t y0).
+    auto denominator = [&](const __m512d& vu, const __m512d& Z, __m512d& q, __m512d& rho) {
+        q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa, qb), vu, qc);
+        const __m512d y = _mm512_rsqrt14_pd(q);
+        const __m512d t = _mm512_mul_pd(q, y);
+        rho = _mm512_mul_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), minusHalf, threeHalves));
+        return _mm512_fmadd_pd(xi, rho, Z);
+    };
+    // The same for xi = 1 (the paracatadioptric camera): z + t (1.5 - 0.5 t y0), one product less.
+    auto unitDenominator = [&](const __m512d& vu, const __m512d& Z) {
+        const __m512d q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa, qb), vu, qc);
+        const __m512d y = _mm512_rsqrt14_pd(q);
+        const __m512d t = _mm512_mul_pd(q, y);
+        return _mm512_fmadd_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), minusHalf, threeHalves), Z);
+    };
+    const bool unitXi = g.xi == 1;
+    auto front = [&](const __m512d& vu, __m512d& Z, __m512d& num) {
+        Z = _mm512_fmadd_pd(vu, zu, z0);
+        __m512d q, rho;
+        num = denominator(vu, Z, q, rho);
+        // q > 0: rho > 0 (and not NaN).
+        (void)rho;
+        __mmask8 ok = _mm512_cmp_pd_mask(Z, zero, _CMP_GE_OQ);
+        if (!positive)
+            ok &= _mm512_cmp_pd_mask(q, zero, _CMP_GT_OQ);
+        if (!frontValid)
+            ok &= _mm512_cmp_pd_mask(Z, _mm512_mul_pd(rho, cosHalfFov), _CMP_GE_OQ) &
+                  _mm512_cmp_pd_mask(num, _mm512_mul_pd(rho, tiny), _CMP_GT_OQ);
+        return ok;
+    };
+    auto finish = [&](const __m512d& vu, const __m512d& num, __m256& xs, __m256& ys) {
+        const __m512d r = _mm512_rcp14_pd(num);
+        const __m512d inv = _mm512_fmadd_pd(r, _mm512_fnmadd_pd(num, r, one), r);
+        xs = _mm512_cvtpd_ps(_mm512_fmadd_pd(_mm512_fmadd_pd(vu, au, a0), inv, cx));
+        ys = _mm512_cvtpd_ps(_mm512_fmadd_pd(_mm512_fmadd_pd(vu, bu, b0), inv, cy));
+    };
+    // The columns u of the step's first vector, and what the others add (integers: exact).
+    __m512d vu0 = _mm512_add_pd(lanes, _mm512_set1_pd(u0));
+    const __m512d eight = _mm512_set1_pd(8), sixteen = _mm512_set1_pd(16);
+    const __m512d twentyFour = _mm512_set1_pd(24), thirtyTwo = _mm512_set1_pd(32);
+    for (int k = 0; k < n; k += 8 * H, vu0 = _mm512_add_pd(vu0, thirtyTwo))
+    {
+        const __m512d vu1 = _mm512_add_pd(vu0, eight), vu2 = _mm512_add_pd(vu0, sixteen);
+        const __m512d vu3 = _mm512_add_pd(vu0, twentyFour);
+        // z is affine in u and its rounding monotonic: z >= 0 at the step's first and last
+        // columns is z >= 0 in all its lanes. Then if every ray in front is valid there is
+        // nothing to test.
+        if (frontValid && positive && std::fma(double(u0 + k), perU[2], at0[2]) >= 0 &&
+            std::fma(double(u0 + k + 8 * H - 1), perU[2], at0[2]) >= 0)
+        {
+            __m512d n0, n1, n2, n3;
+            if (unitXi)
+            {
+                n0 = unitDenominator(vu0, _mm512_fmadd_pd(vu0, zu, z0));
+                n1 = unitDenominator(vu1, _mm512_fmadd_pd(vu1, zu, z0));
+                n2 = unitDenominator(vu2, _mm512_fmadd_pd(vu2, zu, z0));
+                n3 = unitDenominator(vu3, _mm512_fmadd_pd(vu3, zu, z0));
+            }
+            else
+            {
+                __m512d q, rho;
+                n0 = denominator(vu0, _mm512_fmadd_pd(vu0, zu, z0), q, rho);
+                n1 = denominator(vu1, _mm512_fmadd_pd(vu1, zu, z0), q, rho);
+                n2 = denominator(vu2, _mm512_fmadd_pd(vu2, zu, z0), q, rho);
+                n3 = denominator(vu3, _mm512_fmadd_pd(vu3, zu, z0), q, rho);
+            }
+            __m256 xs[H], ys[H];
+            finish(vu0, n0, xs[0], ys[0]);
+            finish(vu1, n1, xs[1], ys[1]);
+            finish(vu2, n2, xs[2], ys[2]);
+            finish(vu3, n3, xs[3], ys[3]);
+            store(k, xs, ys);
+            continue;
+        }
+        __m512d Z0, Z1, Z2, Z3, num0, num1, num2, num3;
+        const __mmask8 ok0 = front(vu0, Z0, num0), ok1 = front(vu1, Z1, num1);
+        const __mmask8 ok2 = front(vu2, Z2, num2), ok3 = front(vu3, Z3, num3);
+        __m256 xs[H], ys[H];
+        if ((ok0 & ok1 & ok2 & ok3) == 0xff)  // the common case
+        {
+            finish(vu0, num0, xs[0], ys[0]);
+            finish(vu1, num1, xs[1], ys[1]);
+            finish(vu2, num2, xs[2], ys[2]);
+            finish(vu3, num3, xs[3], ys[3]);
+            store(k, xs, ys);
+            continue;
+        }
+        // A ray behind the horizon or an invalid one: those vectors through projectRays.
+        for (int h = 0; h < H; ++h)
+        {
+            const __m512d vu = _mm512_add_pd(vu0, _mm512_set1_pd(8. * h));
+            __m512d Z, num;
+            if (front(vu, Z, num) == 0xff)
+            {
+                finish(vu, num, xs[h], ys[h]);
+                continue;
+            }
+            alignas(32) float bx[8], by[8];
+            const v_float64 X(_mm512_fmadd_pd(vu, xu, x0)), Y(_mm512_fmadd_pd(vu, yu, y0));
+            const v_float64 Zv(Z);
+            projectRays<1>(camera, &X, &Y, &Zv, bx, by);
+            xs[h] = _mm256_load_ps(bx), ys[h] = _mm256_load_ps(by);
+        }
+        store(k, xs, ys);
+    }
+}
+
+/// VIEW_PERSPECTIVE without distortion in single precision, AVX-512, for the views computed on
+/// the fly (createView): projectRays' projection with X' = fx X + s Y and Y' = fy Y affine in
+/// u, 16 pixels a vector, the estimates and their Newton steps as above. |ray|^2 is summed from
+/// the components (as projectRays does: the quadratic in u would cancel in single precision).
+/// Steps of 32 columns wholly in front where every ray in front is valid need no test; the
+/// others go through projectRays. Writes exactly n values of x and y.
+void perspectiveViewRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
+                              float* yOut)
+{
+    const double* Ki = g.newKInv;
+    const double* Rinv = g.Rinv;
+    const double v = row;
+    double at0[3], perU[3];
+    for (int i = 0; i < 3; ++i)
+    {
+        double a = 0, b = 0;
+        for (int k = 0; k < 3; ++k)
+        {
+            a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
+            b += Rinv[3 * i + k] * Ki[3 * k];
+        }
+        at0[i] = a, perU[i] = b;
+    }
+    const CameraConstants<float> camera(g);
+    const float z0s = static_cast<float>(at0[2]), zus = static_cast<float>(perU[2]);
+    const __m512 x0 = _mm512_set1_ps(static_cast<float>(at0[0])), xu = _mm512_set1_ps(static_cast<float>(perU[0]));
+    const __m512 y0 = _mm512_set1_ps(static_cast<float>(at0[1])), yu = _mm512_set1_ps(static_cast<float>(perU[1]));
+    const __m512 z0 = _mm512_set1_ps(z0s), zu = _mm512_set1_ps(zus);
+    const __m512 a0 = _mm512_set1_ps(static_cast<float>(g.fx * at0[0] + g.s * at0[1]));
+    const __m512 au = _mm512_set1_ps(static_cast<float>(g.fx * perU[0] + g.s * perU[1]));
+    const __m512 b0 = _mm512_set1_ps(static_cast<float>(g.fy * at0[1]));
+    const __m512 bu = _mm512_set1_ps(static_cast<float>(g.fy * perU[1]));
+    const __m512 cx = _mm512_set1_ps(static_cast<float>(g.cx)), cy = _mm512_set1_ps(static_cast<float>(g.cy));
+    const __m512 xi = _mm512_set1_ps(static_cast<float>(g.xi)), one = _mm512_set1_ps(1.f);
+    const __m512 minusHalf = _mm512_set1_ps(-0.5f), threeHalves = _mm512_set1_ps(1.5f);
+    // As in perspectiveMapRowAvx512: |ray|^2 > 0 needs no test where the row's least |ray|^2
+    // is far above the rounding of its single-precision components (1e-3 of their squares).
+    const bool frontValid = g.cosHalfFov <= 0 && g.xi > 1e-6;
+    const double qA = perU[0] * perU[0] + perU[1] * perU[1] + perU[2] * perU[2];
+    const double qB = 2 * (at0[0] * perU[0] + at0[1] * perU[1] + at0[2] * perU[2]);
+    const double qC = at0[0] * at0[0] + at0[1] * at0[1] + at0[2] * at0[2];
+    const double uMax = std::max(std::abs(double(u0)), std::abs(double(u0) + n + 32));
+    const bool positive = qA > 0 && qC - qB * qB / (4 * qA) > 1e-3 * (qC + qA * uMax * uMax);
+    const bool unitXi = g.xi == 1;
+    const __m512 lanes = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    auto project = [&](const __m512& vu, __m512& xs, __m512& ys) {
+        const __m512 X = _mm512_fmadd_ps(vu, xu, x0), Y = _mm512_fmadd_ps(vu, yu, y0);
+        const __m512 Z = _mm512_fmadd_ps(vu, zu, z0);
+        const __m512 q = _mm512_fmadd_ps(X, X, _mm512_fmadd_ps(Y, Y, _mm512_mul_ps(Z, Z)));
+        const __m512 y = _mm512_rsqrt14_ps(q);
+        const __m512 t = _mm512_mul_ps(q, y);
+        const __m512 c = _mm512_fmadd_ps(_mm512_mul_ps(t, y), minusHalf, threeHalves);
+        const __m512 num = unitXi ? _mm512_fmadd_ps(t, c, Z) : _mm512_fmadd_ps(xi, _mm512_mul_ps(t, c), Z);
+        const __m512 r = _mm512_rcp14_ps(num);
+        const __m512 inv = _mm512_fmadd_ps(r, _mm512_fnmadd_ps(num, r, one), r);
+        xs = _mm512_fmadd_ps(_mm512_fmadd_ps(vu, au, a0), inv, cx);
+        ys = _mm512_fmadd_ps(_mm512_fmadd_ps(vu, bu, b0), inv, cy);
+    };
+    auto store = [&](int at, const __m512& xs, const __m512& ys) {
+        if (at + 16 <= n)
+        {
+            _mm512_storeu_ps(xOut + at, xs);
+            _mm512_storeu_ps(yOut + at, ys);
+        }
+        else if (at < n)
+        {
+            const __mmask16 m = static_cast<__mmask16>((1u << (n - at)) - 1);
+            _mm512_mask_storeu_ps(xOut + at, m, xs);
+            _mm512_mask_storeu_ps(yOut + at, m, ys);
+        }
+    };
+    const __m512 sixteen = _mm512_set1_ps(16), thirtyTwo = _mm512_set1_ps(32);
+    __m512 vu0 = _mm512_add_ps(lanes, _mm512_set1_ps(static_cast<float>(u0)));
+    for (int k = 0; k < n; k += 32, vu0 = _mm512_add_ps(vu0, thirtyTwo))
+    {
+        const __m512 vu1 = _mm512_add_ps(vu0, sixteen);
+        // z >= 0 at the step's first and last columns (the same single-precision fma as the
+        // lanes', monotonic in u): z >= 0 in every lane.
+        if (frontValid && positive && std::fma(float(u0 + k), zus, z0s) >= 0 &&
+            std::fma(float(u0 + k + 31), zus, z0s) >= 0)
+        {
+            __m512 xs0, ys0, xs1, ys1;
+            project(vu0, xs0, ys0);
+            project(vu1, xs1, ys1);
+            store(k, xs0, ys0);
+            store(k + 16, xs1, ys1);
+            continue;
+        }
+        for (int h = 0; h < 2 && k + 16 * h < n; ++h)
+        {
+            const __m512 vu = h ? vu1 : vu0;
+            const v_float32 X(_mm512_fmadd_ps(vu, xu, x0)), Y(_mm512_fmadd_ps(vu, yu, y0));
+            const v_float32 Z(_mm512_fmadd_ps(vu, zu, z0));
+            alignas(64) float bx[16], by[16];
+            projectRays<1>(camera, &X, &Y, &Z, bx, by);
+            store(k + 16 * h, _mm512_load_ps(bx), _mm512_load_ps(by));
+        }
+    }
+}
+#endif  // CV_AVX512_SKX
+
 /// (32 - f, f) repeated, as 16-bit and as 8-bit pairs: the weights of two neighbours at the
 /// fraction f / 32.
 struct PairWeights
@@ -385,10 +673,14 @@ inline uint16_t load16(const uint8_t* p)
     return v;
 }
 
+/// The fractions fx, fy (0 to 31, in 1/32 pixel) of a weight word.
+inline int weightFx(uint32_t w) { return static_cast<int>((w >> 8) & 0xff); }
+inline int weightFy(uint32_t w) { return static_cast<int>(w >> 24); }
+
 /// One pixel of a table entry, scalar, for every kind of entry: cv::remap's bilinear weights
 /// (1024 in all, exactly 1/32 of its 15-bit ones) and its zero border.
-inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offset, int frac,
-                             uint8_t* dst)
+inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offset,
+                             uint32_t weights, uint8_t* dst)
 {
     const int cn = L.channels;
     if (offset == kOutside)
@@ -397,7 +689,7 @@ inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offs
             dst[c] = 0;
         return;
     }
-    const int fx = frac & 31, fy = frac >> 5;
+    const int fx = weightFx(weights), fy = weightFy(weights);
     const int w[4] = {(32 - fx) * (32 - fy), fx * (32 - fy), (32 - fx) * fy, fx * fy};
     const uint8_t* p[4];
     if (offset >= 0)
@@ -430,13 +722,13 @@ inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offs
 /// column side by side for a dot product; then the columns x0 and x0 + 1 of each channel, cn
 /// lanes apart, are paired for the second.
 template <int cn>
-inline v_int32x4 bilinearSum(const uint8_t* p, int step, int frac)
+inline v_int32x4 bilinearSum(const uint8_t* p, int step, uint32_t weights)
 {
     const v_uint8x16 top = v_reinterpret_as_u8(v_uint64x2(load64(p), 0));
     const v_uint8x16 bottom = v_reinterpret_as_u8(v_uint64x2(load64(p + step), 0));
     v_uint8x16 pairs, unused;
     v_zip(top, bottom, pairs, unused);
-    const int fy = frac >> 5, fx = frac & 31;
+    const int fy = weightFy(weights), fx = weightFx(weights);
     // Lanes: c0 .. c(cn-1) of column x0, then of column x0 + 1.
     const v_int16x8 columns = dotprodBytes(pairs, kPairWeights.w[fy], kPairWeights.w8[fy]);
     v_int16x8 sides;
@@ -451,7 +743,7 @@ inline v_int32x4 bilinearSum(const uint8_t* p, int step, int frac)
 }
 
 template <int cn>
-void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint16_t* fr,
+void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint32_t* fr,
                    int n, uint8_t* dst)
 {
     const v_int32x4 half = v_setall_s32(512);
@@ -479,11 +771,12 @@ void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, co
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i * cn);
 }
 
-void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint16_t* fr,
+void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint32_t* fr,
                   int n, uint8_t* dst)
 {
-    const v_uint16x8 mask5 = v_setall_u16(31), thirtyTwo = v_setall_u16(32);
+    const v_uint16x8 thirtyTwo = v_setall_u16(32);
     const v_uint16x8 lowByte = v_setall_u16(0xff);
+    const v_uint32x4 byteMask = v_setall_u32(0xff);
     const v_int32x4 half = v_setall_s32(512);
     int i = 0;
     for (; i + 8 <= n; i += 8)
@@ -503,8 +796,9 @@ void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, con
             top[k] = load16(src + ofs[i + k]);
             bottom[k] = load16(src + ofs[i + k] + L.step);
         }
-        const v_uint16x8 f = v_load(fr + i);
-        const v_uint16x8 fx = f & mask5, fy = f >> 5;
+        const v_uint32x4 words0 = v_load(fr + i), words1 = v_load(fr + i + 4);
+        const v_uint16x8 fx = v_pack((words0 >> 8) & byteMask, (words1 >> 8) & byteMask);
+        const v_uint16x8 fy = v_pack(words0 >> 24, words1 >> 24);
         const v_uint16x8 ax = thirtyTwo - fx, ay = thirtyTwo - fy;
         // Little-endian pairs: the left neighbour in the low byte. Sums below 8161 fit 16 bits.
         const v_uint16x8 t = v_load(top), b = v_load(bottom);
@@ -549,23 +843,18 @@ inline __m512i pairChannels(const __m512i& v)
 
 /// 8 pixels whose entries are all whole inside, as 8 x 4 bytes (3 channels: the 4th is spare).
 template <int cn>
-inline __m256i bilinear8(const uint8_t* src, int step, const int* ofs, const uint16_t* fr)
+inline __m256i bilinear8(const uint8_t* src, int step, const int* ofs, const uint32_t* fr)
 {
     const __m256i index = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ofs));
     const __m512i top = _mm512_i32gather_epi64(index, src, 1);
     const __m512i bottom = _mm512_i32gather_epi64(index, src + step, 1);
-    // One 64-bit element per pixel: bytes 0-1 (32 - fx, fx), bytes 4-7 the 16-bit (32 - fy, fy).
-    const __m512i f = _mm512_cvtepu16_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(fr)));
-    const __m512i fx = _mm512_and_si512(f, _mm512_set1_epi64(31)), fy = _mm512_srli_epi64(f, 5);
-    const __m512i thirtyTwo = _mm512_set1_epi64(32);
-    const __m512i wx = _mm512_or_si512(_mm512_slli_epi64(fx, 8), _mm512_sub_epi64(thirtyTwo, fx));
-    const __m512i wy = _mm512_or_si512(_mm512_slli_epi64(fy, 48),
-                                       _mm512_slli_epi64(_mm512_sub_epi64(thirtyTwo, fy), 32));
-    const __m512i w = _mm512_or_si512(wx, wy);
+    // One 64-bit element per pixel, its weight word in bytes 0-3: (32 - fx, fx, 32 - fy, fy).
+    const __m512i w = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(fr)));
     const __m512i wxLanes = _mm512_shuffle_epi8(w, _mm512_set4_epi32(0x09080908, 0x09080908,
                                                                       0x01000100, 0x01000100));
-    const __m512i wyEven = _mm512_shuffle_epi8(w, _mm512_set1_epi32(0x07060504));
-    const __m512i wyOdd = _mm512_shuffle_epi8(w, _mm512_set1_epi32(0x0f0e0d0c));
+    // The 16-bit (32 - fy, fy) of pixel 2k (bytes 2, 3 of the lane) and of pixel 2k + 1 (10, 11).
+    const __m512i wyEven = _mm512_shuffle_epi8(w, _mm512_set1_epi32(int(0x80038002u)));
+    const __m512i wyOdd = _mm512_shuffle_epi8(w, _mm512_set1_epi32(int(0x800b800au)));
     // Per channel t_l (32 - fx) + t_r fx, and the same of the bottom row (at most 8160).
     const __m512i ht = _mm512_maddubs_epi16(pairChannels<cn>(top), wxLanes);
     const __m512i hb = _mm512_maddubs_epi16(pairChannels<cn>(bottom), wxLanes);
@@ -582,7 +871,7 @@ inline __m256i bilinear8(const uint8_t* src, int step, const int* ofs, const uin
 
 template <int cn>
 void remapRowColorAvx512(const uint8_t* src, const SourceLayout& L, const int* ofs,
-                         const uint16_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
+                         const uint32_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
     int i = 0;
     for (; i + 8 <= n; i += 8)
@@ -617,10 +906,12 @@ void remapRowColorAvx512(const uint8_t* src, const SourceLayout& L, const int* o
 /// One channel, 16 pixels at a time: a 32-bit gather per row reads the left and right
 /// neighbours (and two bytes more, which lastWholeX leaves room for).
 void remapRowGrayAvx512(const uint8_t* src, const SourceLayout& L, const int* ofs,
-                        const uint16_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
+                        const uint32_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
-    const __m512i mask5 = _mm512_set1_epi32(31), thirtyTwo = _mm512_set1_epi32(32);
-    const __m512i half = _mm512_set1_epi32(512);
+    const __m512i half = _mm512_set1_epi32(512), lowWord = _mm512_set1_epi32(0xffff);
+    // The 16-bit (32 - fy, fy) of each weight word (its bytes 2 and 3).
+    const __m512i verticalOrder = _mm512_set4_epi32(int(0x800f800eu), int(0x800b800au),
+                                                    int(0x80078006u), int(0x80038002u));
     int i = 0;
     for (; i + 16 <= n; i += 16)
     {
@@ -635,12 +926,10 @@ void remapRowGrayAvx512(const uint8_t* src, const SourceLayout& L, const int* of
         }
         const __m512i top = _mm512_i32gather_epi32(index, src, 1);
         const __m512i bottom = _mm512_i32gather_epi32(index, src + L.step, 1);
-        const __m512i f =
-                _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(fr + i)));
-        const __m512i fx = _mm512_and_si512(f, mask5), fy = _mm512_srli_epi32(f, 5);
+        const __m512i w = _mm512_loadu_si512(fr + i);
         // (32 - fx, fx, 0, 0): the two spare bytes of each element weigh nothing.
-        const __m512i wx = _mm512_or_si512(_mm512_slli_epi32(fx, 8), _mm512_sub_epi32(thirtyTwo, fx));
-        const __m512i wy = _mm512_or_si512(_mm512_slli_epi32(fy, 16), _mm512_sub_epi32(thirtyTwo, fy));
+        const __m512i wx = _mm512_and_si512(w, lowWord);
+        const __m512i wy = _mm512_shuffle_epi8(w, verticalOrder);
         const __m512i ht = _mm512_maddubs_epi16(top, wx), hb = _mm512_maddubs_epi16(bottom, wx);
         const __m512i pairs = _mm512_or_si512(ht, _mm512_slli_epi32(hb, 16));
         const __m512i sums =
@@ -661,11 +950,25 @@ void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, 
 
 void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
+#if CV_AVX512_SKX
+    if (g.view == 1 && !g.distorted)
+    {
+        perspectiveViewRowAvx512(g, row, u0, n, x, y);
+        return;
+    }
+#endif
     projectViewRow<float>(g, row, u0, n, x, y);
 }
 
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
+#if CV_AVX512_SKX
+    if (g.view == 1 && !g.distorted)
+    {
+        perspectiveMapRowAvx512(g, row, u0, n, x, y);
+        return;
+    }
+#endif
     projectViewRow<double>(g, row, u0, n, x, y);
 }
 
@@ -701,7 +1004,7 @@ void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t*
 }
 
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int* offsets,
-               uint16_t* fractions)
+               uint32_t* weights)
 {
     using V = v_float32;
     using VI = v_int32;
@@ -709,6 +1012,7 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int
     // Coordinates far outside are clamped first so that rounding them cannot overflow.
     const V scale = vx_setall_f32(32.f), lo = vx_setall_f32(-1e6f), hi = vx_setall_f32(1e6f);
     const VI mask5 = vx_setall_s32(31), minusOne = vx_setall_s32(-1), zero = vx_setall_s32(0);
+    const VI thirtyTwo = vx_setall_s32(32);
     const VI lastX = vx_setall_s32(L.width - 1), lastY = vx_setall_s32(L.height - 1);
     const VI lastFastX = vx_setall_s32(L.lastWholeX);
     const VI lastFastY = vx_setall_s32(L.height - 2);
@@ -722,7 +1026,8 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int
             const VI ix = v_round(v_min(v_max(vx_load(x + i + h * lanes) * scale, lo), hi));
             const VI iy = v_round(v_min(v_max(vx_load(y + i + h * lanes) * scale, lo), hi));
             const VI x0 = ix >> 5, y0 = iy >> 5;
-            frac[h] = ((iy & mask5) << 5) | (ix & mask5);
+            const VI fx = ix & mask5, fy = iy & mask5;
+            frac[h] = (thirtyTwo - fx) | (fx << 8) | ((thirtyTwo - fy) << 16) | (fy << 24);
             const VI whole = (x0 >= zero) & (x0 <= lastFastX) & (y0 >= zero) & (y0 <= lastFastY);
             code[h] = y0 * step + x0 * cn;
             if (v_check_all(whole))  // the common case: no border to encode
@@ -733,19 +1038,20 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& L, int
         }
         v_store(offsets + i, code[0]);
         v_store(offsets + i + lanes, code[1]);
-        v_store(fractions + i, v_pack(v_reinterpret_as_u32(frac[0]), v_reinterpret_as_u32(frac[1])));
+        v_store(weights + i, v_reinterpret_as_u32(frac[0]));
+        v_store(weights + i + lanes, v_reinterpret_as_u32(frac[1]));
     }
 }
 
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
-                const uint16_t* fractions, int n, uint8_t* dst, const int* ahead, int nAhead)
+                const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead)
 {
 #if CV_AVX512_SKX
     switch (layout.channels)
     {
-    case 1: remapRowGrayAvx512(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
-    case 3: remapRowColorAvx512<3>(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
-    default: remapRowColorAvx512<4>(src, layout, offsets, fractions, n, dst, ahead, nAhead); break;
+    case 1: remapRowGrayAvx512(src, layout, offsets, weights, n, dst, ahead, nAhead); break;
+    case 3: remapRowColorAvx512<3>(src, layout, offsets, weights, n, dst, ahead, nAhead); break;
+    default: remapRowColorAvx512<4>(src, layout, offsets, weights, n, dst, ahead, nAhead); break;
     }
     return;
 #else
@@ -753,9 +1059,9 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
 #endif
     switch (layout.channels)
     {
-    case 1: remapRowGray(src, layout, offsets, fractions, n, dst); break;
-    case 3: remapRowColor<3>(src, layout, offsets, fractions, n, dst); break;
-    default: remapRowColor<4>(src, layout, offsets, fractions, n, dst); break;
+    case 1: remapRowGray(src, layout, offsets, weights, n, dst); break;
+    case 3: remapRowColor<3>(src, layout, offsets, weights, n, dst); break;
+    default: remapRowColor<4>(src, layout, offsets, weights, n, dst); break;
     }
 }
 
