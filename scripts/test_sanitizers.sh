@@ -42,7 +42,7 @@ export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 #   distorted room twice, a real picture), whose detection with a distorted camera runs here on
 #   the same render (DistortedRender.DetectionWithTheDistortedCameraFollowsItsLineImages).
 # - DistortionCalibration.ReachesTheBoundWithFullDistortionAtOnePixelOnDenseLines: 200 scenes
-#   of 160 points a line (7 s in the standard build, minutes here), the code paths of
+#   of 160 points a line (7 s in the standard build, over 9 minutes here), the code paths of
 #   ...ReachesTheBoundWithFullDistortion on 40 points, which runs here.
 excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSix(Noisy)?GridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*|DistortedRender\.ThePipelineEstimatesTheDistortionWithinItsDeviations|RealPicture\.TheFullDistortionCameraFileIsUsedByOmnidirAsIs|DistortionCalibration\.ReachesTheBoundWithFullDistortionAtOnePixelOnDenseLines)$'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$excluded"
