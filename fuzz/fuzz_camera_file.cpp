@@ -14,6 +14,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     // FileStorage tells YAML, JSON and XML apart by their first bytes, not by the extension.
     const std::string& path = omnipara_fuzz::scratchFile("camera_file", ".yml");
     omnipara_fuzz::writeFile(path, data, size);
+    // The form with K alone: whether it reads the file, and what.
+    cv::Mat K2;
+    cv::Size size2;
+    auto readsWithKAlone = [&] {
+        try
+        {
+            cv::omnipara::readCameraFile(path, K2, size2);
+            return true;
+        }
+        catch (const cv::Exception&)
+        {
+            return false;
+        }
+    };
     cv::Mat K, D;
     double xi = -1;
     cv::Size imageSize;
@@ -24,18 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     catch (const cv::Exception&)
     {
         // The form with K alone reads nothing that the full form refuses.
-        cv::Mat K2;
-        cv::Size size2;
-        bool read = true;
-        try
-        {
-            cv::omnipara::readCameraFile(path, K2, size2);
-        }
-        catch (const cv::Exception&)
-        {
-            read = false;
-        }
-        OMNIPARA_FUZZ_REQUIRE(!read);
+        OMNIPARA_FUZZ_REQUIRE(!readsWithKAlone());
         return 0;
     }
     OMNIPARA_FUZZ_REQUIRE(K.rows == 3 && K.cols == 3 && K.type() == CV_64F);
@@ -54,17 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
                                     K, D, xi);
     // The form with K alone: the same K for an ideal camera, a refusal for any other.
     const bool ideal = xi == 1 && cv::countNonZero(D) == 0;
-    cv::Mat K2;
-    cv::Size size2;
-    bool read = true;
-    try
-    {
-        cv::omnipara::readCameraFile(path, K2, size2);
-    }
-    catch (const cv::Exception&)
-    {
-        read = false;
-    }
+    const bool read = readsWithKAlone();
     OMNIPARA_FUZZ_REQUIRE(read == ideal);
     if (read)
         OMNIPARA_FUZZ_REQUIRE(cv::norm(K2, K, cv::NORM_INF) == 0 && size2 == imageSize);

@@ -247,6 +247,24 @@ void projectViewRow(const ViewGeometry& g, int row, int u0, int n, Out* x, Out* 
     }
 }
 
+/// A perspective view's ray R^-1 newK^-1 (u, v, 1) along row v: at0 + u * perU.
+inline void perspectiveRowRay(const ViewGeometry& g, int row, double at0[3], double perU[3])
+{
+    const double* Ki = g.newKInv;
+    const double* Rinv = g.Rinv;
+    const double v = row;
+    for (int i = 0; i < 3; ++i)
+    {
+        double a = 0, b = 0;
+        for (int k = 0; k < 3; ++k)
+        {
+            a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
+            b += Rinv[3 * i + k] * Ki[3 * k];
+        }
+        at0[i] = a, perU[i] = b;
+    }
+}
+
 /// The view's source coordinates of pixels (u0 + k, row) for k < n rounded up to whole
 /// vectors, which x and y must hold.
 template <typename T, typename Out>
@@ -267,17 +285,10 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
     // Every view's quantities are affine in u along a row: value = at0 + u * perU.
     if (g.view == 1)  // VIEW_PERSPECTIVE: the ray R^-1 newK^-1 (u, v, 1)
     {
-        V at0[3], perU[3];
-        for (int i = 0; i < 3; ++i)
-        {
-            double a = 0, b = 0;
-            for (int k = 0; k < 3; ++k)
-            {
-                a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
-                b += Rinv[3 * i + k] * Ki[3 * k];
-            }
-            at0[i] = W::all(a), perU[i] = W::all(b);
-        }
+        double a[3], b[3];
+        perspectiveRowRay(g, row, a, b);
+        const V at0[3] = {W::all(a[0]), W::all(a[1]), W::all(a[2])};
+        const V perU[3] = {W::all(b[0]), W::all(b[1]), W::all(b[2])};
         auto ray = [&](int k, V& X, V& Y, V& Z) {
             const V vu = laneOffsets + W::all(u0 + k);
             X = v_fma(vu, perU[0], at0[0]), Y = v_fma(vu, perU[1], at0[1]);
@@ -344,20 +355,8 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
 void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
                              float* yOut)
 {
-    const double* Ki = g.newKInv;
-    const double* Rinv = g.Rinv;
-    const double v = row;
     double at0[3], perU[3];
-    for (int i = 0; i < 3; ++i)
-    {
-        double a = 0, b = 0;
-        for (int k = 0; k < 3; ++k)
-        {
-            a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
-            b += Rinv[3 * i + k] * Ki[3 * k];
-        }
-        at0[i] = a, perU[i] = b;
-    }
+    perspectiveRowRay(g, row, at0, perU);
     const CameraConstants<double> camera(g);
     const __m512d x0 = _mm512_set1_pd(at0[0]), xu = _mm512_set1_pd(perU[0]);
     const __m512d y0 = _mm512_set1_pd(at0[1]), yu = _mm512_set1_pd(perU[1]);
@@ -526,20 +525,8 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
 void perspectiveViewRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
                               float* yOut)
 {
-    const double* Ki = g.newKInv;
-    const double* Rinv = g.Rinv;
-    const double v = row;
     double at0[3], perU[3];
-    for (int i = 0; i < 3; ++i)
-    {
-        double a = 0, b = 0;
-        for (int k = 0; k < 3; ++k)
-        {
-            a += Rinv[3 * i + k] * (Ki[3 * k + 1] * v + Ki[3 * k + 2]);
-            b += Rinv[3 * i + k] * Ki[3 * k];
-        }
-        at0[i] = a, perU[i] = b;
-    }
+    perspectiveRowRay(g, row, at0, perU);
     const CameraConstants<float> camera(g);
     const float z0s = static_cast<float>(at0[2]), zus = static_cast<float>(perU[2]);
     const __m512 x0 = _mm512_set1_ps(static_cast<float>(at0[0])), xu = _mm512_set1_ps(static_cast<float>(perU[0]));
