@@ -538,6 +538,42 @@ TEST(InitUnwarpMaps, MatchesOmnidirCylindrical) { expectMapsMatchOmnidir(op::VIE
 
 TEST(InitUnwarpMaps, MatchesOmnidirLongLat) { expectMapsMatchOmnidir(op::VIEW_LONGLAT); }
 
+// A panorama turned about the mirror axis only (R^-1 e_z = e_z: a 360-degree view and its
+// turns) is projected with one divisor per row, computed apart from the other views; against
+// omnidir as they are, over turns, xi, aspect, skew and fields of view that put rows behind the
+// mirror's horizon and outside the field of view.
+TEST(InitUnwarpMaps, MatchesOmnidirOnPanoramasTurnedAboutTheAxis)
+{
+    cv::RNG rng(77);
+    long long compared = 0, outside = 0, total = 0;
+    for (int i = 0; i < 8; ++i)
+    {
+        ViewCase s = randomSetup(rng, op::VIEW_CYLINDRICAL, 2 * i);  // even cases: no distortion
+        s.useFloat = s.useRotationVector = false;
+        s.R = op::viewRotation(rng.uniform(-180.0, 180.0), 0, 0);
+        const double fovs[] = {360, 220, 180, 250};
+        s.fov = fovs[i % 4];
+        // Elevations from -80 to 60 degrees: rows on both sides of the horizon, and beyond
+        // the field of view where it is below 300 degrees.
+        s.newK = op::panoramaViewMatrix(s.size, -80, 60);
+        s.newK(0, 0) *= rng.uniform(0.5, 1.5);
+        SCOPED_TRACE("case " + std::to_string(i) + ": " + s.describe());
+        cv::Mat ourX, ourY, refX, refY;
+        ourMaps(s, CV_32FC1, ourX, ourY);
+        omnidirMaps(s, refX, refY);
+        const MapComparison c = compareWithOmnidir(ourX, ourY, refX, refY);
+        EXPECT_LE(c.worstExcess, 1.0)
+                << "error " << c.worstError << " px at view pixel " << c.worst << ": ours "
+                << c.oursAtWorst << ", omnidir " << c.refAtWorst;
+        compared += c.compared;
+        total += c.total;
+        for (int y = 0; y < ourX.rows; ++y)
+            outside += isOutsideMarker(ourX.at<float>(y, 0), ourY.at<float>(y, 0));
+    }
+    EXPECT_GE(compared, total / 2) << "only " << compared << " of " << total << " pixels compared";
+    EXPECT_GT(outside, 0) << "no row left the field of view";
+}
+
 TEST(InitUnwarpMaps, MatchesOmnidirStereographic)
 {
     expectMapsMatchOmnidir(op::VIEW_STEREOGRAPHIC);
@@ -610,45 +646,65 @@ TEST(InitUnwarpMaps, ViewValuesAreOmnidirRectifyFlags)
 
 // Every pixel of random views: (-1, -1) exactly where the header's ray does not project or
 // leaves the field of view (pixels within 1e-4 degree of the boundary are not judged).
+/// Expects the maps of s to hold (-1, -1) exactly at the pixels whose rays leave the field of
+/// view or do not project (away from the boundary, where rounding decides).
+void expectMarksExactlyTheRaysOutside(const ViewCase& s)
+{
+    cv::Mat mapX, mapY;
+    ourMaps(s, CV_32FC1, mapX, mapY);
+    int wrong = 0, valid = 0, invalid = 0;
+    std::string first;
+    for (int y = 0; y < s.size.height; ++y)
+        for (int x = 0; x < s.size.width; ++x)
+        {
+            const PixelTruth t = pixelTruth(s, x, y);
+            if (t.nearBoundary)
+                continue;
+            const bool marked = isOutsideMarker(mapX.at<float>(y, x), mapY.at<float>(y, x));
+            (t.valid ? valid : invalid)++;
+            if (marked == t.valid)
+            {
+                if (wrong++ == 0)
+                {
+                    std::ostringstream m;
+                    m << "pixel (" << x << ", " << y << ") ray " << t.ray << " should be "
+                      << (t.valid ? "valid" : "(-1, -1)") << ", map holds ("
+                      << mapX.at<float>(y, x) << ", " << mapY.at<float>(y, x) << ")";
+                    first = m.str();
+                }
+            }
+        }
+    EXPECT_EQ(wrong, 0) << wrong << " pixels wrong (valid " << valid << ", invalid " << invalid
+                        << "); first: " << first;
+}
+
 TEST(InitUnwarpMaps, MarksExactlyTheRaysOutsideTheFieldOfView)
 {
     cv::RNG rng(7);
+    const double fovs[] = {90, 180, 200, 250, 300, 359, 360, 140};
+    const double xis[] = {1.0, 0.3, 0.8, 1.2, 0.0};  // 0: only z > 0 projects
     for (int view : kViews)
         for (int i = 0; i < 8; ++i)
         {
             ViewCase s = randomSetup(rng, view, i);
-            const double fovs[] = {90, 180, 200, 250, 300, 359, 360, 140};
             s.fov = fovs[i];
-            const double xis[] = {1.0, 0.3, 0.8, 1.2, 0.0};  // 0: only z > 0 projects
             s.xi = xis[i % 5];
             SCOPED_TRACE("case " + std::to_string(i) + ": " + s.describe());
-            cv::Mat mapX, mapY;
-            ourMaps(s, CV_32FC1, mapX, mapY);
-            int wrong = 0, valid = 0, invalid = 0;
-            std::string first;
-            for (int y = 0; y < s.size.height; ++y)
-                for (int x = 0; x < s.size.width; ++x)
-                {
-                    const PixelTruth t = pixelTruth(s, x, y);
-                    if (t.nearBoundary)
-                        continue;
-                    const bool marked = isOutsideMarker(mapX.at<float>(y, x), mapY.at<float>(y, x));
-                    (t.valid ? valid : invalid)++;
-                    if (marked == t.valid)
-                    {
-                        if (wrong++ == 0)
-                        {
-                            std::ostringstream m;
-                            m << "pixel (" << x << ", " << y << ") ray " << t.ray << " should be "
-                              << (t.valid ? "valid" : "(-1, -1)") << ", map holds ("
-                              << mapX.at<float>(y, x) << ", " << mapY.at<float>(y, x) << ")";
-                            first = m.str();
-                        }
-                    }
-                }
-            EXPECT_EQ(wrong, 0) << wrong << " pixels wrong (valid " << valid << ", invalid "
-                                << invalid << "); first: " << first;
+            expectMarksExactlyTheRaysOutside(s);
         }
+    // Panoramas turned about the mirror axis, whose rows are projected apart (panoramaRow):
+    // elevations from -85 to 85 degrees cross every field of view's boundary.
+    for (int i = 0; i < 8; ++i)
+    {
+        ViewCase s = randomSetup(rng, op::VIEW_CYLINDRICAL, 2 * i);  // no distortion
+        s.useFloat = s.useRotationVector = false;
+        s.R = op::viewRotation(rng.uniform(-180.0, 180.0), 0, 0);
+        s.newK = op::panoramaViewMatrix(s.size, -85, 85);
+        s.fov = fovs[i];
+        s.xi = xis[i % 5];
+        SCOPED_TRACE("panorama case " + std::to_string(i) + ": " + s.describe());
+        expectMarksExactlyTheRaysOutside(s);
+    }
 }
 
 // xi < 1: the rays in the cone around -z with z + xi |X| <= 0 do not project, even at 360 degrees.
@@ -1393,10 +1449,16 @@ std::vector<cv::Matx33d> testRotations()
 TEST(UnwarperView, MatchesRemapOfInitUnwarpMaps)
 {
     cv::RNG rng(41);
-    SourceCamera cams[2];
+    SourceCamera cams[3];
     cams[1].D = cv::Vec4d(0.03, -0.02, 0.01, -0.01);
     cams[1].xi = 1.1;
     cams[1].fov = 250;
+    // The source crops the mirror's image (its horizon, at 2f = 180 px from the center, lies
+    // beyond every side): rays in front of the mirror leave the source, and rows of a view
+    // mix pixels inside and outside. Its field of view of 120 degrees ends inside the source,
+    // so that rays beyond it would sample there.
+    cams[2].K = op::composeCameraMatrix(90, cv::Point2d(161.3, 118.7), 1.1, 0.02);
+    cams[2].fov = 120;
     double worstFraction = 0, worstMax = 0, validSum = 0;
     int views = 0;
     for (const SourceCamera& cam : cams)

@@ -250,6 +250,8 @@ public:
         // Tiles, as TableUnwarper's, each row of a tile projected, encoded and interpolated.
         // The entries of the tile's next column block are computed one block ahead, so that
         // its source is prefetched while this one is interpolated (as TableUnwarper does).
+        // (Computing them step by step between the interpolation's steps was slower: measured
+        // 1.7 to 1.9 times the table's frame against 1.4 to 1.7.)
         const int tiles = (size.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             const int n = paddedLength(kTileColumns);
@@ -258,17 +260,17 @@ public:
             std::vector<uint32_t> weights(offsets.size());
             // Block b's entries of the tile's row k are at slot(b % 2, k).
             auto slot = [&](int parity, int k) { return (parity * kTileRows + k) * n; };
-            auto encode = [&](int r, int u, int count, int at) {
-                detail::projectViewRow32(g, r, u, count, coordinates.data(), coordinates.data() + n);
-                detail::encodeRow(coordinates.data(), coordinates.data() + n, count, L,
-                                  &offsets[at], &weights[at]);
-            };
+            float *x = coordinates.data(), *y = x + n;  // scratch of the kernels
             for (int tile = range.start; tile < range.end; ++tile)
             {
                 const int rowStart = tile * kTileRows;
                 const int rowEnd = std::min(size.height, rowStart + kTileRows);
                 for (int r = rowStart; r < rowEnd; ++r)
-                    encode(r, 0, std::min(kTileColumns, size.width), slot(0, r - rowStart));
+                {
+                    const int at = slot(0, r - rowStart);
+                    detail::viewEntriesRow(g, r, 0, std::min(kTileColumns, size.width), L, x, y,
+                                           &offsets[at], &weights[at]);
+                }
                 for (int b = 0, u = 0; u < size.width; ++b, u += kTileColumns)
                 {
                     const int count = std::min(kTileColumns, size.width - u);
@@ -278,7 +280,8 @@ public:
                     {
                         const int here = slot(b % 2, r - rowStart), ahead = slot((b + 1) % 2, r - rowStart);
                         if (nextCount > 0)
-                            encode(r, next, nextCount, ahead);
+                            detail::viewEntriesRow(g, r, next, nextCount, L, x, y,
+                                                   &offsets[ahead], &weights[ahead]);
                         detail::remapRow8u(s.data, L, &offsets[here], &weights[here], count,
                                            d.ptr(r) + static_cast<size_t>(u) * L.channels,
                                            &offsets[ahead], nextCount);

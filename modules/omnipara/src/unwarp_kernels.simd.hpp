@@ -23,8 +23,6 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 /// Source coordinates (x[k], y[k]) of the view pixels (u0 + k, row), k < n; (-1, -1) where the
 /// ray does not project or leaves the field of view. x and y hold paddedLength(n) values.
 void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y);
-/// The same in single precision, for the views computed on the fly; writes exactly n values.
-void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
 /// Computed in double precision as projectViewRow64, stored as float: the CV_32F maps, written
 /// straight into their rows (exactly n values).
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
@@ -38,6 +36,12 @@ void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t*
 /// rounding to 1/32 pixel. All arrays hold paddedLength(n) values.
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
                uint32_t* weights);
+
+/// The remap table entries of the view pixels (u0 + k, row), k < n, computed on the fly (the
+/// views of createView): projected in single precision and encoded as encodeRow does. x and y
+/// are scratch; all arrays hold paddedLength(n) values.
+void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceLayout& src,
+                    float* x, float* y, int* offsets, uint32_t* weights);
 
 /// Bilinear interpolation of an 8-bit image with src.channels channels (1, 3 or 4) at n table
 /// entries, zero outside: dst receives n pixels. The first nAhead entries of `ahead` (those that
@@ -265,6 +269,84 @@ inline void perspectiveRowRay(const ViewGeometry& g, int row, double at0[3], dou
     }
 }
 
+/// Whether a VIEW_CYLINDRICAL view is a panorama turned about the mirror axis only (R^-1 a
+/// rotation about z, and q constant along rows) on a camera without distortion, which
+/// panoramaRow projects.
+inline bool panoramaAboutTheAxis(const ViewGeometry& g)
+{
+    const double* R = g.Rinv;
+    return !g.distorted && g.newKInv[3] == 0 && R[2] == 0 && R[5] == 0 && R[6] == 0 &&
+           R[7] == 0 && R[8] == 1 && R[0] == R[4] && R[1] == -R[3];
+}
+
+/// A row of such a panorama: x = cu xc + su xs + cx and y = cu yc + su ys + cy in the
+/// column's cu = cos(a u) and su = sin(a u) (the tables of ViewGeometry), where valid. The ray
+/// (cos(p + psi), sin(p + psi), q), psi the turn, has the same length and z along the row, so
+/// the projection's divisor z + xi rho, its validity (and its form behind the horizon, as
+/// projectRays) are the row's, computed once in double precision; and cos(p + psi), sin(p +
+/// psi) are those of a u by the angle-addition formulas.
+struct PanoramaRow
+{
+    double xc, xs, yc, ys;
+    bool valid;  ///< false: the row's rays leave the field of view or do not project
+};
+
+inline PanoramaRow panoramaRowOf(const ViewGeometry& g, double pRow, double q)
+{
+    const double rho = std::sqrt(1 + q * q);
+    double inv = 0;
+    PanoramaRow r{0, 0, 0, 0, q >= rho * g.cosHalfFov};
+    if (q >= 0)
+    {
+        const double num = q + g.xi * rho;
+        r.valid = r.valid && num > rho * 1e-12;
+        inv = 1 / num;
+    }
+    else
+    {
+        const double xi2 = g.xi * g.xi, num = xi2 + (xi2 - 1) * q * q, d = g.xi * rho - q;
+        r.valid = r.valid && num > rho * 1e-12 * d;
+        inv = d / num;
+    }
+    // (X, Y) = (cu alpha + su beta, su alpha - cu beta), and x = (fx X + s Y) inv + cx,
+    // y = fy Y inv + cy.
+    const double c = g.Rinv[0], s = g.Rinv[3];
+    const double cP = std::cos(pRow), sP = std::sin(pRow);
+    const double alpha = c * cP - s * sP, beta = -(c * sP + s * cP);
+    r.xc = (g.fx * alpha - g.s * beta) * inv, r.xs = (g.fx * beta + g.s * alpha) * inv;
+    r.yc = -g.fy * beta * inv, r.ys = g.fy * alpha * inv;
+    return r;
+}
+
+template <typename T, typename Out>
+void panoramaRow(const ViewGeometry& g, double pRow, double q, int u0, int n, Out* xOut,
+                 Out* yOut)
+{
+    using W = Wide<T>;
+    using V = typename W::V;
+    const PanoramaRow r = panoramaRowOf(g, pRow, q);
+    const int lanes = V::nlanes;
+    if (!r.valid)
+    {
+        for (int k = 0; k < n; k += lanes)
+        {
+            storeAs(xOut + k, W::all(-1));
+            storeAs(yOut + k, W::all(-1));
+        }
+        return;
+    }
+    const V xc = W::all(r.xc), xs = W::all(r.xs), yc = W::all(r.yc), ys = W::all(r.ys);
+    const V cx = W::all(g.cx), cy = W::all(g.cy);
+    const T *cosPu, *sinPu, *cosQu, *sinQu;
+    trigTables<T>(g, cosPu, sinPu, cosQu, sinQu);
+    for (int k = 0; k < n; k += lanes)
+    {
+        const V cu = vx_load(cosPu + u0 + k), su = vx_load(sinPu + u0 + k);
+        storeAs(xOut + k, v_fma(cu, xc, v_fma(su, xs, cx)));
+        storeAs(yOut + k, v_fma(cu, yc, v_fma(su, ys, cy)));
+    }
+}
+
 /// The view's source coordinates of pixels (u0 + k, row) for k < n rounded up to whole
 /// vectors, which x and y must hold.
 template <typename T, typename Out>
@@ -300,6 +382,11 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
 
     // The other views: the angles p = Ki[0] u + (Ki[1] v + Ki[2]), q = Ki[3] u + (...).
     const double pRow = Ki[1] * v + Ki[2], qRow = Ki[4] * v + Ki[5];
+    if (g.view == 2 && panoramaAboutTheAxis(g))
+    {
+        panoramaRow<T>(g, pRow, qRow, u0, n, xOut, yOut);
+        return;
+    }
     const V cosPRow = W::all(std::cos(pRow)), sinPRow = W::all(std::sin(pRow));
     const V cosQRow = W::all(std::cos(qRow)), sinQRow = W::all(std::sin(qRow));
     const T *cosPu, *sinPu, *cosQu, *sinQu;
@@ -516,92 +603,295 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
     }
 }
 
-/// VIEW_PERSPECTIVE without distortion in single precision, AVX-512, for the views computed on
-/// the fly (createView): projectRays' projection with X' = fx X + s Y and Y' = fy Y affine in
-/// u, 16 pixels a vector, the estimates and their Newton steps as above. |ray|^2 is summed from
-/// the components (as projectRays does: the quadratic in u would cancel in single precision).
-/// Steps of 32 columns wholly in front where every ray in front is valid need no test; the
-/// others go through projectRays. Writes exactly n values of x and y.
-void perspectiveViewRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
-                              float* yOut)
+/// The rows of a VIEW_PERSPECTIVE view without distortion in single precision, AVX-512, for
+/// the views computed on the fly (createView): projectRays' projection, 16 pixels a vector,
+/// with the estimates and their Newton steps as above. Along a row, the ray (X, Y, Z), X' =
+/// fx X + s Y and Y' = fy Y are affine in the column u, and |ray|^2 = qMin + qA t^2 with t = u -
+/// uMin, where uMin is the column of the row's shortest ray: every term positive, so no
+/// cancellation in single precision, and t is exact to its last bit. (Summed from the
+/// components, |ray|^2 takes two more instructions a vector.) Steps of 32 columns wholly in
+/// front, where every ray in front is valid, need no test; the others go through projectRays.
+/// The constants are kept as scalars and broadcast where they are used, by the loads
+/// themselves: a row is set up once per block of columns, and that took a sixth of its time
+/// with the constants kept in vectors.
+class PerspectiveRowF
 {
-    double at0[3], perU[3];
-    perspectiveRowRay(g, row, at0, perU);
-    const CameraConstants<float> camera(g);
-    const float z0s = static_cast<float>(at0[2]), zus = static_cast<float>(perU[2]);
-    const __m512 x0 = _mm512_set1_ps(static_cast<float>(at0[0])), xu = _mm512_set1_ps(static_cast<float>(perU[0]));
-    const __m512 y0 = _mm512_set1_ps(static_cast<float>(at0[1])), yu = _mm512_set1_ps(static_cast<float>(perU[1]));
-    const __m512 z0 = _mm512_set1_ps(z0s), zu = _mm512_set1_ps(zus);
-    const __m512 a0 = _mm512_set1_ps(static_cast<float>(g.fx * at0[0] + g.s * at0[1]));
-    const __m512 au = _mm512_set1_ps(static_cast<float>(g.fx * perU[0] + g.s * perU[1]));
-    const __m512 b0 = _mm512_set1_ps(static_cast<float>(g.fy * at0[1]));
-    const __m512 bu = _mm512_set1_ps(static_cast<float>(g.fy * perU[1]));
-    const __m512 cx = _mm512_set1_ps(static_cast<float>(g.cx)), cy = _mm512_set1_ps(static_cast<float>(g.cy));
-    const __m512 xi = _mm512_set1_ps(static_cast<float>(g.xi)), one = _mm512_set1_ps(1.f);
-    const __m512 minusHalf = _mm512_set1_ps(-0.5f), threeHalves = _mm512_set1_ps(1.5f);
-    // As in perspectiveMapRowAvx512: |ray|^2 > 0 needs no test where the row's least |ray|^2
-    // is far above the rounding of its single-precision components (1e-3 of their squares).
-    const bool frontValid = g.cosHalfFov <= 0 && g.xi > 1e-6;
-    const double qA = perU[0] * perU[0] + perU[1] * perU[1] + perU[2] * perU[2];
-    const double qB = 2 * (at0[0] * perU[0] + at0[1] * perU[1] + at0[2] * perU[2]);
-    const double qC = at0[0] * at0[0] + at0[1] * at0[1] + at0[2] * at0[2];
-    const double uMax = std::max(std::abs(double(u0)), std::abs(double(u0) + n + 32));
-    const bool positive = qA > 0 && qC - qB * qB / (4 * qA) > 1e-3 * (qC + qA * uMax * uMax);
-    const bool unitXi = g.xi == 1;
-    const __m512 lanes = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    auto project = [&](const __m512& vu, __m512& xs, __m512& ys) {
-        const __m512 X = _mm512_fmadd_ps(vu, xu, x0), Y = _mm512_fmadd_ps(vu, yu, y0);
-        const __m512 Z = _mm512_fmadd_ps(vu, zu, z0);
-        const __m512 q = _mm512_fmadd_ps(X, X, _mm512_fmadd_ps(Y, Y, _mm512_mul_ps(Z, Z)));
-        const __m512 y = _mm512_rsqrt14_ps(q);
-        const __m512 t = _mm512_mul_ps(q, y);
-        const __m512 c = _mm512_fmadd_ps(_mm512_mul_ps(t, y), minusHalf, threeHalves);
-        const __m512 num = unitXi ? _mm512_fmadd_ps(t, c, Z) : _mm512_fmadd_ps(xi, _mm512_mul_ps(t, c), Z);
-        const __m512 r = _mm512_rcp14_ps(num);
-        const __m512 inv = _mm512_fmadd_ps(r, _mm512_fnmadd_ps(num, r, one), r);
-        xs = _mm512_fmadd_ps(_mm512_fmadd_ps(vu, au, a0), inv, cx);
-        ys = _mm512_fmadd_ps(_mm512_fmadd_ps(vu, bu, b0), inv, cy);
-    };
-    auto store = [&](int at, const __m512& xs, const __m512& ys) {
-        if (at + 16 <= n)
+public:
+    /// The row's constants; `scale`, a power of two, multiplies the fast path's coordinates
+    /// (32: in 1/32 pixel) exactly, folded into its constants.
+    PerspectiveRowF(const ViewGeometry& g, int row, int u0, int n, float scale)
+        : g_(g), u0_(u0), n_(n), unscale_(1.f / scale)
+    {
+        double at0[3], perU[3];
+        perspectiveRowRay(g, row, at0, perU);
+        const double qA = perU[0] * perU[0] + perU[1] * perU[1] + perU[2] * perU[2];
+        const double qB = 2 * (at0[0] * perU[0] + at0[1] * perU[1] + at0[2] * perU[2]);
+        const double qC = at0[0] * at0[0] + at0[1] * at0[1] + at0[2] * at0[2];
+        // The row's shortest ray, at uMin, and the functions re-based there. A degenerate row
+        // (no direction along u) keeps uMin = 0 and takes the slow path.
+        uMin_ = qA > 0 ? -qB / (2 * qA) : 0;
+        const double qMin = qC + qB * uMin_ / 2;
+        double atMin[3];
+        for (int i = 0; i < 3; ++i)
         {
-            _mm512_storeu_ps(xOut + at, xs);
-            _mm512_storeu_ps(yOut + at, ys);
+            atMin[i] = at0[i] + uMin_ * perU[i];
+            atMin_[i] = static_cast<float>(atMin[i]), perU_[i] = static_cast<float>(perU[i]);
         }
-        else if (at < n)
+        qA_ = static_cast<float>(qA), qMin_ = static_cast<float>(qMin);
+        a0_ = scale * static_cast<float>(g.fx * atMin[0] + g.s * atMin[1]);
+        au_ = scale * static_cast<float>(g.fx * perU[0] + g.s * perU[1]);
+        b0_ = scale * static_cast<float>(g.fy * atMin[1]);
+        bu_ = scale * static_cast<float>(g.fy * perU[1]);
+        cx_ = scale * static_cast<float>(g.cx), cy_ = scale * static_cast<float>(g.cy);
+        xi_ = static_cast<float>(g.xi);
+        // |ray|^2 > 0 needs no test where its least value is far from the rounding of the
+        // largest (1e-3 of it, as in perspectiveMapRowAvx512) and t stays within a range where
+        // it is exact to a few units in its last place.
+        const double tMax = std::max(std::abs(u0 - uMin_), std::abs(u0 + n + 32 - uMin_));
+        const bool positive = qA > 0 && qMin > 1e-3 * (qMin + qA * tMax * tMax) && tMax < 1e7;
+        frontValid_ = g.cosHalfFov <= 0 && g.xi > 1e-6 && positive;
+    }
+
+    /// t = u - uMin of the columns u0 + k + lane + 16 h of a step, k a multiple of 32.
+    CV_ALWAYS_INLINE __m512 columns(int k, int h) const
+    {
+        const __m512 lanes = h ? _mm512_setr_ps(16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31)
+                               : _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        return _mm512_add_ps(lanes, _mm512_set1_ps(stepStart(k)));
+    }
+
+    /// Whether the fast path holds for the 32 columns from u0 + k: z >= 0 at the step's first
+    /// and last columns (the same single-precision operations as the lanes', monotonic in u),
+    /// so in every lane.
+    CV_ALWAYS_INLINE bool inFront(int k) const
+    {
+        const float t = stepStart(k);
+        return frontValid_ && std::fma(t, perU_[2], atMin_[2]) >= 0 &&
+               std::fma(t + 31.f, perU_[2], atMin_[2]) >= 0;
+    }
+
+    /// The fast path: the scaled coordinates of the columns t, all in front.
+    CV_ALWAYS_INLINE void project(const __m512& t, __m512& xs, __m512& ys) const
+    {
+        const __m512 Z = affine(t, 2);
+        const __m512 q = _mm512_fmadd_ps(_mm512_mul_ps(t, _mm512_set1_ps(qA_)), t,
+                                         _mm512_set1_ps(qMin_));
+        const __m512 y = _mm512_rsqrt14_ps(q);
+        const __m512 rho = _mm512_mul_ps(q, y);
+        // xi rho after the Newton step, rho (1.5 xi - 0.5 xi rho y): xi in its constants.
+        const __m512 c = _mm512_fmadd_ps(_mm512_mul_ps(rho, y), _mm512_set1_ps(-0.5f * xi_),
+                                         _mm512_set1_ps(1.5f * xi_));
+        const __m512 num = _mm512_fmadd_ps(rho, c, Z);
+        const __m512 r = _mm512_rcp14_ps(num);
+        const __m512 inv = _mm512_fmadd_ps(r, _mm512_fnmadd_ps(num, r, _mm512_set1_ps(1.f)), r);
+        const __m512 a = _mm512_fmadd_ps(t, _mm512_set1_ps(au_), _mm512_set1_ps(a0_));
+        const __m512 b = _mm512_fmadd_ps(t, _mm512_set1_ps(bu_), _mm512_set1_ps(b0_));
+        xs = _mm512_fmadd_ps(a, inv, _mm512_set1_ps(cx_));
+        ys = _mm512_fmadd_ps(b, inv, _mm512_set1_ps(cy_));
+    }
+
+    /// The coordinates (unscaled, exactly) of the step's columns k to min(k + 32, n), through
+    /// the fast path when it holds or projectRays.
+    void projectStep(int k, float* xOut, float* yOut) const
+    {
+        const bool fast = inFront(k);
+        const CameraConstants<float> camera(g_);
+        for (int h = 0; h < 2 && k + 16 * h < n_; ++h)
         {
-            const __mmask16 m = static_cast<__mmask16>((1u << (n - at)) - 1);
+            const __m512 t = columns(k, h);
+            __m512 xs, ys;
+            if (fast)
+            {
+                project(t, xs, ys);
+                xs = _mm512_mul_ps(xs, _mm512_set1_ps(unscale_));
+                ys = _mm512_mul_ps(ys, _mm512_set1_ps(unscale_));
+            }
+            else
+            {
+                const v_float32 X(affine(t, 0)), Y(affine(t, 1)), Z(affine(t, 2));
+                alignas(64) float bx[16], by[16];
+                projectRays<1>(camera, &X, &Y, &Z, bx, by);
+                xs = _mm512_load_ps(bx), ys = _mm512_load_ps(by);
+            }
+            const int at = k + 16 * h;
+            const __mmask16 m = at + 16 <= n_ ? __mmask16(0xffff)
+                                              : static_cast<__mmask16>((1u << (n_ - at)) - 1);
             _mm512_mask_storeu_ps(xOut + at, m, xs);
             _mm512_mask_storeu_ps(yOut + at, m, ys);
         }
-    };
-    const __m512 sixteen = _mm512_set1_ps(16), thirtyTwo = _mm512_set1_ps(32);
-    __m512 vu0 = _mm512_add_ps(lanes, _mm512_set1_ps(static_cast<float>(u0)));
-    for (int k = 0; k < n; k += 32, vu0 = _mm512_add_ps(vu0, thirtyTwo))
+    }
+
+    // The interface of EntriesAvx512.
+    CV_ALWAYS_INLINE bool fast(int k) const { return inFront(k); }
+    CV_ALWAYS_INLINE void project(int k, int h, __m512& xs, __m512& ys) const
     {
-        const __m512 vu1 = _mm512_add_ps(vu0, sixteen);
-        // z >= 0 at the step's first and last columns (the same single-precision fma as the
-        // lanes', monotonic in u): z >= 0 in every lane.
-        if (frontValid && positive && std::fma(float(u0 + k), zus, z0s) >= 0 &&
-            std::fma(float(u0 + k + 31), zus, z0s) >= 0)
+        project(columns(k, h), xs, ys);
+    }
+    int size() const { return n_; }
+
+private:
+    /// t of the step's first column, rounded once.
+    CV_ALWAYS_INLINE float stepStart(int k) const { return static_cast<float>(u0_ + k - uMin_); }
+
+    /// Component i of the rays of the columns t.
+    CV_ALWAYS_INLINE __m512 affine(const __m512& t, int i) const
+    {
+        return _mm512_fmadd_ps(t, _mm512_set1_ps(perU_[i]), _mm512_set1_ps(atMin_[i]));
+    }
+
+    const ViewGeometry& g_;
+    int u0_, n_;
+    float unscale_;  ///< 1 / scale
+    double uMin_;
+    float atMin_[3], perU_[3];  ///< the ray atMin + t perU
+    float qA_, qMin_;           ///< |ray|^2 = qMin + qA t^2
+    float a0_, au_, b0_, bu_, cx_, cy_;  ///< scaled: a0 + t au is fx X + s Y, b0 + t bu fy Y
+    float xi_;
+    bool frontValid_;
+};
+
+/// A row of a panorama turned about the mirror axis (panoramaAboutTheAxis), AVX-512, as
+/// panoramaRow computes it in single precision, with EntriesAvx512's interface: the fast path
+/// holds along a row whose rays project.
+class PanoramaRowF
+{
+public:
+    /// The row's constants, scaled by `scale` (a power of two) exactly.
+    PanoramaRowF(const ViewGeometry& g, int row, int u0, int n, float scale)
+        : cosPu_(g.cosPuF + u0), sinPu_(g.sinPuF + u0), n_(n), unscale_(1.f / scale)
+    {
+        const double* Ki = g.newKInv;
+        const PanoramaRow r = panoramaRowOf(g, Ki[1] * row + Ki[2], Ki[4] * row + Ki[5]);
+        valid_ = r.valid;
+        xc_ = scale * static_cast<float>(r.xc), xs_ = scale * static_cast<float>(r.xs);
+        yc_ = scale * static_cast<float>(r.yc), ys_ = scale * static_cast<float>(r.ys);
+        cx_ = scale * static_cast<float>(g.cx), cy_ = scale * static_cast<float>(g.cy);
+    }
+
+    CV_ALWAYS_INLINE bool fast(int) const { return valid_; }
+
+    /// The scaled coordinates of the columns k + 16 h to k + 16 h + 15 of a step.
+    CV_ALWAYS_INLINE void project(int k, int h, __m512& x, __m512& y) const
+    {
+        const __m512 cu = _mm512_loadu_ps(cosPu_ + k + 16 * h);
+        const __m512 su = _mm512_loadu_ps(sinPu_ + k + 16 * h);
+        x = _mm512_fmadd_ps(cu, _mm512_set1_ps(xc_), _mm512_fmadd_ps(su, _mm512_set1_ps(xs_), _mm512_set1_ps(cx_)));
+        y = _mm512_fmadd_ps(cu, _mm512_set1_ps(yc_), _mm512_fmadd_ps(su, _mm512_set1_ps(ys_), _mm512_set1_ps(cy_)));
+    }
+
+    /// The coordinates (unscaled, exactly) of the step's columns k to min(k + 32, n), or
+    /// (-1, -1) where the row's rays do not project.
+    void projectStep(int k, float* xOut, float* yOut) const
+    {
+        for (int h = 0; h < 2 && k + 16 * h < n_; ++h)
         {
-            __m512 xs0, ys0, xs1, ys1;
-            project(vu0, xs0, ys0);
-            project(vu1, xs1, ys1);
-            store(k, xs0, ys0);
-            store(k + 16, xs1, ys1);
-            continue;
-        }
-        for (int h = 0; h < 2 && k + 16 * h < n; ++h)
-        {
-            const __m512 vu = h ? vu1 : vu0;
-            const v_float32 X(_mm512_fmadd_ps(vu, xu, x0)), Y(_mm512_fmadd_ps(vu, yu, y0));
-            const v_float32 Z(_mm512_fmadd_ps(vu, zu, z0));
-            alignas(64) float bx[16], by[16];
-            projectRays<1>(camera, &X, &Y, &Z, bx, by);
-            store(k + 16 * h, _mm512_load_ps(bx), _mm512_load_ps(by));
+            __m512 x = _mm512_set1_ps(-1.f), y = x;
+            if (valid_)
+            {
+                project(k, h, x, y);
+                x = _mm512_mul_ps(x, _mm512_set1_ps(unscale_));
+                y = _mm512_mul_ps(y, _mm512_set1_ps(unscale_));
+            }
+            const int at = k + 16 * h;
+            const __mmask16 m = at + 16 <= n_ ? __mmask16(0xffff)
+                                              : static_cast<__mmask16>((1u << (n_ - at)) - 1);
+            _mm512_mask_storeu_ps(xOut + at, m, x);
+            _mm512_mask_storeu_ps(yOut + at, m, y);
         }
     }
+
+    int size() const { return n_; }
+
+private:
+    const float *cosPu_, *sinPu_;  ///< from the row's first column u0
+    int n_;
+    float unscale_;  ///< 1 / scale
+    bool valid_;
+    float xc_, xs_, yc_, ys_, cx_, cy_;  ///< scaled
+};
+
+/// The table entries of a row's coordinates (Rays: PerspectiveRowF or PanoramaRowF), exactly
+/// as encodeRow makes them, in one pass with the coordinates in registers, a step of 32
+/// columns at a time: in 1/32 pixel from the projection's scaled constants, rounded, and where
+/// all 32 entries of a step are whole inside, their offsets (x0 cn + y0 step, by one 16-bit
+/// multiply-add of the pairs (x0, y0) and (cn, step)) and weight words (0x00200020 + 255 (fx |
+/// fy << 16), see weightWord). A step off the rays' fast path or with an entry not whole
+/// inside goes through Rays::projectStep and encodeRow, with x and y (paddedLength(n) each)
+/// as scratch. The arrays hold paddedLength(n) values.
+template <class Rays>
+class EntriesAvx512
+{
+public:
+    EntriesAvx512(const ViewGeometry& g, int row, int u0, int n, const SourceLayout& L, float* x,
+                  float* y, int* offsets, uint32_t* weights)
+        : rays_(g, row, u0, n, 32.f), L_(L), x_(x), y_(y), offsets_(offsets), weights_(weights),
+          // The unsigned comparisons need a source of at least two whole neighbourhoods' rows
+          // and columns, and the multiply-add a row step below 2^15 bytes.
+          encodeFast_(L.lastWholeX >= 0 && L.height >= 2 && L.step <= 32767)
+    {
+    }
+
+    /// The entries of the columns k to min(k + 32, n), k a multiple of 32.
+    CV_ALWAYS_INLINE void step(int k) const
+    {
+        if (encodeFast_ && rays_.fast(k))
+        {
+            const __m512i fractionBits = _mm512_set1_epi32(0x001f001f);
+            const __m512i weightBase = _mm512_set1_epi32(0x00200020);
+            const __mmask32 highWords = 0xaaaaaaaau;
+            const __m512i lastX = _mm512_set1_epi32(L_.lastWholeX);
+            const __m512i lastY = _mm512_set1_epi32(L_.height - 2);
+            const __m512i channelsAndStep = _mm512_set1_epi32(L_.channels | (L_.step << 16));
+            __m512i code[2], word[2];
+            __mmask16 whole = 0xffff;
+            for (int h = 0; h < 2; ++h)
+            {
+                __m512 xs, ys;
+                rays_.project(k, h, xs, ys);
+                // Out of range or NaN converts to INT_MIN, which is not whole inside.
+                const __m512i ix = _mm512_cvtps_epi32(xs), iy = _mm512_cvtps_epi32(ys);
+                const __m512i x0 = _mm512_srai_epi32(ix, 5), y0 = _mm512_srai_epi32(iy, 5);
+                whole &= _mm512_cmple_epu32_mask(x0, lastX) & _mm512_cmple_epu32_mask(y0, lastY);
+                code[h] = _mm512_madd_epi16(
+                        _mm512_mask_blend_epi16(highWords, x0, _mm512_slli_epi32(y0, 16)),
+                        channelsAndStep);
+                const __m512i f = _mm512_and_si512(
+                        _mm512_mask_blend_epi16(highWords, ix, _mm512_slli_epi32(iy, 16)),
+                        fractionBits);
+                word[h] = _mm512_add_epi16(_mm512_mullo_epi16(f, _mm512_set1_epi16(255)), weightBase);
+            }
+            if (whole == 0xffff)
+            {
+                for (int h = 0; h < 2; ++h)
+                {
+                    _mm512_storeu_si512(offsets_ + k + 16 * h, code[h]);
+                    _mm512_storeu_si512(weights_ + k + 16 * h, word[h]);
+                }
+                return;
+            }
+        }
+        rays_.projectStep(k, x_, y_);
+        CV_CPU_OPTIMIZATION_NAMESPACE::encodeRow(x_ + k, y_ + k, std::min(32, rays_.size() - k), L_,
+                                                 offsets_ + k, weights_ + k);
+    }
+
+private:
+    Rays rays_;
+    const SourceLayout& L_;
+    float *x_, *y_;
+    int* offsets_;
+    uint32_t* weights_;
+    bool encodeFast_;
+};
+
+/// The entries of n columns of a row from u0, as viewEntriesRow.
+template <class Rays>
+void entriesRowAvx512(const ViewGeometry& g, int row, int u0, int n, const SourceLayout& L,
+                      float* x, float* y, int* offsets, uint32_t* weights)
+{
+    const EntriesAvx512<Rays> entries(g, row, u0, n, L, x, y, offsets, weights);
+    for (int k = 0; k < n; k += 32)
+        entries.step(k);
 }
 #endif  // CV_AVX512_SKX
 
@@ -935,16 +1225,24 @@ void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, 
     projectViewRowWhole<double>(g, row, u0, n, x, y);
 }
 
-void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
+void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceLayout& src,
+                    float* x, float* y, int* offsets, uint32_t* weights)
 {
 #if CV_AVX512_SKX
     if (g.view == 1 && !g.distorted)
     {
-        perspectiveViewRowAvx512(g, row, u0, n, x, y);
+        entriesRowAvx512<PerspectiveRowF>(g, row, u0, n, src, x, y, offsets, weights);
+        return;
+    }
+    if (g.view == 2 && panoramaAboutTheAxis(g))
+    {
+        entriesRowAvx512<PanoramaRowF>(g, row, u0, n, src, x, y, offsets, weights);
         return;
     }
 #endif
     projectViewRow<float>(g, row, u0, n, x, y);
+    // Qualified: the dispatcher's detail::encodeRow has the same signature.
+    CV_CPU_OPTIMIZATION_NAMESPACE::encodeRow(x, y, n, src, offsets, weights);
 }
 
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)

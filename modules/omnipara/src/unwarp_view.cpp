@@ -180,10 +180,6 @@ void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, 
     CV_CPU_DISPATCH(projectViewRow64, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
 }
 
-void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
-{
-    CV_CPU_DISPATCH(projectViewRow32, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
-}
 
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
@@ -199,6 +195,13 @@ void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, i
                uint32_t* weights)
 {
     CV_CPU_DISPATCH(encodeRow, (x, y, n, src, offsets, weights), CV_CPU_DISPATCH_MODES_ALL);
+}
+
+void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceLayout& src,
+                    float* x, float* y, int* offsets, uint32_t* weights)
+{
+    CV_CPU_DISPATCH(viewEntriesRow, (g, row, u0, n, src, x, y, offsets, weights),
+                    CV_CPU_DISPATCH_MODES_ALL);
 }
 
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,

@@ -59,11 +59,12 @@ Matx33d readRotation(InputArray R, const char* caller);
 
 // The kernels of unwarp_kernels.simd.hpp, in the widest instruction set that the CPU has.
 void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, double* y);
-void projectViewRow32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y);
 void fixedPointRow(const double* x, const double* y, int n, short* xy, uint16_t* fractions);
 void encodeRow(const float* x, const float* y, int n, const SourceLayout& src, int* offsets,
                uint32_t* weights);
+void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceLayout& src,
+                    float* x, float* y, int* offsets, uint32_t* weights);
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
                 const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
 
