@@ -251,7 +251,7 @@ public:
         // The entries of the tile's next column block are computed one block ahead, so that
         // its source is prefetched while this one is interpolated (as TableUnwarper does).
         // (Computing them step by step between the interpolation's steps was slower: measured
-        // 1.7 to 1.9 times the table's frame against 1.4 to 1.7.)
+        // 1.7 to 1.9 times the table's frame against 1.4 to 1.8 in alternating runs.)
         const int tiles = (size.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             const int n = paddedLength(kTileColumns);

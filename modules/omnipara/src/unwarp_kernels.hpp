@@ -41,6 +41,9 @@ struct ViewGeometry
     /// function per pixel.
     const double *cosPu = nullptr, *sinPu = nullptr, *cosQu = nullptr, *sinQu = nullptr;
     const float *cosPuF = nullptr, *sinPuF = nullptr, *cosQuF = nullptr, *sinQuF = nullptr;
+    /// The cos and sin of p's row term b v + c for each row v: a panorama turned about the
+    /// mirror axis takes them per row and column block (see panoramaRowOf).
+    const double *cosPv = nullptr, *sinPv = nullptr;
 };
 
 /// The source image as the remap kernels address it.

@@ -291,8 +291,9 @@ struct PanoramaRow
     bool valid;  ///< false: the row's rays leave the field of view or do not project
 };
 
-inline PanoramaRow panoramaRowOf(const ViewGeometry& g, double pRow, double q)
+inline PanoramaRow panoramaRowOf(const ViewGeometry& g, int row)
 {
+    const double q = g.newKInv[4] * row + g.newKInv[5];
     const double rho = std::sqrt(1 + q * q);
     double inv = 0;
     PanoramaRow r{0, 0, 0, 0, q >= rho * g.cosHalfFov};
@@ -311,7 +312,7 @@ inline PanoramaRow panoramaRowOf(const ViewGeometry& g, double pRow, double q)
     // (X, Y) = (cu alpha + su beta, su alpha - cu beta), and x = (fx X + s Y) inv + cx,
     // y = fy Y inv + cy.
     const double c = g.Rinv[0], s = g.Rinv[3];
-    const double cP = std::cos(pRow), sP = std::sin(pRow);
+    const double cP = g.cosPv[row], sP = g.sinPv[row];
     const double alpha = c * cP - s * sP, beta = -(c * sP + s * cP);
     r.xc = (g.fx * alpha - g.s * beta) * inv, r.xs = (g.fx * beta + g.s * alpha) * inv;
     r.yc = -g.fy * beta * inv, r.ys = g.fy * alpha * inv;
@@ -319,12 +320,11 @@ inline PanoramaRow panoramaRowOf(const ViewGeometry& g, double pRow, double q)
 }
 
 template <typename T, typename Out>
-void panoramaRow(const ViewGeometry& g, double pRow, double q, int u0, int n, Out* xOut,
-                 Out* yOut)
+void panoramaRow(const ViewGeometry& g, int row, int u0, int n, Out* xOut, Out* yOut)
 {
     using W = Wide<T>;
     using V = typename W::V;
-    const PanoramaRow r = panoramaRowOf(g, pRow, q);
+    const PanoramaRow r = panoramaRowOf(g, row);
     const int lanes = V::nlanes;
     if (!r.valid)
     {
@@ -384,7 +384,7 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
     const double pRow = Ki[1] * v + Ki[2], qRow = Ki[4] * v + Ki[5];
     if (g.view == 2 && panoramaAboutTheAxis(g))
     {
-        panoramaRow<T>(g, pRow, qRow, u0, n, xOut, yOut);
+        panoramaRow<T>(g, row, u0, n, xOut, yOut);
         return;
     }
     const V cosPRow = W::all(std::cos(pRow)), sinPRow = W::all(std::sin(pRow));
@@ -760,8 +760,7 @@ public:
     PanoramaRowF(const ViewGeometry& g, int row, int u0, int n, float scale)
         : cosPu_(g.cosPuF + u0), sinPu_(g.sinPuF + u0), n_(n), unscale_(1.f / scale)
     {
-        const double* Ki = g.newKInv;
-        const PanoramaRow r = panoramaRowOf(g, Ki[1] * row + Ki[2], Ki[4] * row + Ki[5]);
+        const PanoramaRow r = panoramaRowOf(g, row);
         valid_ = r.valid;
         xc_ = scale * static_cast<float>(r.xc), xs_ = scale * static_cast<float>(r.xs);
         yc_ = scale * static_cast<float>(r.yc), ys_ = scale * static_cast<float>(r.ys);

@@ -131,6 +131,13 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
         g.sinQu = &tables_[3 * n];
         g.cosPuF = &tablesF_[0], g.sinPuF = &tablesF_[n], g.cosQuF = &tablesF_[2 * n];
         g.sinQuF = &tablesF_[3 * n];
+        rowTables_.resize(2 * static_cast<size_t>(size.height));
+        for (int v = 0; v < size.height; ++v)
+        {
+            const double pv = ki(0, 1) * v + ki(0, 2);
+            rowTables_[v] = std::cos(pv), rowTables_[size.height + v] = std::sin(pv);
+        }
+        g.cosPv = &rowTables_[0], g.sinPv = &rowTables_[size.height];
     }
 }
 

@@ -35,7 +35,7 @@ public:
 private:
     ViewGeometry geometry_;
     Size size_;
-    std::vector<double> tables_;
+    std::vector<double> tables_, rowTables_;
     std::vector<float> tablesF_;
 };
 
