@@ -608,8 +608,8 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
 /// with the estimates and their Newton steps as above. Along a row, the ray (X, Y, Z), X' =
 /// fx X + s Y and Y' = fy Y are affine in the column u, and |ray|^2 = qMin + qA t^2 with t = u -
 /// uMin, where uMin is the column of the row's shortest ray: every term positive, so no
-/// cancellation in single precision, and t is exact to its last bit. (Summed from the
-/// components, |ray|^2 takes two more instructions a vector.) Steps of 32 columns wholly in
+/// cancellation in single precision, and t rounded once (each step's first t from double
+/// precision). (Summed from the components, |ray|^2 takes two more instructions a vector.) Steps of 32 columns wholly in
 /// front, where every ray in front is valid, need no test; the others go through projectRays.
 /// The constants are kept as scalars and broadcast where they are used, by the loads
 /// themselves: a row is set up once per block of columns, and that took a sixth of its time

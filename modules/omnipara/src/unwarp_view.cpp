@@ -187,7 +187,6 @@ void projectViewRow64(const ViewGeometry& g, int row, int u0, int n, double* x, 
     CV_CPU_DISPATCH(projectViewRow64, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
 }
 
-
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
     CV_CPU_DISPATCH(projectViewRow64to32, (g, row, u0, n, x, y), CV_CPU_DISPATCH_MODES_ALL);
