@@ -315,6 +315,22 @@ ViewCase randomSetup(cv::RNG& rng, int view, int i, bool highResolution = false)
     return s;
 }
 
+/// Expects the CV_32FC1 maps of s (into ourX, ourY) to agree with omnidir's within
+/// mapTolerance; c receives the comparison.
+void expectCaseMatchesOmnidir(const ViewCase& s, cv::Mat& ourX, cv::Mat& ourY, MapComparison& c)
+{
+    cv::Mat refX, refY;
+    ourMaps(s, CV_32FC1, ourX, ourY);
+    ASSERT_EQ(ourX.type(), CV_32FC1);
+    ASSERT_EQ(ourY.type(), CV_32FC1);
+    ASSERT_EQ(ourX.size(), s.size);
+    ASSERT_EQ(ourY.size(), s.size);
+    omnidirMaps(s, refX, refY);
+    c = compareWithOmnidir(ourX, ourY, refX, refY);
+    EXPECT_LE(c.worstExcess, 1.0) << "error " << c.worstError << " px at view pixel " << c.worst
+                                  << ": ours " << c.oursAtWorst << ", omnidir " << c.refAtWorst;
+}
+
 void expectMapsMatchOmnidir(int view, bool highResolution = false)
 {
     cv::RNG rng(1000 + view + (highResolution ? 100 : 0));
@@ -324,17 +340,9 @@ void expectMapsMatchOmnidir(int view, bool highResolution = false)
     {
         const ViewCase s = randomSetup(rng, view, i, highResolution);
         SCOPED_TRACE("case " + std::to_string(i) + ": " + s.describe());
-        cv::Mat ourX, ourY, refX, refY;
-        ourMaps(s, CV_32FC1, ourX, ourY);
-        ASSERT_EQ(ourX.type(), CV_32FC1);
-        ASSERT_EQ(ourY.type(), CV_32FC1);
-        ASSERT_EQ(ourX.size(), s.size);
-        ASSERT_EQ(ourY.size(), s.size);
-        omnidirMaps(s, refX, refY);
-        const MapComparison c = compareWithOmnidir(ourX, ourY, refX, refY);
-        EXPECT_LE(c.worstExcess, 1.0)
-                << "error " << c.worstError << " px at view pixel " << c.worst << ": ours "
-                << c.oursAtWorst << ", omnidir " << c.refAtWorst;
+        cv::Mat ourX, ourY;
+        MapComparison c;
+        ASSERT_NO_FATAL_FAILURE(expectCaseMatchesOmnidir(s, ourX, ourY, c));
         compared += c.compared;
         total += c.total;
         worstError = std::max(worstError, c.worstError);
@@ -558,13 +566,9 @@ TEST(InitUnwarpMaps, MatchesOmnidirOnPanoramasTurnedAboutTheAxis)
         s.newK = op::panoramaViewMatrix(s.size, -80, 60);
         s.newK(0, 0) *= rng.uniform(0.5, 1.5);
         SCOPED_TRACE("case " + std::to_string(i) + ": " + s.describe());
-        cv::Mat ourX, ourY, refX, refY;
-        ourMaps(s, CV_32FC1, ourX, ourY);
-        omnidirMaps(s, refX, refY);
-        const MapComparison c = compareWithOmnidir(ourX, ourY, refX, refY);
-        EXPECT_LE(c.worstExcess, 1.0)
-                << "error " << c.worstError << " px at view pixel " << c.worst << ": ours "
-                << c.oursAtWorst << ", omnidir " << c.refAtWorst;
+        cv::Mat ourX, ourY;
+        MapComparison c;
+        ASSERT_NO_FATAL_FAILURE(expectCaseMatchesOmnidir(s, ourX, ourY, c));
         compared += c.compared;
         total += c.total;
         for (int y = 0; y < ourX.rows; ++y)
@@ -1449,7 +1453,7 @@ std::vector<cv::Matx33d> testRotations()
 TEST(UnwarperView, MatchesRemapOfInitUnwarpMaps)
 {
     cv::RNG rng(41);
-    SourceCamera cams[3];
+    SourceCamera cams[4];
     cams[1].D = cv::Vec4d(0.03, -0.02, 0.01, -0.01);
     cams[1].xi = 1.1;
     cams[1].fov = 250;
@@ -1459,6 +1463,9 @@ TEST(UnwarperView, MatchesRemapOfInitUnwarpMaps)
     // so that rays beyond it would sample there.
     cams[2].K = op::composeCameraMatrix(90, cv::Point2d(161.3, 118.7), 1.1, 0.02);
     cams[2].fov = 120;
+    // xi other than 1 without distortion: the views' own single-precision kernels, not the
+    // general projection that distortion takes.
+    cams[3].xi = 0.9;
     double worstFraction = 0, worstMax = 0, validSum = 0;
     int views = 0;
     for (const SourceCamera& cam : cams)
