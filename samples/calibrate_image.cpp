@@ -34,78 +34,6 @@ cv::Mat readImage(const std::string& path, int mode)
     return image;
 }
 
-/// Calibrates from the pooled line images; throws one line when it cannot.
-double calibrate(const std::vector<cv::Mat>& lines, int flags, cv::Matx33d& K, cv::Mat& D,
-                 double& xi, cv::Mat& sd, cv::Mat& inliers)
-{
-    if (lines.size() < 3)
-        throw std::runtime_error("only " + std::to_string(lines.size()) +
-                                 " line images found in the pictures: the calibration needs at least 3");
-    const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
-    try
-    {
-        return op::calibrateParacatadioptric(lines, K, D, xi, flags | op::CALIB_ROBUST, criteria,
-                                             sd, cv::noArray(), inliers);
-    }
-    catch (const cv::Exception& e)
-    {
-        throw std::runtime_error("the calibration from " + std::to_string(lines.size()) +
-                                 " line images failed: " + e.err);
-    }
-}
-
-/// A rough camera for the second detection pass.
-struct RoughCamera
-{
-    cv::Matx33d K;
-    cv::Mat D;
-    double xi;
-};
-
-/// One detection pass over every picture (with the camera when not null): the pooled line
-/// images and the picture each came from.
-std::vector<cv::Mat> detectAll(const std::vector<cv::Mat>& greys, const cv::Mat& mask,
-                               const RoughCamera* camera, const op::LineImageDetectorParams& params,
-                               std::vector<int>& owner, std::vector<PictureResult>& pictures)
-{
-    std::vector<cv::Mat> pool;
-    owner.clear();
-    for (size_t i = 0; i < greys.size(); ++i)
-    {
-        std::vector<cv::Mat> lines;
-        if (camera)
-            op::detectLineImages(greys[i], mask, lines, camera->K, camera->D, camera->xi, params);
-        else
-            op::detectLineImages(greys[i], mask, lines, cv::noArray(), params);
-        pictures[i].lines = lines;
-        pictures[i].found = static_cast<int>(lines.size());
-        for (const cv::Mat& l : lines)
-        {
-            pool.push_back(l);
-            owner.push_back(static_cast<int>(i));
-        }
-    }
-    return pool;
-}
-
-void assignInliers(const cv::Mat& inliers, const std::vector<int>& owner,
-                   std::vector<PictureResult>& pictures)
-{
-    for (PictureResult& p : pictures)
-    {
-        p.inlier.assign(p.lines.size(), 0);
-        p.kept = 0;
-    }
-    std::vector<size_t> next(pictures.size(), 0);
-    for (size_t k = 0; k < owner.size(); ++k)
-    {
-        PictureResult& p = pictures[owner[k]];
-        const uchar in = inliers.empty() ? 1 : inliers.at<uchar>(static_cast<int>(k));
-        p.inlier[next[owner[k]]++] = in ? 1 : 0;
-        p.kept += in ? 1 : 0;
-    }
-}
-
 /// A curve given by rays, drawn as a polyline broken where the projection leaves the image's
 /// neighbourhood or, when clipRadius > 0, the disc of that radius around the mirror center.
 void drawRays(cv::Mat& canvas, const std::vector<cv::Vec3d>& rays, const cv::Matx33d& K,
@@ -260,40 +188,38 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
         return result;
     }
 
-    std::vector<int> owner;
-    cv::Mat inliers;
-    std::vector<cv::Mat> pool = detectAll(greys, mask, nullptr, options.detector, owner, result.pictures);
-    result.rms = calibrate(pool, options.flags, result.K, result.D, result.xi,
-                           result.stdDeviations, inliers);
-    assignInliers(inliers, owner, result.pictures);
-    if (options.passes == 2)
+    op::PictureCalibrationParams params;
+    params.flags = options.flags;
+    params.passes = options.passes;
+    params.detector = options.detector;
+    params.progress = options.progress;
+    op::PictureCalibration calibration;
+    try
     {
-        // Again with the rough camera: constrained fits grow short arcs and join pieces.
-        std::vector<PictureResult> again = result.pictures;
-        std::vector<int> againOwner;
-        const RoughCamera rough{result.K, result.D, result.xi};
-        std::vector<cv::Mat> pool2 = detectAll(greys, mask, &rough, options.detector, againOwner, again);
-        cv::Matx33d K2;
-        cv::Mat D2, sd2, inliers2;
-        double xi2 = 1;
-        double rms2 = 0;
-        try
-        {
-            rms2 = calibrate(pool2, options.flags, K2, D2, xi2, sd2, inliers2);
-        }
-        catch (const std::exception& e)
-        {
-            // The first pass stands; say why the second did not.
-            std::printf("second pass failed, the first pass's estimate is kept: %s\n", e.what());
-            return result;
-        }
-        result.K = K2;
-        result.D = D2;
-        result.xi = xi2;
-        result.stdDeviations = sd2;
-        result.rms = rms2;
-        result.pictures = again;
-        assignInliers(inliers2, againOwner, result.pictures);
+        calibration = op::calibrateFromPictures(greys, mask, params);
+    }
+    catch (const cv::Exception& e)
+    {
+        throw std::runtime_error(e.err);
+    }
+    result.K = calibration.K;
+    result.D = calibration.D;
+    result.xi = calibration.xi;
+    result.stdDeviations = calibration.stdDeviations;
+    result.rms = calibration.rms;
+    result.rayDeviation = calibration.rayDeviation;
+    for (size_t k = 0; k < calibration.lineImages.size(); ++k)
+    {
+        PictureResult& p = result.pictures[calibration.pictureOf[k]];
+        p.lines.push_back(calibration.lineImages[k]);
+        p.inlier.push_back(calibration.inliers[k]);
+        ++p.found;
+        p.kept += calibration.inliers[k];
+    }
+    for (size_t i = 0; i < calibration.pictureRayDistance.size(); ++i)
+    {
+        result.pictures[i].rayDistance = calibration.pictureRayDistance[i];
+        result.pictures[i].rayDeviation = calibration.pictureRayDeviation[i];
     }
     return result;
 }
@@ -329,8 +255,18 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
     cv::Mat fits = canvas.clone();
     for (size_t i = 0; i < picture.lines.size(); ++i)
         if (picture.inlier.empty() || picture.inlier[i])
-            drawRays(fits, greatCircle(op::fitLineImage(picture.lines[i], K, D, xi)), K, D, xi,
-                     scale, yellow, 1, 1.03 * reach);
+        {
+            cv::Vec3d normal;
+            try
+            {
+                normal = op::fitLineImage(picture.lines[i], K, D, xi);
+            }
+            catch (const cv::Exception&)
+            {
+                continue;  // a set that the camera does not back-project has no fit to draw
+            }
+            drawRays(fits, greatCircle(normal), K, D, xi, scale, yellow, 1, 1.03 * reach);
+        }
     cv::addWeighted(canvas, 0.45, fits, 0.55, 0, canvas);  // the fits half transparent
     for (size_t i = 0; i < picture.lines.size(); ++i)
     {
@@ -390,6 +326,17 @@ int runImageCalibration(const ImageCalibrationOptions& options)
         throw std::runtime_error("--output is required (see --help)");
     const ImageCalibrationResult result = calibrateImages(options);
     const bool boundary = options.method == "mirror-boundary";
+
+    // The overlays first: nothing is written when one cannot be drawn.
+    std::vector<std::pair<std::string, cv::Mat>> overlays;
+    if (!options.overlay.empty())
+        for (size_t i = 0; i < result.pictures.size(); ++i)
+        {
+            const cv::Mat image = readImage(result.pictures[i].path, cv::IMREAD_COLOR);
+            overlays.emplace_back(overlayPath(options.overlay, i, result.pictures.size()),
+                                  drawOverlay(image, result.pictures[i], result.K, result.D,
+                                              result.xi, boundary, options.overlayWidth));
+        }
     try
     {
         op::writeCameraFile(options.output, result.K, result.D, result.xi, result.imageSize,
@@ -406,6 +353,10 @@ int runImageCalibration(const ImageCalibrationOptions& options)
         if (boundary)
             std::printf("%s: rim center (%.3f, %.3f), radius %.3f\n", p.path.c_str(), p.rim[0],
                         p.rim[1], p.rim[2]);
+        else if (result.pictures.size() > 1)
+            std::printf("%s: %d line images found, %d kept; alone, its camera puts the rays "
+                        "%.2f px from the pooled one (its deviation %.2f px)\n", p.path.c_str(),
+                        p.found, p.kept, p.rayDistance, p.rayDeviation);
         else
             std::printf("%s: %d line images found, %d kept\n", p.path.c_str(), p.found, p.kept);
     }
@@ -415,29 +366,27 @@ int runImageCalibration(const ImageCalibrationOptions& options)
     if (options.flags & (op::CALIB_RADIAL_DISTORTION | op::CALIB_TANGENTIAL_DISTORTION |
                          op::CALIB_ESTIMATE_XI))
         printModel(result.D, result.xi, result.stdDeviations);
+    if (result.rayDeviation >= 0)
+        std::printf("rays 30 to 95 degrees off the axis land within %.2f px (one standard "
+                    "deviation, RMS over the directions)\n", result.rayDeviation);
     if (result.rms >= 0)
         std::printf("rms distance of the points to their line images: %.4f px\n", result.rms);
     std::printf("camera written to %s\n", options.output.c_str());
 
-    if (!options.overlay.empty())
-        for (size_t i = 0; i < result.pictures.size(); ++i)
+    for (const auto& overlay : overlays)
+    {
+        bool written = false;
+        try
         {
-            const std::string path = overlayPath(options.overlay, i, result.pictures.size());
-            const cv::Mat image = readImage(result.pictures[i].path, cv::IMREAD_COLOR);
-            const cv::Mat overlay = drawOverlay(image, result.pictures[i], result.K, result.D,
-                                                result.xi, boundary, options.overlayWidth);
-            bool written = false;
-            try
-            {
-                written = cv::imwrite(path, overlay);
-            }
-            catch (const cv::Exception&)
-            {
-            }
-            if (!written)
-                throw std::runtime_error(path + ": cannot write the overlay");
-            std::printf("overlay written to %s\n", path.c_str());
+            written = cv::imwrite(overlay.first, overlay.second);
         }
+        catch (const cv::Exception&)
+        {
+        }
+        if (!written)
+            throw std::runtime_error(overlay.first + ": cannot write the overlay");
+        std::printf("overlay written to %s\n", overlay.first.c_str());
+    }
     return 0;
 }
 

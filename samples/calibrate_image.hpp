@@ -28,6 +28,7 @@ struct ImageCalibrationOptions
     std::string overlay;              ///< overlay image, "" for none
     int overlayWidth = 0;             ///< width of the overlay in pixels, 0 for the image's
     cv::omnipara::LineImageDetectorParams detector;
+    bool progress = false;            ///< one line on stderr per stage and picture
 };
 
 /// What a picture gave.
@@ -38,6 +39,10 @@ struct PictureResult
     cv::Vec3d rim = cv::Vec3d(0, 0, 0);  ///< mirror-boundary: the rim (cx, cy, r)
     std::vector<cv::Mat> lines;       ///< line-image points of the last pass
     std::vector<uchar> inlier;        ///< per line, 1 when kept
+    /// With several pictures: the RMS distance in pixels between where this picture's camera
+    /// alone and the pooled one put the rays, and this picture's own ray deviation
+    /// (PictureCalibration::pictureRayDistance and pictureRayDeviation).
+    double rayDistance = -1, rayDeviation = -1;
 };
 
 struct ImageCalibrationResult
@@ -49,6 +54,7 @@ struct ImageCalibrationResult
     /// and zeros); empty when none
     cv::Mat stdDeviations;
     double rms = -1;                  ///< RMS distance of the kept points to their line images
+    double rayDeviation = -1;         ///< PictureCalibration::rayDeviation; -1 for the mirror boundary
     cv::Size imageSize;
     std::vector<PictureResult> pictures;
 };
@@ -57,8 +63,8 @@ struct ImageCalibrationResult
 /// throws one line when it cannot be read or has another size.
 cv::Mat readMask(const std::string& path, cv::Size size, bool invert);
 
-/// Detects, calibrates (CALIB_ROBUST), optionally detects again with the rough camera and
-/// recalibrates; or the mirror-boundary baseline. Throws one line on failure.
+/// Calibrates from the pictures' line images (cv::omnipara::calibrateFromPictures), or by the
+/// mirror-boundary baseline. Throws one line on failure and on a camera that is not believable.
 ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options);
 
 /// Draws the overlay of one picture: detected points (kept green, rejected red), the fitted

@@ -13,8 +13,11 @@
 // FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
 // matrices, one per line image, of any depth (points_file.hpp reads it). When it also holds
 // `true_camera_matrix` (as the files of omnipara_simulate do), the estimate is printed beside
-// the truth. With --image, the line images are detected in the pictures (calibrate_image.cpp).
+// the truth. With --image, cv::omnipara::calibrateFromPictures detects the line images in the
+// pictures and calibrates (calibrate_image.cpp); it prints its progress on stderr when that is
+// a terminal, and a camera it finds implausible is refused (exit 1, one line, nothing written).
 #include <cstdio>
+#include <unistd.h>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -103,6 +106,8 @@ int runImages(const cv::CommandLineParser& parser)
     options.method = method;
     options.fov = parser.get<double>("fov");
     options.passes = parser.get<int>("passes");
+    // Progress where a person watches: a picture takes seconds, ten a minute.
+    options.progress = isatty(fileno(stderr)) != 0;
     options.output = parser.get<std::string>("output");
     options.overlay = parser.get<std::string>("overlay");
     options.overlayWidth = parser.get<int>("overlay-width");

@@ -297,27 +297,26 @@ int run(const cv::CommandLineParser& parser)
     cv::Size cameraSize;
     if (parser.has("calibrate"))
     {
-        // Two passes, as detection.hpp describes: circles without intrinsics, a robust
-        // calibration, line images with it, a second calibration.
-        cv::Mat gray;
-        cv::cvtColor(picture, gray, cv::COLOR_BGR2GRAY);
-        const int flags = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW | op::CALIB_ROBUST;
-        const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
-        std::vector<cv::Mat> found;
-        op::detectLineImages(gray, cv::noArray(), found);
-        cv::Matx33d Kc;
-        op::calibrateParacatadioptric(found, Kc, flags, criteria);
-        op::detectLineImages(gray, cv::noArray(), found, Kc);
-        cv::Mat stdDev, inliers;
-        const double rmsCal = op::calibrateParacatadioptric(found, Kc, flags, criteria, stdDev,
-                                                            cv::noArray(), inliers);
+        // The ideal camera from the picture (cv::omnipara::calibrateFromPictures).
+        op::PictureCalibration c;
+        try
+        {
+            c = op::calibrateFromPictures(std::vector<cv::Mat>{picture});
+        }
+        catch (const cv::Exception& e)
+        {
+            throw std::runtime_error(e.err);
+        }
         double f, aspect, skew;
         cv::Point2d center;
-        op::decomposeCameraMatrix(Kc, f, center, aspect, skew);
+        op::decomposeCameraMatrix(c.K, f, center, aspect, skew);
+        int kept = 0;
+        for (uchar in : c.inliers)
+            kept += in;
         std::printf("calibrated from %d of %zu detected line images: f = %.3f, center = (%.3f, "
-                    "%.3f), rms %.3f px; written to %s\n", cv::countNonZero(inliers),
-                    found.size(), f, center.x, center.y, rmsCal, cameraPath.c_str());
-        op::writeCameraFile(cameraPath, Kc, picture.size(), rmsCal, stdDev);
+                    "%.3f), rms %.3f px; written to %s\n", kept, c.inliers.size(), f, center.x,
+                    center.y, c.rms, cameraPath.c_str());
+        op::writeCameraFile(cameraPath, c.K, picture.size(), c.rms, c.stdDeviations.rowRange(0, 5));
     }
     // The camera of the unified model: K, the lens distortion and xi (ideal without them).
     op::readCameraFile(cameraPath, Kmat, D, xi, cameraSize);

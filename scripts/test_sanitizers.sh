@@ -44,5 +44,9 @@ export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 # - DistortionCalibration.ReachesTheBoundWithFullDistortionAtOnePixelOnDenseLines: 200 scenes
 #   of 160 points a line (7 s in the standard build, over 9 minutes here), the code paths of
 #   ...ReachesTheBoundWithFullDistortion on 40 points, which runs here.
-excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSix(Noisy)?GridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*|DistortedRender\.ThePipelineEstimatesTheDistortionWithinItsDeviations|RealPicture\.TheFullDistortionCameraFileIsUsedByOmnidirAsIs|DistortionCalibration\.ReachesTheBoundWithFullDistortionAtOnePixelOnDenseLines)$'
+# - CalibrateFromPictures.TheRealPicturesAgainstTheirChessboard and ...TheDistortedRender-
+#   WithItsDistortion: the distorted pipeline on three whole pictures and on the room (25 s and
+#   5 s in the standard build); the distorted model's stages run here only as far as
+#   CalibrateFromPictures.RefusesAFlatPhotograph takes them.
+excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSix(Noisy)?GridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*|DistortedRender\.ThePipelineEstimatesTheDistortionWithinItsDeviations|RealPicture\.TheFullDistortionCameraFileIsUsedByOmnidirAsIs|DistortionCalibration\.ReachesTheBoundWithFullDistortionAtOnePixelOnDenseLines|CalibrateFromPictures\.TheRealPicturesAgainstTheirChessboard|CalibrateFromPictures\.TheDistortedRenderWithItsDistortion)$'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$excluded"

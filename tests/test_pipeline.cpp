@@ -237,7 +237,7 @@ TEST(MirrorBoundary, BadInputThrowsWithItsReason)
 }
 
 // ---------------------------------------------------------------------------------------------
-// The pipeline: detectLineImages, then the robust calibration, twice (omnipara_calibrate --image)
+// The pipeline: calibrateFromPictures (omnipara_calibrate --image)
 
 
 SampleRun runCalibrate(const std::string& args)
@@ -245,8 +245,8 @@ SampleRun runCalibrate(const std::string& args)
     return runSample("omnipara_calibrate", args);
 }
 
-/// The two passes of the pipeline through the library: detection without K, robust
-/// calibration, detection with that K, robust calibration.
+/// The ideal camera from pictures (calibrateFromPictures): two detection passes, each with a
+/// robust calibration.
 struct PipelineResult
 {
     cv::Matx33d K;
@@ -255,26 +255,16 @@ struct PipelineResult
 };
 
 PipelineResult calibratePictures(const std::vector<cv::Mat>& images, const cv::Mat& mask,
-                                 const op::LineImageDetectorParams& params = op::LineImageDetectorParams())
+                                 const op::LineImageDetectorParams& detector = op::LineImageDetectorParams())
 {
+    op::PictureCalibrationParams params;
+    params.detector = detector;
+    const op::PictureCalibration c = op::calibrateFromPictures(images, mask, params);
     PipelineResult r;
-    const int flags = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW | op::CALIB_ROBUST;
-    const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
-    for (int pass = 0; pass < 2; ++pass)
-    {
-        std::vector<cv::Mat> pool;
-        for (const cv::Mat& image : images)
-        {
-            std::vector<cv::Mat> lines;
-            if (pass == 0)
-                op::detectLineImages(image, mask, lines, cv::noArray(), params);
-            else
-                op::detectLineImages(image, mask, lines, r.K, params);
-            pool.insert(pool.end(), lines.begin(), lines.end());
-        }
-        r.found = pool.size();
-        op::calibrateParacatadioptric(pool, r.K, flags, criteria, r.sd, cv::noArray(), r.inliers);
-    }
+    r.K = c.K;
+    r.sd = c.stdDeviations.rowRange(0, 5).clone();
+    r.inliers = cv::Mat(c.inliers, true);
+    r.found = c.lineImages.size();
     return r;
 }
 

@@ -26,17 +26,6 @@ const int kKnownFlags = CALIB_USE_INTRINSIC_GUESS | CALIB_FIX_ASPECT_RATIO | CAL
 /// precision below this reciprocal condition number.
 const double kUnresolvedTolerance = 1e-12;
 
-detail::FreeIntrinsics freeIntrinsicsOf(int flags)
-{
-    detail::FreeIntrinsics free;
-    free.aspect = !(flags & CALIB_FIX_ASPECT_RATIO);
-    free.skew = !(flags & CALIB_FIX_SKEW);
-    free.xi = (flags & CALIB_ESTIMATE_XI) != 0;
-    free.radial = (flags & CALIB_RADIAL_DISTORTION) != 0;
-    free.tangential = (flags & CALIB_TANGENTIAL_DISTORTION) != 0;
-    return free;
-}
-
 /// Throws when the information does not determine the free parameters, naming them.
 void checkResolved(const Eigen::MatrixXd& information, const detail::FreeIntrinsics& free,
                    const char* function, const char* data)
@@ -165,7 +154,7 @@ double calibrate(InputArrayOfArrays lineImagePoints, InputOutputArray K, InputAr
     std::vector<double> exact;
     if (refine)
     {
-        const detail::FreeIntrinsics free = freeIntrinsicsOf(flags);
+        const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(flags);
         const detail::MaskedRefinement refined =
                 (flags & CALIB_ROBUST)
                         ? detail::refineRobustly(sets, inliers, intrinsics, free, criteria, test)
@@ -213,7 +202,7 @@ void cramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, const detail::I
                     double sigma, int flags, bool distorted, OutputArray stdDeviations,
                     OutputArray covariance)
 {
-    const detail::FreeIntrinsics free = freeIntrinsicsOf(flags);
+    const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(flags);
     const std::vector<Points2d> sets =
             readLineImages(noiseFreeLineImagePoints, 2, "computeCramerRaoBound");
     Eigen::MatrixXd information;

@@ -97,5 +97,29 @@ void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K, I
     out.convertTo(rays, imagePoints.depth() == CV_32F ? CV_32F : CV_64F);
 }
 
+namespace detail {
+
+double monotonicRadius(double k1, double k2)
+{
+    // The roots in t of 5 k2 t^2 + 3 k1 t + 1, written as 1 / t so that k2 = 0 needs no case:
+    // u = 1 / t solves u^2 + 3 k1 u + 5 k2 = 0.
+    const double discriminant = 9 * k1 * k1 - 20 * k2;
+    if (discriminant < 0)
+        return std::numeric_limits<double>::infinity();
+    const double root = std::sqrt(discriminant);
+    // The largest positive u is the smallest positive t.
+    const double u = std::max(0.5 * (-3 * k1 + root), 0.5 * (-3 * k1 - root));
+    return u > 0 ? 1 / std::sqrt(u) : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace detail
+
+double distortionMonotonicRadius(InputArray D)
+{
+    const detail::Intrinsics camera =
+            detail::Intrinsics::fromCamera(Matx33d::eye(), D, 1.0, "distortionMonotonicRadius");
+    return detail::monotonicRadius(camera.distortion[0], camera.distortion[1]);
+}
+
 }  // namespace omnipara
 }  // namespace cv

@@ -55,6 +55,10 @@ struct Intrinsics
     Eigen::Matrix2d affine() const;
 };
 
+/// The normalised radius up to which r (1 + k1 r^2 + k2 r^4) increases: the root r = sqrt(t)
+/// of 1 + 3 k1 t + 5 k2 t^2 with the smallest t > 0, or infinity (distortionMonotonicRadius).
+double monotonicRadius(double k1, double k2);
+
 }  // namespace detail
 }  // namespace omnipara
 }  // namespace cv

@@ -244,17 +244,46 @@ Eigen::MatrixXd informationOf(const ReducedSystem<N>& sys)
     return sys.S.topLeftCorner(sys.k, sys.k);
 }
 
+/// A covariance of the free parameters in the layout of the 10 parameters, zero for the fixed.
+Covariance scattered(const Eigen::MatrixXd& free, const std::vector<int>& idx)
+{
+    const int k = static_cast<int>(idx.size());
+    Covariance cov = Covariance::Zero();
+    for (int a = 0; a < k; ++a)
+        for (int b = 0; b < k; ++b)
+            cov(idx[a], idx[b]) = free(a, b);
+    return cov;
+}
+
 /// sigma^2 S^-1 in the layout of the 10 parameters.
 Covariance covarianceOf(const Eigen::MatrixXd& information, const std::vector<int>& idx,
                         double sigma2)
 {
-    const int k = static_cast<int>(idx.size());
-    const Eigen::MatrixXd inv = information.inverse();
+    return scattered(sigma2 * information.inverse(), idx);
+}
+
+/// The cluster-robust covariance of RefinementResult::lineCovariance, in the layout of the
+/// 10 parameters.
+template <int N>
+Covariance lineCovarianceOf(const ReducedSystem<N>& sys, const std::vector<int>& idx)
+{
+    const int k = sys.k;
+    const int n = static_cast<int>(sys.lines.size());
     Covariance cov = Covariance::Zero();
-    for (int a = 0; a < k; ++a)
-        for (int b = 0; b < k; ++b)
-            cov(idx[a], idx[b]) = sigma2 * inv(a, b);
-    return cov;
+    if (n <= k)
+    {
+        cov.setConstant(std::numeric_limits<double>::quiet_NaN());
+        return cov;
+    }
+    Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(k, k);
+    for (const LineBlock<N>& line : sys.lines)
+    {
+        const Eigen::VectorXd bi = line.b.head(k);
+        meat += bi * bi.transpose();
+    }
+    const Eigen::MatrixXd inv = informationOf(sys).inverse();
+    const Eigen::MatrixXd sandwich = inv * meat * inv * (static_cast<double>(n) / (n - k));
+    return scattered(sandwich, idx);
 }
 
 /// The Levenberg-Marquardt loop for N free parameters at most.
@@ -302,8 +331,10 @@ RefinementResult refineWith(LineImageBundle& bundle, const std::vector<Points2d>
         points += set.size();
     const double dof = static_cast<double>(points) - 2.0 * sets.size() - idx.size();
     result.sigma = dof > 0 ? std::sqrt(cost / dof) : std::numeric_limits<double>::quiet_NaN();
-    result.information = informationOf(linearize<N>(bundle, sets, idx, loss, 0));
+    const ReducedSystem<N> last = linearize<N>(bundle, sets, idx, loss, 0);
+    result.information = informationOf(last);
     result.covariance = covarianceOf(result.information, idx, result.sigma * result.sigma);
+    result.lineCovariance = lineCovarianceOf(last, idx);
     return result;
 }
 
@@ -395,6 +426,17 @@ std::vector<int> FreeIntrinsics::indices() const
         idx.push_back(Model::kP2);
     }
     return idx;
+}
+
+FreeIntrinsics freeIntrinsicsOf(int flags)
+{
+    FreeIntrinsics free;
+    free.aspect = !(flags & CALIB_FIX_ASPECT_RATIO);
+    free.skew = !(flags & CALIB_FIX_SKEW);
+    free.xi = (flags & CALIB_ESTIMATE_XI) != 0;
+    free.radial = (flags & CALIB_RADIAL_DISTORTION) != 0;
+    free.tangential = (flags & CALIB_TANGENTIAL_DISTORTION) != 0;
+    return free;
 }
 
 RefinementResult refine(LineImageBundle& bundle, const std::vector<Points2d>& sets,

@@ -28,6 +28,10 @@ struct FreeIntrinsics
     std::vector<int> indices() const;
 };
 
+/// The parameters that CalibrationFlags free: CALIB_FIX_ASPECT_RATIO, CALIB_FIX_SKEW,
+/// CALIB_ESTIMATE_XI, CALIB_RADIAL_DISTORTION, CALIB_TANGENTIAL_DISTORTION.
+FreeIntrinsics freeIntrinsicsOf(int flags);
+
 /// The parameters' covariance, in the order of ParacatadioptricModel.
 using Covariance = Eigen::Matrix<double, 10, 10>;
 
@@ -57,6 +61,13 @@ struct RefinementResult
     /// Covariance of the 10 parameters at the solution, from the final Jacobian and sigma; the
     /// rows and columns of fixed parameters are zero.
     Covariance covariance = Covariance::Zero();
+    /// Covariance of the 10 parameters with the lines as independent clusters: the sandwich
+    /// S^-1 (sum_i b_i b_i^T) S^-1 n / (n - k) of the reduced normal matrix S and each line's
+    /// reduced gradient b_i (its latent and plane angles eliminated), k the free parameters.
+    /// Unlike `covariance` it does not assume that the points of a line err independently:
+    /// errors shared along a detected edge, and a model that fits some lines worse than
+    /// others, widen it. NaN where n <= k.
+    Covariance lineCovariance = Covariance::Zero();
     /// The free parameters' Fisher information at the solution, up to sigma^2, in the order of
     /// FreeIntrinsics::indices(): what identifiability is judged on.
     Eigen::MatrixXd information;

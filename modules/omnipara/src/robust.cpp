@@ -108,6 +108,11 @@ bool InlierTest::acceptsInvariant(double invariantCost, double quantile) const
     return invariantCost <= sigma * sigma * (quantile > 0 ? quantile : chiSquare999(1));
 }
 
+double InlierTest::huberThreshold() const
+{
+    return kHuberThreshold * sigma;
+}
+
 bool InlierTest::acceptsCircle(double circleCost, size_t points) const
 {
     return circleCost <= sigma * sigma * chiSquare999(static_cast<double>(points) - 3);
@@ -257,7 +262,7 @@ MaskedRefinement refineRobustly(const std::vector<Points2d>& sets, const std::ve
                                 const Intrinsics& start, const FreeIntrinsics& free,
                                 const TermCriteria& criteria, const InlierTest& test)
 {
-    const double huber = kHuberThreshold * test.sigma;
+    const double huber = test.huberThreshold();
     MaskedRefinement current = refineMasked(sets, inliers, start, free, criteria, huber);
     const size_t n = sets.size();
 

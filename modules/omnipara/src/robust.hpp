@@ -38,6 +38,9 @@ struct InlierTest
     /// the distance test. A positive `quantile` replaces the 99.9 % one.
     bool acceptsInvariant(double invariantCost, double quantile = 0) const;
     bool acceptsCircle(double circleCost, size_t points) const;
+    /// The residual norm in pixels at which CALIB_ROBUST's refinement switches from squares to
+    /// Huber's loss: 1.345 sigma (95 % efficiency on Gaussian noise).
+    double huberThreshold() const;
 };
 
 /// For each set, the sums of squared distances to its best free circle and to its best line

@@ -11,6 +11,7 @@
 #include "opencv2/omnipara/mirror_boundary.hpp"
 #include "opencv2/omnipara/detection.hpp"
 #include "opencv2/omnipara/rectification.hpp"
+#include "opencv2/omnipara/pipeline.hpp"
 
 /** @defgroup omnipara Paracatadioptric camera calibration
 

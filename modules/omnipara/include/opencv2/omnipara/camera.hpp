@@ -100,6 +100,22 @@ outside the image of the sphere's outline gets a NaN ray.
 CV_EXPORTS_W void backprojectPoints(InputArray imagePoints, OutputArray rays, InputArray K,
                                     InputArray D = noArray(), double xi = 1.0);
 
+/** @brief The normalised radius up to which the radial distortion of D is one-to-one.
+
+A ray's normalised point m (see projectPoints) at radius \f$r = \|m\|\f$ is moved to the
+radius \f$r (1 + k_1 r^2 + k_2 r^4)\f$. That map increases while
+\f$1 + 3 k_1 r^2 + 5 k_2 r^4 > 0\f$: beyond the first radius where it stops, rays further off
+the axis land back inside, so that one pixel sees two rays. calibrateFromPictures refuses a
+camera whose kept rays reach this radius. The tangential terms are left out (those of real
+lenses are of the order of 1e-3); simulateLineImages checks the whole distortion's Jacobian.
+
+@param D Distortion (k1, k2, p1, p2): 4 finite values in any layout, CV_32F or CV_64F, or empty
+(none).
+@return The radius, or infinity when the map increases everywhere (k1 and k2 not negative, no
+distortion, or a quadratic without a positive root).
+ */
+CV_EXPORTS_W double distortionMonotonicRadius(InputArray D);
+
 /** @brief Writes a camera file with cv::FileStorage (YAML, JSON or XML by the extension).
 
 The file holds `camera_model: paracatadioptric`, `image_width` and `image_height` (when

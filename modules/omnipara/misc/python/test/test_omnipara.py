@@ -1234,5 +1234,47 @@ class DistortionCalibrationTest(unittest.TestCase):
         assert_raises_cv(self, "folds the image over", op.simulateLineImages, params)
 
 
+class PipelineTest(unittest.TestCase):
+    """calibrateFromPictures and its params and result (pipeline.hpp) on bundled renders."""
+
+    def test_params_are_read_and_written(self):
+        p = op.PictureCalibrationParams()
+        self.assertEqual(p.flags, KNOWN_ASPECT)
+        self.assertEqual((p.passes, p.progress, p.checkPlausibility), (2, False, True))
+        p.flags = KNOWN_ASPECT | op.CALIB_RADIAL_DISTORTION
+        # A nested struct comes back as a copy: change it, then assign it.
+        detector = p.detector
+        detector.maxLineImages = 50
+        p.detector = detector
+        self.assertEqual(p.detector.maxLineImages, 50)
+
+    def test_one_call_from_pictures_to_camera(self):
+        images = [read_grey_png(os.path.join(DATA_DIR, "render", "table1",
+                                             "grid_clean_%d.png" % i)) for i in range(2)]
+        fs = cv.FileStorage(os.path.join(DATA_DIR, "render", "table1", "grid_clean_0.yml.gz"),
+                            cv.FILE_STORAGE_READ)
+        f = fs.getNode("f").real()
+        center = np.array([fs.getNode("cx").real(), fs.getNode("cy").real()])
+        c = op.calibrateFromPictures(images)
+        K = np.asarray(c.K)
+        self.assertEqual(K.shape, (3, 3))
+        self.assertLess(np.hypot(*(K[:2, 2] - center)), 0.5)
+        self.assertLess(abs(K[1, 1] / 2 - f), 0.005 * f)
+        self.assertEqual(np.asarray(c.stdDeviations).size, 10)
+        self.assertGreater(c.rayDeviation, 0)
+        self.assertEqual(len(c.lineImages), len(c.pictureOf))
+        self.assertEqual(len(c.lineImages), len(c.inliers))
+        self.assertEqual(sorted(set(np.asarray(c.pictureOf).ravel().tolist())), [0, 1])
+        self.assertEqual(len(c.pictureRayDistance), 2)
+
+    def test_refusals_are_raised_with_their_reason(self):
+        assert_raises_cv(self, "line images found", op.calibrateFromPictures,
+                         [np.full((240, 320), 128, np.uint8)])
+        p = op.PictureCalibrationParams()
+        p.flags = op.CALIB_ESTIMATE_XI | op.CALIB_RADIAL_DISTORTION
+        assert_raises_cv(self, "not both", op.calibrateFromPictures,
+                         [np.zeros((64, 64), np.uint8)], None, p)
+
+
 if __name__ == "__main__":
     unittest.main()

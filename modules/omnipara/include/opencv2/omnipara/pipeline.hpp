@@ -1,0 +1,119 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+#ifndef OPENCV_OMNIPARA_PIPELINE_HPP
+#define OPENCV_OMNIPARA_PIPELINE_HPP
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "opencv2/omnipara/calibration.hpp"
+#include "opencv2/omnipara/detection.hpp"
+
+namespace cv {
+namespace omnipara {
+
+//! @addtogroup omnipara
+//! @{
+
+/** @brief Options of calibrateFromPictures. */
+struct CV_EXPORTS_W_SIMPLE PictureCalibrationParams
+{
+    CV_WRAP PictureCalibrationParams()
+        : flags(CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW), passes(2), progress(false),
+          checkPlausibility(true)
+    {
+    }
+
+    /** @brief The model: CALIB_FIX_ASPECT_RATIO and CALIB_FIX_SKEW (the default fixes both at 1
+    and 0), and any of CALIB_RADIAL_DISTORTION, CALIB_TANGENTIAL_DISTORTION and
+    CALIB_ESTIMATE_XI (not xi with the radial distortion, which line images cannot tell apart;
+    see calibrateParacatadioptric). CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION, all
+    four coefficients of cv::omnidir's model, suits real devices. Other flags throw. */
+    CV_PROP_RW int flags;
+    /** @brief Detections with a camera after the first one without: 1 or 2. The ideal model
+    takes this many; a model with distortion or xi takes one more, with the distorted camera. */
+    CV_PROP_RW int passes;
+    /** @brief Print one line on stderr per stage and picture (the work takes seconds per
+    picture). */
+    CV_PROP_RW bool progress;
+    /** @brief Refuse a camera that is not believable (see calibrateFromPictures). */
+    CV_PROP_RW bool checkPlausibility;
+    /** @brief The detector's parameters for every pass. */
+    CV_PROP_RW LineImageDetectorParams detector;
+};
+
+/** @brief What calibrateFromPictures estimated, and from what. */
+struct CV_EXPORTS_W_SIMPLE PictureCalibration
+{
+    CV_WRAP PictureCalibration() : xi(1), rms(-1), rayDeviation(-1) {}
+
+    CV_PROP Matx33d K;  //!< camera matrix (see composeCameraMatrix)
+    CV_PROP Mat D;      //!< distortion (k1, k2, p1, p2), 1x4 CV_64F
+    CV_PROP double xi;  //!< mirror parameter of the unified model
+    /** @brief 10x1 CV_64F: standard deviations of (f, cx, cy, aspect, skew, xi, k1, k2, p1, p2),
+    zero for fixed parameters. They treat the line images, not the points, as the independent
+    measurements (a covariance from the spread of the lines' contributions), so that errors
+    shared along a detected edge and a model that fits some lines worse than others count. */
+    CV_PROP Mat stdDeviations;
+    CV_PROP double rms;  //!< RMS distance in pixels of the kept points to their line images
+    /** @brief The standard deviation in pixels of where the camera puts a ray, as the RMS over
+    the directions 30 to 95 degrees off the mirror axis (every degree, every 2 degrees of
+    azimuth), from the covariance of stdDeviations. */
+    CV_PROP double rayDeviation;
+    CV_PROP Size imageSize;  //!< the pictures' size
+    /** @brief The line images of the last detection, every picture's in turn: Nx1 CV_64FC2
+    each. */
+    CV_PROP std::vector<Mat> lineImages;
+    CV_PROP std::vector<int> pictureOf;  //!< per line image, the index of its picture
+    CV_PROP std::vector<uchar> inliers;  //!< per line image, 1 when the calibration kept it
+    /** @brief With two or more pictures, per picture: the RMS distance in pixels, over the
+    directions of rayDeviation, between where the camera calibrated from that picture's kept
+    line images alone and the pooled camera put the rays. Empty for one picture. */
+    CV_PROP std::vector<double> pictureRayDistance;
+    /** @brief Per picture, the rayDeviation of its own camera: pictureRayDistance in these
+    units tells whether the pictures agree (about 1 or less) or not (3 and more). */
+    CV_PROP std::vector<double> pictureRayDeviation;
+};
+
+/** @brief Calibrates a paracatadioptric camera from one or more of its pictures: line images
+detected, rejected where they are no line images, and refined to the maximum-likelihood camera.
+
+The stages:
+1. detectLineImages without a camera in every picture, and calibrateParacatadioptric of the
+   ideal model with CALIB_ROBUST on the pooled sets: a rough camera.
+2. Detection again with the rough camera (arcs grow and join), and the robust ideal calibration
+   again; `passes` times.
+3. With distortion or xi in the model: the sets that the ideal camera kept are refined with
+   the free parameters from the ideal camera, the rejected sets are retested against the
+   distorted camera and readmitted where they fit it, then the pictures are detected once more
+   with the distorted camera and the kept sets refined again.
+
+The deviations are those of a covariance that treats each line image as one measurement (see
+PictureCalibration::stdDeviations). With checkPlausibility, a camera that is not believable
+throws cv::Exception (Error::StsNoConv) with one line that says why, rather than being
+returned: a mirror center outside the image, a horizon (the rays 90 degrees off the axis)
+larger than the picture's diagonal or smaller than a twentieth of its smaller side, a
+distortion that is not one-to-one over the rays of the kept points (see
+distortionMonotonicRadius), or a rayDeviation above a twentieth of the horizon's radius (the
+line images do not determine the camera). A flat photograph and a blank picture fail so.
+
+@param images The pictures of one camera: a vector of 8-bit CV_8UC1 or CV_8UC3 (BGR) images of
+one size, at least one.
+@param mask Empty, or CV_8UC1 of the pictures' size: nonzero marks the usable pixels.
+@param params See PictureCalibrationParams.
+@return The camera and what it was estimated from.
+
+Throws cv::Exception with one line on bad input (no picture, different sizes, another type,
+bad flags), when fewer than three line images are found, and when the calibration fails.
+ */
+CV_EXPORTS_W PictureCalibration calibrateFromPictures(
+        InputArrayOfArrays images, InputArray mask = noArray(),
+        const PictureCalibrationParams& params = PictureCalibrationParams());
+
+//! @}
+
+}  // namespace omnipara
+}  // namespace cv
+
+#endif  // OPENCV_OMNIPARA_PIPELINE_HPP

@@ -1,0 +1,420 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+
+// calibrateFromPictures: detection, the robust ideal calibration, detection again, and the
+// staged refinement of a distorted camera; the deviations, the pictures' agreement and the
+// plausibility of the result.
+#include "precomp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "input_arrays.hpp"
+#include "line_image.hpp"
+#include "paracatadioptric_model.hpp"
+#include "refinement.hpp"
+#include "robust.hpp"
+
+namespace cv {
+namespace omnipara {
+
+namespace {
+
+using detail::Points2d;
+using Model = detail::ParacatadioptricModel<double>;
+
+const int kModelFlags = CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW | CALIB_ESTIMATE_XI |
+                        CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION;
+const int kExtendedFlags = CALIB_ESTIMATE_XI | CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION;
+const char* const kFunction = "calibrateFromPictures";
+const TermCriteria kCriteria(TermCriteria::COUNT + TermCriteria::EPS, 100, 1e-10);
+
+/// The directions of PictureCalibration::rayDeviation: 30 to 95 degrees off the axis every
+/// degree, every 2 degrees of azimuth.
+const std::vector<Eigen::Vector3d>& deviationRays()
+{
+    static const std::vector<Eigen::Vector3d> rays = [] {
+        std::vector<Eigen::Vector3d> out;
+        for (int theta = 30; theta <= 95; ++theta)
+            for (int phi = 0; phi < 360; phi += 2)
+            {
+                const double t = theta * CV_PI / 180, p = phi * CV_PI / 180;
+                out.emplace_back(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
+            }
+        return out;
+    }();
+    return rays;
+}
+
+/// The RMS over deviationRays of the standard deviation of their pixels.
+double rayDeviationOf(const detail::Intrinsics& camera, const detail::Covariance& covariance)
+{
+    const Model::Params params = camera.params();
+    double sum = 0;
+    int count = 0;
+    for (const Eigen::Vector3d& X : deviationRays())
+    {
+        Eigen::Vector2d pixel;
+        Model::Mat23 dX;
+        Model::Mat2P dP;
+        if (!Model::project(params, X, pixel, &dX, &dP))
+            continue;
+        sum += (dP * covariance * dP.transpose()).trace();
+        ++count;
+    }
+    return count ? std::sqrt(sum / count) : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// The RMS distance in pixels between where two cameras put deviationRays.
+double rayDistance(const detail::Intrinsics& a, const detail::Intrinsics& b)
+{
+    const Model::Params pa = a.params(), pb = b.params();
+    double sum = 0;
+    int count = 0;
+    for (const Eigen::Vector3d& X : deviationRays())
+    {
+        Eigen::Vector2d qa, qb;
+        if (!Model::project(pa, X, qa) || !Model::project(pb, X, qb))
+            continue;
+        sum += (qa - qb).squaredNorm();
+        ++count;
+    }
+    return count ? std::sqrt(sum / count) : std::numeric_limits<double>::infinity();
+}
+
+void progress(const PictureCalibrationParams& params, const std::string& line)
+{
+    if (params.progress)
+        std::fprintf(stderr, "%s: %s\n", kFunction, line.c_str());
+}
+
+/// The pictures, grey, one size, checked.
+std::vector<Mat> readPictures(InputArrayOfArrays images)
+{
+    const _InputArray::KindFlag kind = images.kind();
+    if (kind != _InputArray::STD_VECTOR_MAT && kind != _InputArray::STD_ARRAY_MAT &&
+        kind != _InputArray::STD_VECTOR_UMAT)
+        CV_Error(Error::StsBadArg, cv::format("%s: images must be a vector of pictures", kFunction));
+    const int n = static_cast<int>(images.total());
+    if (n < 1)
+        CV_Error(Error::StsBadArg, cv::format("%s: no picture given", kFunction));
+    std::vector<Mat> greys(n);
+    for (int i = 0; i < n; ++i)
+    {
+        const Mat image = images.getMat(i);
+        if (image.empty())
+            CV_Error(Error::StsBadArg, cv::format("%s: picture %d is empty", kFunction, i));
+        if (image.type() != CV_8UC1 && image.type() != CV_8UC3)
+            CV_Error(Error::StsBadArg, cv::format("%s: picture %d is %s, not CV_8UC1 or CV_8UC3",
+                                                  kFunction, i, typeToString(image.type()).c_str()));
+        if (image.size() != images.getMat(0).size())
+            CV_Error(Error::StsBadArg, cv::format("%s: picture %d is %dx%d, picture 0 is %dx%d: "
+                                                  "the pictures of one camera have one size",
+                                                  kFunction, i, image.cols, image.rows,
+                                                  images.getMat(0).cols, images.getMat(0).rows));
+        if (image.channels() == 3)
+            cvtColor(image, greys[i], COLOR_BGR2GRAY);
+        else
+            greys[i] = image;
+    }
+    return greys;
+}
+
+/// Line images of every picture, with the camera when given; each set's picture in `owner`.
+std::vector<Points2d> detectAll(const std::vector<Mat>& greys, const Mat& mask,
+                                const detail::Intrinsics* camera,
+                                const PictureCalibrationParams& params, std::vector<int>& owner,
+                                const std::string& stage)
+{
+    std::vector<Points2d> pool;
+    owner.clear();
+    for (size_t i = 0; i < greys.size(); ++i)
+    {
+        std::vector<Mat> lines;
+        if (camera)
+            detectLineImages(greys[i], mask, lines, camera->cameraMatrix(),
+                             camera->distortionCoefficients(), camera->xi, params.detector);
+        else
+            detectLineImages(greys[i], mask, lines, noArray(), params.detector);
+        for (const Mat& l : lines)
+        {
+            pool.push_back(detail::readPoints2d(l, kFunction));
+            owner.push_back(static_cast<int>(i));
+        }
+        progress(params, cv::format("%s: picture %d of %d, %d line images", stage.c_str(),
+                                    static_cast<int>(i + 1), static_cast<int>(greys.size()),
+                                    static_cast<int>(lines.size())));
+    }
+    if (pool.size() < 3)
+        CV_Error(Error::StsNoConv, cv::format("%s: only %d line images found in the pictures: the "
+                                              "calibration needs at least 3", kFunction,
+                                              static_cast<int>(pool.size())));
+    return pool;
+}
+
+std::vector<Mat> asMats(const std::vector<Points2d>& sets)
+{
+    std::vector<Mat> out;
+    for (const Points2d& s : sets)
+    {
+        Mat m(static_cast<int>(s.size()), 1, CV_64FC2);
+        for (int j = 0; j < m.rows; ++j)
+            m.at<Vec2d>(j) = Vec2d(s[j].x(), s[j].y());
+        out.push_back(m);
+    }
+    return out;
+}
+
+/// The robust calibration of the ideal model (calibrateParacatadioptric with CALIB_ROBUST):
+/// the camera, and which sets it kept.
+detail::Intrinsics idealCalibration(const std::vector<Points2d>& sets, int flags,
+                                    std::vector<bool>& inliers)
+{
+    Matx33d K;
+    Mat mask;
+    const int idealFlags = (flags & (CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW)) | CALIB_ROBUST;
+    try
+    {
+        calibrateParacatadioptric(asMats(sets), K, idealFlags, kCriteria, noArray(), noArray(),
+                                  mask);
+    }
+    catch (const cv::Exception& e)
+    {
+        CV_Error(Error::StsNoConv, cv::format("%s: the calibration of the ideal camera from %d "
+                                              "line images failed: %s", kFunction,
+                                              static_cast<int>(sets.size()), e.err.c_str()));
+    }
+    inliers.assign(sets.size(), false);
+    for (size_t i = 0; i < sets.size(); ++i)
+        inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
+    return detail::Intrinsics::fromCameraMatrix(K, kFunction);
+}
+
+/// Which sets the camera explains: the robust calibration's tests against a given camera.
+std::vector<bool> acceptedBy(const std::vector<Points2d>& sets, const detail::Intrinsics& camera,
+                             const detail::InlierTest& test)
+{
+    const std::vector<detail::SetCosts> costs = detail::setCosts(sets, camera);
+    std::vector<bool> accepted(sets.size());
+    for (size_t i = 0; i < sets.size(); ++i)
+        accepted[i] = test.acceptsCircle(costs[i].circle, sets[i].size()) &&
+                      test.acceptsInvariant(costs[i].lineImage - costs[i].circle);
+    return accepted;
+}
+
+/// The robust refinement of `free` from `start` over the sets `inliers` marks, the others
+/// tested for readmission.
+detail::MaskedRefinement refineFrom(const std::vector<Points2d>& sets, std::vector<bool> inliers,
+                                    const detail::Intrinsics& start,
+                                    const detail::FreeIntrinsics& free)
+{
+    if (std::count(inliers.begin(), inliers.end(), true) < 3)
+        CV_Error(Error::StsNoConv, cv::format("%s: fewer than 3 line images fit the camera",
+                                              kFunction));
+    detail::InlierTest test;
+    test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
+    return detail::refineRobustly(sets, inliers, start, free, kCriteria, test);
+}
+
+/// Refuses a camera that is not believable, with one line.
+void checkPlausible(const detail::MaskedRefinement& refined, Size imageSize, double rayDeviation)
+{
+    const detail::Intrinsics& c = refined.bundle.intrinsics;
+    const auto refuse = [](const std::string& why) {
+        CV_Error(Error::StsNoConv, cv::format("%s: not a believable paracatadioptric camera: %s",
+                                              kFunction, why.c_str()));
+    };
+    if (!(c.center.x() >= 0 && c.center.x() <= imageSize.width && c.center.y() >= 0 &&
+          c.center.y() <= imageSize.height))
+        refuse(cv::format("its mirror center (%.1f, %.1f) is outside the %dx%d picture",
+                          c.center.x(), c.center.y(), imageSize.width, imageSize.height));
+    const double horizon = 2 * c.f;
+    const double diagonal = std::hypot(imageSize.width, imageSize.height);
+    if (!(horizon <= diagonal))
+        refuse(cv::format("its horizon (radius 2f = %.0f px) is larger than the picture's "
+                          "diagonal (%.0f px): a flat photograph?", horizon, diagonal));
+    if (!(horizon >= std::min(imageSize.width, imageSize.height) / 20.0))
+        refuse(cv::format("its horizon (radius 2f = %.1f px) is under a twentieth of the "
+                          "picture's side", horizon));
+    const double limit = detail::monotonicRadius(c.distortion[0], c.distortion[1]);
+    double reach = 0;
+    for (size_t i = 0; i < refined.bundle.rotations.size(); ++i)
+        for (double phi : refined.bundle.phi[i])
+        {
+            const Eigen::Matrix3d& R = refined.bundle.rotations[i];
+            const Eigen::Vector3d X = std::cos(phi) * R.col(0) + std::sin(phi) * R.col(1);
+            const double w = X.z() + c.xi * X.norm();
+            reach = std::max(reach, w > 0 ? std::hypot(X.x(), X.y()) / w
+                                          : std::numeric_limits<double>::infinity());
+        }
+    if (!(reach < limit))
+        refuse(cv::format("its distortion (k1 = %.4f, k2 = %.4f) folds back at the normalised "
+                          "radius %.3f, inside the %.3f that its line images reach (a pixel would "
+                          "see two rays)", c.distortion[0], c.distortion[1], limit, reach));
+    if (!(rayDeviation <= 0.05 * horizon))
+        refuse(cv::format("the line images do not determine it: rays land within %.1f px (one "
+                          "standard deviation), over a twentieth of the horizon's radius %.0f px",
+                          rayDeviation, horizon));
+}
+
+}  // namespace
+
+PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray mask,
+                                         const PictureCalibrationParams& params)
+{
+    if (params.flags & ~kModelFlags)
+        CV_Error(Error::StsBadFlag, cv::format("%s: flags may hold only CALIB_FIX_ASPECT_RATIO, "
+                                               "CALIB_FIX_SKEW, CALIB_ESTIMATE_XI, "
+                                               "CALIB_RADIAL_DISTORTION and "
+                                               "CALIB_TANGENTIAL_DISTORTION; got 0x%x", kFunction,
+                                               params.flags & ~kModelFlags));
+    if ((params.flags & CALIB_ESTIMATE_XI) && (params.flags & CALIB_RADIAL_DISTORTION))
+        CV_Error(Error::StsBadFlag, cv::format("%s: line images do not determine xi together with "
+                                               "the radial distortion: CALIB_ESTIMATE_XI or "
+                                               "CALIB_RADIAL_DISTORTION, not both", kFunction));
+    if (params.passes < 1 || params.passes > 2)
+        CV_Error(Error::StsOutOfRange, cv::format("%s: passes must be 1 or 2, got %d", kFunction,
+                                                  params.passes));
+    const std::vector<Mat> greys = readPictures(images);
+    const Size size = greys.front().size();
+    Mat usable;
+    if (!mask.empty())
+    {
+        usable = mask.getMat();
+        if (usable.type() != CV_8UC1 || usable.size() != size)
+            CV_Error(Error::StsBadArg, cv::format("%s: the mask must be CV_8UC1 of the pictures' "
+                                                  "size %dx%d", kFunction, size.width, size.height));
+    }
+    const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(params.flags);
+
+    // Stages 1 and 2: the ideal camera.
+    std::vector<int> owner;
+    std::vector<bool> inliers;
+    std::vector<Points2d> sets = detectAll(greys, usable, nullptr, params, owner, "detection");
+    detail::Intrinsics camera = idealCalibration(sets, params.flags, inliers);
+    progress(params, cv::format("ideal camera: f = %.2f, center (%.2f, %.2f), %d of %d line "
+                                "images kept", camera.f, camera.center.x(), camera.center.y(),
+                                static_cast<int>(std::count(inliers.begin(), inliers.end(), true)),
+                                static_cast<int>(sets.size())));
+    for (int pass = 1; pass < params.passes; ++pass)
+    {
+        sets = detectAll(greys, usable, &camera, params, owner,
+                         "detection with the ideal camera");
+        camera = idealCalibration(sets, params.flags, inliers);
+        progress(params, cv::format("ideal camera: f = %.2f, center (%.2f, %.2f), %d of %d line "
+                                    "images kept", camera.f, camera.center.x(), camera.center.y(),
+                                    static_cast<int>(std::count(inliers.begin(), inliers.end(), true)),
+                                    static_cast<int>(sets.size())));
+    }
+
+    // Stage 3: the free parameters from the ideal camera, then detection with the result.
+    detail::MaskedRefinement refined;
+    try
+    {
+        if (!free.extended())
+        {
+            // The robust calibration's own optimum, for its bundle and covariance.
+            detail::InlierTest test;
+            test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
+            refined = detail::refineMasked(sets, inliers, camera, free, kCriteria,
+                                           test.huberThreshold());
+        }
+        else
+            refined = refineFrom(sets, inliers, camera, free);
+        if (free.extended())
+        {
+            progress(params, cv::format("distorted camera: f = %.2f, %d of %d line images kept",
+                                        refined.bundle.intrinsics.f,
+                                        static_cast<int>(std::count(refined.inliers.begin(),
+                                                                    refined.inliers.end(), true)),
+                                        static_cast<int>(sets.size())));
+            camera = refined.bundle.intrinsics;
+            sets = detectAll(greys, usable, &camera, params, owner, "detection with the distorted camera");
+            detail::InlierTest test;
+            test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
+            refined = refineFrom(sets, acceptedBy(sets, camera, test), camera, free);
+        }
+    }
+    catch (const cv::Exception& e)
+    {
+        if (e.code == Error::StsNoConv)
+            throw;
+        CV_Error(Error::StsNoConv, cv::format("%s: the refinement failed: %s", kFunction, e.err.c_str()));
+    }
+    camera = refined.bundle.intrinsics;
+    if (free.extended())
+    {
+        const std::string unresolved = detail::unresolvedCombination(refined.result.information,
+                                                                     free, 1e-12);
+        if (!unresolved.empty())
+            CV_Error(Error::StsNoConv, cv::format("%s: the line images do not determine the "
+                                                  "combination of %s", kFunction,
+                                                  unresolved.c_str()));
+    }
+
+    PictureCalibration result;
+    result.K = camera.cameraMatrix();
+    result.D = camera.distortionCoefficients();
+    result.xi = camera.xi;
+    result.imageSize = size;
+    Mat sd(10, 1, CV_64F);
+    for (int k = 0; k < 10; ++k)
+        sd.at<double>(k) = std::sqrt(std::max(refined.result.lineCovariance(k, k), 0.0));
+    result.stdDeviations = sd;
+    result.rayDeviation = rayDeviationOf(camera, refined.result.lineCovariance);
+    const std::vector<double> rms = detail::lineResidualRms(refined.bundle,
+                                                            detail::selected(sets, refined.inliers));
+    double sum2 = 0;
+    size_t count = 0;
+    for (size_t i = 0, k = 0; i < sets.size(); ++i)
+        if (refined.inliers[i])
+        {
+            sum2 += rms[k] * rms[k] * sets[i].size();
+            count += sets[i].size();
+            ++k;
+        }
+    result.rms = std::sqrt(sum2 / count);
+    result.lineImages = asMats(sets);
+    result.pictureOf = owner;
+    for (bool in : refined.inliers)
+        result.inliers.push_back(in ? 1 : 0);
+
+    if (params.checkPlausibility)
+        checkPlausible(refined, size, result.rayDeviation);
+
+    // Each picture alone, from the pooled camera, against it.
+    if (greys.size() > 1)
+        for (size_t p = 0; p < greys.size(); ++p)
+        {
+            std::vector<bool> own(sets.size());
+            for (size_t i = 0; i < sets.size(); ++i)
+                own[i] = refined.inliers[i] && owner[i] == static_cast<int>(p);
+            double distance = std::numeric_limits<double>::quiet_NaN();
+            double deviation = std::numeric_limits<double>::quiet_NaN();
+            if (std::count(own.begin(), own.end(), true) > static_cast<long>(free.indices().size()))
+            {
+                try
+                {
+                    const detail::MaskedRefinement alone =
+                            detail::refineMasked(sets, own, camera, free, kCriteria);
+                    distance = rayDistance(alone.bundle.intrinsics, camera);
+                    deviation = rayDeviationOf(alone.bundle.intrinsics, alone.result.lineCovariance);
+                }
+                catch (const cv::Exception&)
+                {
+                }
+            }
+            result.pictureRayDistance.push_back(distance);
+            result.pictureRayDeviation.push_back(deviation);
+        }
+    progress(params, cv::format("camera: f = %.2f, center (%.2f, %.2f), rays within %.2f px",
+                                camera.f, camera.center.x(), camera.center.y(), result.rayDeviation));
+    return result;
+}
+
+}  // namespace omnipara
+}  // namespace cv

@@ -1,0 +1,233 @@
+// calibrateFromPictures, the one call from pictures to a camera: its refusals (bad input, a
+// blank picture, a flat photograph), the distorted render against its truth, the real pictures
+// of ../shared/real against their chessboard reference, and distortionMonotonicRadius, the
+// one definition of where a distortion stops being one-to-one.
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/omnipara.hpp>
+
+namespace {
+
+namespace op = cv::omnipara;
+
+const std::string kData = OMNIPARA_DATA_DIR;
+const std::string kReal = OMNIPARA_REAL_DIR;
+
+/// Expects fn to throw a cv::Exception whose message holds `what`.
+template <typename Fn>
+void expectRefusal(Fn fn, const std::string& what)
+{
+    try
+    {
+        fn();
+        ADD_FAILURE() << "no exception; expected one that says '" << what << "'";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.err.find(what), std::string::npos) << e.err;
+        EXPECT_EQ(e.err.find('\n'), std::string::npos) << "more than one line: " << e.err;
+    }
+}
+
+/// The RMS distance in pixels between where two cameras put the rays 30 to 95 degrees off
+/// the axis (every degree, every 2 degrees of azimuth), as compare_to_reference.py measures.
+double rayDistance(const cv::Matx33d& Ka, const cv::Mat& Da, double xia, const cv::Matx33d& Kb,
+                   const cv::Mat& Db, double xib)
+{
+    std::vector<cv::Vec3d> rays;
+    for (int theta = 30; theta <= 95; ++theta)
+        for (int phi = 0; phi < 360; phi += 2)
+        {
+            const double t = theta * CV_PI / 180, p = phi * CV_PI / 180;
+            rays.emplace_back(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
+        }
+    std::vector<cv::Point2d> a, b;
+    op::projectPoints(rays, a, Ka, Da, xia);
+    op::projectPoints(rays, b, Kb, Db, xib);
+    double sum2 = 0;
+    for (size_t i = 0; i < rays.size(); ++i)
+        sum2 += std::pow(cv::norm(a[i] - b[i]), 2);
+    return std::sqrt(sum2 / rays.size());
+}
+
+op::PictureCalibrationParams fullModel()
+{
+    op::PictureCalibrationParams params;
+    params.flags |= op::CALIB_RADIAL_DISTORTION | op::CALIB_TANGENTIAL_DISTORTION;
+    return params;
+}
+
+}  // namespace
+
+TEST(CalibrateFromPictures, RefusesBadInputWithOneLine)
+{
+    const cv::Mat grey(64, 64, CV_8UC1, cv::Scalar(0));
+    expectRefusal([] { op::calibrateFromPictures(std::vector<cv::Mat>()); }, "no picture");
+    expectRefusal([] { op::calibrateFromPictures(std::vector<cv::Mat>{cv::Mat()}); }, "empty");
+    expectRefusal([] { op::calibrateFromPictures(std::vector<cv::Mat>{cv::Mat(64, 64, CV_16UC1)}); },
+                  "not CV_8UC1 or CV_8UC3");
+    expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey, cv::Mat(64, 32, CV_8UC1)}); },
+                  "one size");
+    expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey}, cv::Mat(32, 32, CV_8UC1)); },
+                  "mask");
+    op::PictureCalibrationParams params;
+    params.flags = op::CALIB_ROBUST;
+    expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey}, cv::noArray(), params); },
+                  "flags may hold only");
+    params.flags = op::CALIB_ESTIMATE_XI | op::CALIB_RADIAL_DISTORTION;
+    expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey}, cv::noArray(), params); },
+                  "not both");
+    params = op::PictureCalibrationParams();
+    params.passes = 3;
+    expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey}, cv::noArray(), params); },
+                  "passes");
+}
+
+TEST(CalibrateFromPictures, RefusesABlankPicture)
+{
+    expectRefusal([] {
+        op::calibrateFromPictures(std::vector<cv::Mat>{cv::Mat(480, 640, CV_8UC1, cv::Scalar(128))});
+    }, "line images found");
+}
+
+TEST(CalibrateFromPictures, RefusesAFlatPhotograph)
+{
+    // What a perspective camera takes of a tiled floor: two families of straight dark bars
+    // converging to two vanishing points. Straight line images fit no paracatadioptric camera
+    // with a believable center and horizon.
+    cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(190));
+    const cv::Point2d vanishing[2] = {cv::Point2d(-900, -250), cv::Point2d(1500, -300)};
+    for (const cv::Point2d& v : vanishing)
+        for (int k = -12; k <= 12; ++k)
+        {
+            const double angle = std::atan2(240 - v.y, 320 - v.x) + k * 0.035;
+            const cv::Point2d far = v + 4000 * cv::Point2d(std::cos(angle), std::sin(angle));
+            cv::line(flat, cv::Point(static_cast<int>(v.x * 16), static_cast<int>(v.y * 16)),
+                     cv::Point(static_cast<int>(far.x * 16), static_cast<int>(far.y * 16)),
+                     cv::Scalar(40), 3, cv::LINE_AA, 4);
+        }
+    cv::GaussianBlur(flat, flat, cv::Size(), 0.8);
+    for (const op::PictureCalibrationParams& params : {op::PictureCalibrationParams(), fullModel()})
+        expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{flat}, cv::noArray(), params); },
+                      "calibrateFromPictures");
+}
+
+TEST(CalibrateFromPictures, ReportsEveryLineImageWithItsPicture)
+{
+    std::vector<cv::Mat> images;
+    for (int i = 0; i < 2; ++i)
+        images.push_back(cv::imread(kData + "/render/table1/grid_clean_" + std::to_string(i) + ".png",
+                                    cv::IMREAD_GRAYSCALE));
+    const op::PictureCalibration c = op::calibrateFromPictures(images);
+    ASSERT_GE(c.lineImages.size(), 10u);
+    ASSERT_EQ(c.pictureOf.size(), c.lineImages.size());
+    ASSERT_EQ(c.inliers.size(), c.lineImages.size());
+    EXPECT_EQ(c.imageSize, images[0].size());
+    int kept[2] = {0, 0};
+    for (size_t k = 0; k < c.pictureOf.size(); ++k)
+    {
+        ASSERT_TRUE(c.pictureOf[k] == 0 || c.pictureOf[k] == 1);
+        kept[c.pictureOf[k]] += c.inliers[k];
+        EXPECT_EQ(c.lineImages[k].type(), CV_64FC2);
+    }
+    EXPECT_GE(kept[0], 5);
+    EXPECT_GE(kept[1], 5);
+    ASSERT_EQ(c.stdDeviations.total(), 10u);
+    EXPECT_GT(c.stdDeviations.at<double>(0), 0);
+    EXPECT_EQ(c.stdDeviations.at<double>(6), 0);  // k1 is fixed in the ideal model
+    EXPECT_GT(c.rayDeviation, 0);
+    // Each picture alone against the pooled camera, in pixels and in its own deviations.
+    ASSERT_EQ(c.pictureRayDistance.size(), 2u);
+    ASSERT_EQ(c.pictureRayDeviation.size(), 2u);
+    for (int i = 0; i < 2; ++i)
+    {
+        EXPECT_GE(c.pictureRayDistance[i], 0);
+        EXPECT_LT(c.pictureRayDistance[i], 1.0);
+        EXPECT_GT(c.pictureRayDeviation[i], c.rayDeviation);  // one picture knows less than two
+    }
+}
+
+TEST(CalibrateFromPictures, TheDistortedRenderWithItsDistortion)
+{
+    // The room through a lens with k1 = -0.06 (data/render/detect_room_distorted): the camera
+    // with the radial distortion, from one call, against the render's truth.
+    const std::string name = kData + "/render/detect_room_distorted";
+    const cv::Mat image = cv::imread(name + ".png", cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(image.empty());
+    cv::FileStorage fs(name + ".yml.gz", cv::FileStorage::READ);
+    cv::Mat K, D;
+    fs["camera_matrix"] >> K;
+    fs["distortion_coefficients"] >> D;
+    const double xi = static_cast<double>(fs["xi"]);
+    op::PictureCalibrationParams params;
+    params.flags |= op::CALIB_RADIAL_DISTORTION;
+    const op::PictureCalibration c = op::calibrateFromPictures(std::vector<cv::Mat>{image},
+                                                               cv::noArray(), params);
+    // Where the model is right, the stated deviation covers the error (omnipara_calibrate's
+    // tests hold f, the center and the straightness of the unwarped edges on this render).
+    const double error = rayDistance(c.K, c.D, c.xi, cv::Matx33d(K), D, xi);
+    EXPECT_LT(error, 3 * c.rayDeviation) << "rays " << error << " px from the truth, stated "
+                                         << c.rayDeviation;
+    EXPECT_LT(c.rayDeviation, 0.01 * cv::Matx33d(K)(1, 1));  // 1 % of the horizon radius 2f
+}
+
+TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
+{
+    const cv::Mat a = cv::imread(kReal + "/img_para_002.png", cv::IMREAD_GRAYSCALE);
+    const cv::Mat b = cv::imread(kReal + "/img_para_005.png", cv::IMREAD_GRAYSCALE);
+    cv::FileStorage fs(kReal + "/img_para_chessboard_reference.yml", cv::FileStorage::READ);
+    if (a.empty() || b.empty() || !fs.isOpened())
+        GTEST_SKIP() << "the real pictures are not in " << kReal;
+    cv::Mat Kr, Dr;
+    fs["camera_matrix"] >> Kr;
+    fs["distortion_coefficients"] >> Dr;
+    const double xir = static_cast<double>(fs["xi"]);
+    const auto error = [&](const op::PictureCalibration& c) {
+        return rayDistance(c.K, c.D, c.xi, cv::Matx33d(Kr), Dr.reshape(1, 1), xir);
+    };
+    // Each picture alone, and both pooled, with the full model that real devices need. The
+    // rays land 4.0 and 11.0 px from the chessboard's from one picture each, 4.7 px pooled:
+    // these bounds catch the collapse along the valley of f and k1 (19.6 and 23.9 px), not
+    // the targets (3 px alone, 2.5 pooled), which the pipeline does not reach yet.
+    const op::PictureCalibration alone[2] = {
+            op::calibrateFromPictures(std::vector<cv::Mat>{a}, cv::noArray(), fullModel()),
+            op::calibrateFromPictures(std::vector<cv::Mat>{b}, cv::noArray(), fullModel())};
+    const op::PictureCalibration pooled =
+            op::calibrateFromPictures(std::vector<cv::Mat>{a, b}, cv::noArray(), fullModel());
+    const double errors[2] = {error(alone[0]), error(alone[1])};
+    for (int i = 0; i < 2; ++i)
+        EXPECT_LT(errors[i], 15.0) << "picture " << i;
+    EXPECT_LT(error(pooled), 7.0);
+    // Pooling helps: the two pictures together land no further than they do alone on average.
+    EXPECT_LT(error(pooled), 0.5 * (errors[0] + errors[1]));
+    const cv::Point2d reference(Kr.at<double>(0, 2), Kr.at<double>(1, 2));
+    EXPECT_LT(cv::norm(cv::Point2d(pooled.K(0, 2), pooled.K(1, 2)) - reference), 3.5);
+}
+
+TEST(DistortionMonotonicRadius, IsWhereTheRadialMapStopsIncreasing)
+{
+    const double inf = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(op::distortionMonotonicRadius(cv::noArray()), inf);
+    EXPECT_EQ(op::distortionMonotonicRadius(cv::Vec4d(0.1, 0.01, 0, 0)), inf);
+    // k2 = 0: 1 + 3 k1 r^2 = 0.
+    EXPECT_NEAR(op::distortionMonotonicRadius(cv::Vec4d(-0.1, 0, 0.01, 0.01)), std::sqrt(1 / 0.3), 1e-12);
+    // A real device's (the chessboard reference): k1 < 0, k2 > 0, and the quadratic in r^2
+    // 1 + 3 k1 t + 5 k2 t^2 has no positive root.
+    EXPECT_EQ(op::distortionMonotonicRadius(cv::Vec4f(-0.0637f, 0.0042f, 0, 0)), inf);
+    // The derivative of r (1 + k1 r^2 + k2 r^4) changes sign there, and not before.
+    const double k1 = -0.3, k2 = 0.02;
+    const double r = op::distortionMonotonicRadius(cv::Vec4d(k1, k2, 0, 0));
+    const auto slope = [&](double x) { return 1 + 3 * k1 * x * x + 5 * k2 * x * x * x * x; };
+    EXPECT_NEAR(slope(r), 0, 1e-12);
+    for (double x = 0; x < r; x += r / 100)
+        EXPECT_GT(slope(x), 0) << x;
+    EXPECT_LT(slope(1.01 * r), 0);
+    EXPECT_THROW(op::distortionMonotonicRadius(cv::Vec3d(0, 0, 0)), cv::Exception);
+    EXPECT_THROW(op::distortionMonotonicRadius(cv::Vec4d(NAN, 0, 0, 0)), cv::Exception);
+}
