@@ -220,12 +220,9 @@ TEST(DistortedRender, FromTheTrueEdgesTheDistortionModelRecoversTheCameraAndTheI
 
 TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
 {
-    // omnipara_calibrate --image --distortion=radial on the render. Measured: f 182.03 +- 1.49
-    // (truth 180), k1 -0.082 +- 0.016 (truth -0.06), center 0.47 px off; the ideal model gives
-    // f 172.5. f and k1 are strongly correlated from line images (README, "Calibrating real
-    // devices"). The true edges unwarped with the radial camera are straight to 0.059 px RMS,
-    // with the ideal one to 0.227 px (before the detector corrected thin stripes: 0.264 and
-    // 0.234 px, its edges were 0.4 px off the true ones here).
+    // omnipara_calibrate --image --distortion=radial on the render (truth f = 180, k1 = -0.06);
+    // the ideal model gives f 172.5. f and k1 are strongly correlated from line images (README,
+    // "Calibrating real devices").
     const DistortedRender& r = distortedRender();
     double fTrue, aspect, skew;
     cv::Point2d cTrue;
@@ -262,8 +259,19 @@ TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
     double fi;
     op::decomposeCameraMatrix(Ki, fi, c, aspect, skew);
     EXPECT_LT(std::abs(f - fTrue), 0.5 * std::abs(fi - fTrue)) << f << " against the ideal " << fi;
-    cv::FileStorage a(camera, cv::FileStorage::READ), b(idealCamera, cv::FileStorage::READ);
-    EXPECT_LT(static_cast<double>(a["rms"]), 0.9 * static_cast<double>(b["rms"]));
+    // The radial camera fits its line images better than the best ideal camera fits the same
+    // line images.
+    op::PictureCalibrationParams params;
+    params.flags |= op::CALIB_RADIAL_DISTORTION;
+    const op::PictureCalibration radial = op::calibrateFromPictures(std::vector<cv::Mat>{r.image},
+                                                                    cv::noArray(), params);
+    std::vector<cv::Mat> kept;
+    for (size_t i = 0; i < radial.lineImages.size(); ++i)
+        if (radial.inliers[i])
+            kept.push_back(radial.lineImages[i]);
+    cv::Matx33d Kkept;
+    const double idealRms = op::calibrateParacatadioptric(kept, Kkept);
+    EXPECT_LT(radial.rms, 0.9 * idealRms) << "radial " << radial.rms << ", ideal " << idealRms;
     // What a user sees: straight edges in the unwarped views.
     const double straightness = straightnessRms(r, cv::Matx33d(K), D, xi);
     const double idealStraightness = straightnessRms(r, cv::Matx33d(Ki), cv::Mat(), 1.0);

@@ -191,22 +191,28 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     const auto error = [&](const op::PictureCalibration& c) {
         return rayDistance(c.K, c.D, c.xi, cv::Matx33d(Kr), Dr.reshape(1, 1), xir);
     };
-    // Each picture alone, and both pooled, with the full model that real devices need. The
-    // rays land 4.0 and 11.0 px from the chessboard's from one picture each, 4.7 px pooled:
-    // these bounds catch the collapse along the valley of f and k1 (19.6 and 23.9 px), not
-    // the targets (3 px alone, 2.5 pooled), which the pipeline does not reach yet.
+    // Each picture alone, and both pooled, with the full model. The rays land 3.65 and 3.34 px
+    // from the chessboard's from one picture each, 3.31 px pooled, the centers 3.59, 1.78 and
+    // 2.89 px off. These bounds are the targets' neighbours, not the targets (3 px
+    // alone, 2.5 pooled, which the pipeline does not reach yet): they catch the collapse along
+    // the valley of f and k1 (19.6 and 23.9 px) and a center inherited from a wrong ideal
+    // camera (img_para_005 alone: 8.9 px).
     const op::PictureCalibration alone[2] = {
             op::calibrateFromPictures(std::vector<cv::Mat>{a}, cv::noArray(), fullModel()),
             op::calibrateFromPictures(std::vector<cv::Mat>{b}, cv::noArray(), fullModel())};
     const op::PictureCalibration pooled =
             op::calibrateFromPictures(std::vector<cv::Mat>{a, b}, cv::noArray(), fullModel());
     const double errors[2] = {error(alone[0]), error(alone[1])};
+    const cv::Point2d reference(Kr.at<double>(0, 2), Kr.at<double>(1, 2));
     for (int i = 0; i < 2; ++i)
-        EXPECT_LT(errors[i], 15.0) << "picture " << i;
-    EXPECT_LT(error(pooled), 7.0);
+    {
+        EXPECT_LT(errors[i], 5.0) << "picture " << i;
+        EXPECT_LT(cv::norm(cv::Point2d(alone[i].K(0, 2), alone[i].K(1, 2)) - reference), 5.0)
+                << "picture " << i;
+    }
+    EXPECT_LT(error(pooled), 4.5);
     // Pooling helps: the two pictures together land no further than they do alone on average.
     EXPECT_LT(error(pooled), 0.5 * (errors[0] + errors[1]));
-    const cv::Point2d reference(Kr.at<double>(0, 2), Kr.at<double>(1, 2));
     EXPECT_LT(cv::norm(cv::Point2d(pooled.K(0, 2), pooled.K(1, 2)) - reference), 3.5);
 }
 

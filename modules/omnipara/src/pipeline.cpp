@@ -29,9 +29,10 @@ using Model = detail::ParacatadioptricModel<double>;
 
 const int kModelFlags = CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW | CALIB_ESTIMATE_XI |
                         CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION;
-const int kExtendedFlags = CALIB_ESTIMATE_XI | CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION;
 const char* const kFunction = "calibrateFromPictures";
 const TermCriteria kCriteria(TermCriteria::COUNT + TermCriteria::EPS, 100, 1e-10);
+/// Detections with the distorted camera, each followed by its refinement over every set.
+const int kDistortedPasses = 3;
 
 /// The directions of PictureCalibration::rayDeviation: 30 to 95 degrees off the axis every
 /// degree, every 2 degrees of azimuth.
@@ -194,18 +195,6 @@ detail::Intrinsics idealCalibration(const std::vector<Points2d>& sets, int flags
     return detail::Intrinsics::fromCameraMatrix(K, kFunction);
 }
 
-/// Which sets the camera explains: the robust calibration's tests against a given camera.
-std::vector<bool> acceptedBy(const std::vector<Points2d>& sets, const detail::Intrinsics& camera,
-                             const detail::InlierTest& test)
-{
-    const std::vector<detail::SetCosts> costs = detail::setCosts(sets, camera);
-    std::vector<bool> accepted(sets.size());
-    for (size_t i = 0; i < sets.size(); ++i)
-        accepted[i] = test.acceptsCircle(costs[i].circle, sets[i].size()) &&
-                      test.acceptsInvariant(costs[i].lineImage - costs[i].circle);
-    return accepted;
-}
-
 /// The robust refinement of `free` from `start` over the sets `inliers` marks, the others
 /// tested for readmission.
 detail::MaskedRefinement refineFrom(const std::vector<Points2d>& sets, std::vector<bool> inliers,
@@ -218,6 +207,34 @@ detail::MaskedRefinement refineFrom(const std::vector<Points2d>& sets, std::vect
     detail::InlierTest test;
     test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
     return detail::refineRobustly(sets, inliers, start, free, kCriteria, test);
+}
+
+/// The mean center of the mirror's rim over the pictures where detectMirrorBoundary finds
+/// it, or NaN when it finds none or the rim's center lies further than a tenth of the horizon's
+/// radius from the camera's (another circle than the rim).
+Eigen::Vector2d rimCenter(const std::vector<Mat>& greys, const Mat& mask,
+                          const detail::Intrinsics& camera)
+{
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int found = 0;
+    for (const Mat& grey : greys)
+    {
+        try
+        {
+            const Vec3d rim = detectMirrorBoundary(grey, mask);
+            sum += Eigen::Vector2d(rim[0], rim[1]);
+            ++found;
+        }
+        catch (const cv::Exception&)
+        {
+            // No rim in this picture (cropped, or a mask without one): the others decide.
+        }
+    }
+    const Eigen::Vector2d nan = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+    if (found == 0)
+        return nan;
+    const Eigen::Vector2d center = sum / found;
+    return (center - camera.center).norm() <= 0.1 * 2 * camera.f ? center : nan;
 }
 
 /// Refuses a camera that is not believable, with one line.
@@ -333,10 +350,26 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
                                                                     refined.inliers.end(), true)),
                                         static_cast<int>(sets.size())));
             camera = refined.bundle.intrinsics;
-            sets = detectAll(greys, usable, &camera, params, owner, "detection with the distorted camera");
-            detail::InlierTest test;
-            test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
-            refined = refineFrom(sets, acceptedBy(sets, camera, test), camera, free);
+            const Eigen::Vector2d rim = rimCenter(greys, usable, camera);
+            if (rim.allFinite())
+            {
+                progress(params, cv::format("the mirror's rim centered at (%.2f, %.2f): the start "
+                                            "of the center", rim.x(), rim.y()));
+                camera.center = rim;
+            }
+            for (int pass = 0; pass < kDistortedPasses; ++pass)
+            {
+                sets = detectAll(greys, usable, &camera, params, owner,
+                                 "detection with the distorted camera");
+                detail::InlierTest test;
+                test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
+                refined = detail::refineMasked(sets, std::vector<bool>(sets.size(), true), camera,
+                                               free, kCriteria, test.huberThreshold());
+                camera = refined.bundle.intrinsics;
+                progress(params, cv::format("distorted camera: f = %.2f, center (%.2f, %.2f), "
+                                            "k1 = %.4f", camera.f, camera.center.x(),
+                                            camera.center.y(), camera.distortion[0]));
+            }
         }
     }
     catch (const cv::Exception& e)

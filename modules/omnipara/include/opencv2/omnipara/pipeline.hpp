@@ -29,10 +29,12 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibrationParams
     and 0), and any of CALIB_RADIAL_DISTORTION, CALIB_TANGENTIAL_DISTORTION and
     CALIB_ESTIMATE_XI (not xi with the radial distortion, which line images cannot tell apart;
     see calibrateParacatadioptric). CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION, all
-    four coefficients of cv::omnidir's model, suits real devices. Other flags throw. */
+    four coefficients of cv::omnidir's model, or CALIB_RADIAL_DISTORTION alone suit real
+    devices (README, "Calibrating from pictures", compares them). Other flags throw. */
     CV_PROP_RW int flags;
-    /** @brief Detections with a camera after the first one without: 1 or 2. The ideal model
-    takes this many; a model with distortion or xi takes one more, with the distorted camera. */
+    /** @brief Detection passes of the ideal camera: 1 (without a camera only) or 2 (the
+    default: again with the rough camera). A model with distortion or xi adds three with the
+    distorted camera. */
     CV_PROP_RW int passes;
     /** @brief Print one line on stderr per stage and picture (the work takes seconds per
     picture). */
@@ -66,7 +68,9 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibration
     each. */
     CV_PROP std::vector<Mat> lineImages;
     CV_PROP std::vector<int> pictureOf;  //!< per line image, the index of its picture
-    CV_PROP std::vector<uchar> inliers;  //!< per line image, 1 when the calibration kept it
+    /** @brief Per line image, 1 when the calibration kept it. With distortion or xi, every set
+    of the last detection is kept (the detection with the camera returns only sets that fit it). */
+    CV_PROP std::vector<uchar> inliers;
     /** @brief With two or more pictures, per picture: the RMS distance in pixels, over the
     directions of rayDeviation, between where the camera calibrated from that picture's kept
     line images alone and the pooled camera put the rays. Empty for one picture. */
@@ -82,15 +86,23 @@ detected, rejected where they are no line images, and refined to the maximum-lik
 The stages:
 1. detectLineImages without a camera in every picture, and calibrateParacatadioptric of the
    ideal model with CALIB_ROBUST on the pooled sets: a rough camera.
-2. Detection again with the rough camera (arcs grow and join), and the robust ideal calibration
-   again; `passes` times.
-3. With distortion or xi in the model: the sets that the ideal camera kept are refined with
-   the free parameters from the ideal camera, the rejected sets are retested against the
-   distorted camera and readmitted where they fit it, then the pictures are detected once more
-   with the distorted camera and the kept sets refined again.
+2. With passes = 2, detection again with the rough camera (arcs grow and join), and the robust
+   ideal calibration again.
+3. With distortion or xi in the model: the free parameters are refined from the ideal camera
+   over the sets that it kept, the rejected sets retested against the distorted camera and
+   readmitted where they fit it. The center then starts from the mirror's rim
+   (detectMirrorBoundary, averaged over the pictures where it is found, when it lies within a
+   tenth of the horizon's radius of the line images' center), and three times the pictures
+   are detected with the distorted camera and every set returned refines it (Huber's loss).
+   Detection with a camera keeps only the sets that fit that camera's line images, so a
+   camera's errors are self-consistent: the line images of one real picture move a center
+   started a few pixels off by less than a pixel, and the ideal camera's center can be several
+   pixels off where the rim's is not.
 
 The deviations are those of a covariance that treats each line image as one measurement (see
-PictureCalibration::stdDeviations). With checkPlausibility, a camera that is not believable
+PictureCalibration::stdDeviations). They do not include what the start and the detection do to
+the estimate, and on real pictures they are several times smaller than its distance from a
+chessboard calibration (README, "Calibrating from pictures"). With checkPlausibility, a camera that is not believable
 throws cv::Exception (Error::StsNoConv) with one line that says why, rather than being
 returned: a mirror center outside the image, a horizon (the rays 90 degrees off the axis)
 larger than the picture's diagonal or smaller than a twentieth of its smaller side, a
