@@ -10,8 +10,9 @@
 // The line images come from --points (a cv::FileStorage file with a sequence `lines` of
 // Nx2 matrices and optionally `groups`, one label per line; or a ground-truth file of
 // omnipara_render, whose `edges` carry `points`), or else are detected in the picture. Without
-// labels they are grouped into parallel sets automatically (--sets keeps those of the plane
-// when other planes' lines are in view). --calibrate first calibrates the camera from the
+// labels they are grouped into parallel sets automatically; when more than two sets are found,
+// --sets must name the plane's (the program refuses, suggesting the two largest across the
+// mirror axis), and sets that do not fit one plane are refused. --calibrate first calibrates the camera from the
 // picture's own line images and writes it to --camera. With --steps the pictures of
 // Fig. 5 b-f are written as PREFIX_b_circles.png ... PREFIX_f_rectified.png.
 #include <algorithm>
@@ -53,6 +54,27 @@ const char* const kKeys =
         "{calibrate      |         | calibrate the camera from the picture's detected line images "
         "first (robustly, aspect 1, no skew) and write it to --camera }"
         "{closed-form    |         | the paper's closed form alone (no maximum-likelihood refinement) }";
+
+/// The RMS distance in pixels of the points to the line images that the plane's vanishing
+/// points constrain above which the sets are refused as not one plane's.
+const double kMaxPlaneRms = 5.0;
+
+/// The two largest sets whose directions lie within 10 degrees of the plane across the mirror
+/// axis (the floor or ceiling of a camera whose axis is vertical), as " (the largest across
+/// the mirror axis: --sets=A,B)", or "" when there are not two.
+std::string suggestedSets(const cv::Mat& groups, const cv::Mat& directions)
+{
+    std::vector<std::pair<int, int>> across;  // (count, set)
+    for (int s = 0; s < directions.rows; ++s)
+        if (std::abs(directions.at<cv::Vec3d>(s)[2]) < std::sin(10 * CV_PI / 180))
+            across.emplace_back(cv::countNonZero(groups == s), s);
+    if (across.size() < 2)
+        return "";
+    std::sort(across.rbegin(), across.rend());
+    const int a = std::min(across[0].second, across[1].second);
+    const int b = std::max(across[0].second, across[1].second);
+    return cv::format(" (the largest across the mirror axis: --sets=%d,%d)", a, b);
+}
 
 cv::Size parseSize(const std::string& s)
 {
@@ -359,6 +381,10 @@ int run(const cv::CommandLineParser& parser)
             throw std::runtime_error(cv::format("found %d set(s) of parallel line images; two "
                                                 "are needed", count));
         const std::string sets = parser.get<std::string>("sets");
+        if (sets.empty() && count > 2)
+            throw std::runtime_error(cv::format("found %d sets of parallel line images, more than "
+                                                "one plane's: name the plane's two with --sets%s",
+                                                count, suggestedSets(groups, directions).c_str()));
         if (!sets.empty())
         {
             std::vector<int> keep;
@@ -397,6 +423,10 @@ int run(const cv::CommandLineParser& parser)
         std::printf("standard deviation of the normal: %.4f deg\n",
                     cv::norm(stdDev) * 180 / CV_PI);
     std::printf("rms distance of the points to their line images: %.4f px\n", rms);
+    if (!(rms <= kMaxPlaneRms))
+        throw std::runtime_error(cv::format("the line images do not fit one plane's two directions "
+                                            "(rms %.1f px): choose the plane's sets with --sets",
+                                            rms));
 
     // The sets on the plane, measured in it: their directions from the vanishing points, the
     // angles between them, and each line's offset across its direction (in units of the

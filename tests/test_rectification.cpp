@@ -1128,14 +1128,10 @@ TEST(RectifyRealPictures, CorridorCeilingTilesMeetAtRightAngles)
         if (gray.empty())
             GTEST_SKIP() << dir << "/" << name << " is not there";
         SCOPED_TRACE(name);
-        const int flags = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW | op::CALIB_ROBUST;
-        const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10);
-        std::vector<cv::Mat> lines;
-        op::detectLineImages(gray, cv::noArray(), lines);
-        cv::Matx33d K;
-        op::calibrateParacatadioptric(lines, K, flags, criteria);
-        op::detectLineImages(gray, cv::noArray(), lines, K);
-        op::calibrateParacatadioptric(lines, K, flags, criteria);
+        // The ideal camera and the line images of its last detection.
+        const op::PictureCalibration calibration = op::calibrateFromPictures(std::vector<cv::Mat>{gray});
+        const cv::Matx33d K = calibration.K;
+        const std::vector<cv::Mat>& lines = calibration.lineImages;
 
         cv::Mat groups, directions;
         const int count = op::groupParallelLineImages(lines, K, groups, directions);
@@ -1176,6 +1172,36 @@ TEST(RectifyRealPictures, CorridorCeilingTilesMeetAtRightAngles)
                     name.c_str(), std::acos(std::abs(normal.at<double>(2))) * 180 / CV_PI,
                     cv::norm(stdDev) * 180 / CV_PI, std::min(angle, 180 - angle), viewAngle);
     }
+}
+
+TEST(OmniparaRectify, OnARealPictureAsksForThePlanesSetsAndRectifiesTheOnesItSuggests)
+{
+    // The corridor of img_para_002.png holds the lines of several planes: without --sets the
+    // program refuses in one line and names the two largest sets across the mirror axis, the
+    // floor's tile joints, whose plane is then found across the axis.
+    const std::string picture = std::string(OMNIPARA_REAL_DIR) + "/img_para_002.png";
+    if (cv::imread(picture, cv::IMREAD_GRAYSCALE).empty())
+        GTEST_SKIP() << picture << " is not there";
+    const std::string camera = tempPath("camera.yml"), output = tempPath("floor.png");
+    const std::string args = "--image=" + picture + " --camera=" + camera + " --output=" + output;
+    const SampleRun refused = runRectify(args + " --calibrate");
+    EXPECT_NE(refused.status, 0);
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    const size_t at = refused.err.find("--sets=");
+    ASSERT_NE(at, std::string::npos) << refused.err;
+    int a = -1, b = -1;
+    ASSERT_EQ(std::sscanf(refused.err.c_str() + at, "--sets=%d,%d", &a, &b), 2) << refused.err;
+    EXPECT_TRUE(cv::imread(output).empty()) << "a refused run wrote the rectified view";
+
+    const SampleRun run = runRectify(args + cv::format(" --sets=%d,%d", a, b));
+    ASSERT_EQ(run.status, 0) << run.err;
+    const size_t n = run.out.find("plane normal (");
+    ASSERT_NE(n, std::string::npos) << run.out;
+    cv::Vec3d normal;
+    ASSERT_EQ(std::sscanf(run.out.c_str() + n, "plane normal (%lf, %lf, %lf)", &normal[0],
+                          &normal[1], &normal[2]), 3);
+    EXPECT_LT(std::acos(std::abs(normal[2])) * 180 / CV_PI, 3.0) << normal;
+    EXPECT_FALSE(cv::imread(output).empty());
 }
 
 }  // namespace
