@@ -191,29 +191,39 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     const auto error = [&](const op::PictureCalibration& c) {
         return rayDistance(c.K, c.D, c.xi, cv::Matx33d(Kr), Dr.reshape(1, 1), xir);
     };
-    // Each picture alone, and both pooled, with the full model. The rays land 3.65 and 3.34 px
-    // from the chessboard's from one picture each, 3.31 px pooled, the centers 3.59, 1.78 and
-    // 2.89 px off. These bounds are the targets' neighbours, not the targets (3 px
-    // alone, 2.5 pooled, which the pipeline does not reach yet): they catch the collapse along
-    // the valley of f and k1 (19.6 and 23.9 px) and a center inherited from a wrong ideal
-    // camera (img_para_005 alone: 8.9 px).
-    const op::PictureCalibration alone[2] = {
-            op::calibrateFromPictures(std::vector<cv::Mat>{a}, cv::noArray(), fullModel()),
-            op::calibrateFromPictures(std::vector<cv::Mat>{b}, cv::noArray(), fullModel())};
-    const op::PictureCalibration pooled =
-            op::calibrateFromPictures(std::vector<cv::Mat>{a, b}, cv::noArray(), fullModel());
-    const double errors[2] = {error(alone[0]), error(alone[1])};
+    // Each picture alone and both pooled, with the radial model that the README recommends
+    // for this camera: the rays land 3.40 and 4.13 px from the chessboard's from one picture
+    // each, 2.20 px pooled, the centers 2.60, 2.55 and 2.06 px off; with the full model 3.67
+    // and 4.01 px, centers 2.98 and 2.47 px. These bounds are not the targets (3 px
+    // alone, 2.5 pooled, which the pipeline does not reach yet): they catch the collapse
+    // along the valley of f and k1 (19.6 and 23.9 px before the staged refinement) and a
+    // center inherited from a wrong ideal camera (img_para_005 alone: 8.9 px before the rim).
+    op::PictureCalibrationParams radial;
+    radial.flags |= op::CALIB_RADIAL_DISTORTION;
     const cv::Point2d reference(Kr.at<double>(0, 2), Kr.at<double>(1, 2));
+    const auto centerError = [&](const op::PictureCalibration& c) {
+        return cv::norm(cv::Point2d(c.K(0, 2), c.K(1, 2)) - reference);
+    };
+    double errors[2];
     for (int i = 0; i < 2; ++i)
     {
-        EXPECT_LT(errors[i], 5.0) << "picture " << i;
-        EXPECT_LT(cv::norm(cv::Point2d(alone[i].K(0, 2), alone[i].K(1, 2)) - reference), 5.0)
-                << "picture " << i;
+        const cv::Mat& picture = i == 0 ? a : b;
+        for (const op::PictureCalibrationParams& params : {radial, fullModel()})
+        {
+            const op::PictureCalibration c =
+                    op::calibrateFromPictures(std::vector<cv::Mat>{picture}, cv::noArray(), params);
+            EXPECT_LT(error(c), 5.0) << "picture " << i << ", flags " << params.flags;
+            EXPECT_LT(centerError(c), 5.0) << "picture " << i << ", flags " << params.flags;
+            if (params.flags == radial.flags)
+                errors[i] = error(c);
+        }
     }
-    EXPECT_LT(error(pooled), 4.5);
+    const op::PictureCalibration pooled =
+            op::calibrateFromPictures(std::vector<cv::Mat>{a, b}, cv::noArray(), radial);
+    EXPECT_LT(error(pooled), 3.5);
+    EXPECT_LT(centerError(pooled), 3.5);
     // Pooling helps: the two pictures together land no further than they do alone on average.
     EXPECT_LT(error(pooled), 0.5 * (errors[0] + errors[1]));
-    EXPECT_LT(cv::norm(cv::Point2d(pooled.K(0, 2), pooled.K(1, 2)) - reference), 3.5);
 }
 
 TEST(DistortionMonotonicRadius, IsWhereTheRadialMapStopsIncreasing)

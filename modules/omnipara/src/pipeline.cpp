@@ -33,6 +33,8 @@ const char* const kFunction = "calibrateFromPictures";
 const TermCriteria kCriteria(TermCriteria::COUNT + TermCriteria::EPS, 100, 1e-10);
 /// Detections with the distorted camera, each followed by its refinement over every set.
 const int kDistortedPasses = 3;
+/// The sets, the longest, from which the ideal camera that starts a distorted one is found.
+const size_t kMaxStartSets = 200;
 
 /// The directions of PictureCalibration::rayDeviation: 30 to 95 degrees off the axis every
 /// degree, every 2 degrees of azimuth.
@@ -171,42 +173,52 @@ std::vector<Mat> asMats(const std::vector<Points2d>& sets)
 }
 
 /// The robust calibration of the ideal model (calibrateParacatadioptric with CALIB_ROBUST):
-/// the camera, and which sets it kept.
-detail::Intrinsics idealCalibration(const std::vector<Points2d>& sets, int flags,
+/// the camera, and which sets it kept. With maxSets > 0 only the longest maxSets sets take
+/// part (the others are not kept): the cost of the robust calibration grows with the square
+/// of the sets, and a start for a distorted camera needs no more.
+detail::Intrinsics idealCalibration(const std::vector<Points2d>& sets, int flags, size_t maxSets,
                                     std::vector<bool>& inliers)
 {
+    std::vector<size_t> order(sets.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    if (maxSets > 0 && sets.size() > maxSets)
+    {
+        std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+            return sets[a].size() > sets[b].size();
+        });
+        order.resize(maxSets);
+        std::sort(order.begin(), order.end());
+    }
+    std::vector<Points2d> used;
+    for (size_t i : order)
+        used.push_back(sets[i]);
     Matx33d K;
     Mat mask;
     const int idealFlags = (flags & (CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW)) | CALIB_ROBUST;
     try
     {
-        calibrateParacatadioptric(asMats(sets), K, idealFlags, kCriteria, noArray(), noArray(),
+        calibrateParacatadioptric(asMats(used), K, idealFlags, kCriteria, noArray(), noArray(),
                                   mask);
     }
     catch (const cv::Exception& e)
     {
         CV_Error(Error::StsNoConv, cv::format("%s: the calibration of the ideal camera from %d "
                                               "line images failed: %s", kFunction,
-                                              static_cast<int>(sets.size()), e.err.c_str()));
+                                              static_cast<int>(used.size()), e.err.c_str()));
     }
     inliers.assign(sets.size(), false);
-    for (size_t i = 0; i < sets.size(); ++i)
-        inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
+    for (size_t k = 0; k < order.size(); ++k)
+        inliers[order[k]] = mask.at<uchar>(static_cast<int>(k)) != 0;
     return detail::Intrinsics::fromCameraMatrix(K, kFunction);
 }
 
-/// The robust refinement of `free` from `start` over the sets `inliers` marks, the others
-/// tested for readmission.
-detail::MaskedRefinement refineFrom(const std::vector<Points2d>& sets, std::vector<bool> inliers,
-                                    const detail::Intrinsics& start,
-                                    const detail::FreeIntrinsics& free)
+/// CALIB_ROBUST's Huber threshold for the noise of the sets' points.
+double huberThreshold(const std::vector<Points2d>& sets)
 {
-    if (std::count(inliers.begin(), inliers.end(), true) < 3)
-        CV_Error(Error::StsNoConv, cv::format("%s: fewer than 3 line images fit the camera",
-                                              kFunction));
     detail::InlierTest test;
     test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
-    return detail::refineRobustly(sets, inliers, start, free, kCriteria, test);
+    return test.huberThreshold();
 }
 
 /// The mean center of the mirror's rim over the pictures where detectMirrorBoundary finds
@@ -307,12 +319,14 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
                                                   "size %dx%d", kFunction, size.width, size.height));
     }
     const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(params.flags);
+    // The ideal camera of a distorted model is a start: from the longest sets only.
+    const size_t idealSets = free.extended() ? kMaxStartSets : 0;
 
     // Stages 1 and 2: the ideal camera.
     std::vector<int> owner;
     std::vector<bool> inliers;
     std::vector<Points2d> sets = detectAll(greys, usable, nullptr, params, owner, "detection");
-    detail::Intrinsics camera = idealCalibration(sets, params.flags, inliers);
+    detail::Intrinsics camera = idealCalibration(sets, params.flags, idealSets, inliers);
     progress(params, cv::format("ideal camera: f = %.2f, center (%.2f, %.2f), %d of %d line "
                                 "images kept", camera.f, camera.center.x(), camera.center.y(),
                                 static_cast<int>(std::count(inliers.begin(), inliers.end(), true)),
@@ -321,34 +335,24 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
     {
         sets = detectAll(greys, usable, &camera, params, owner,
                          "detection with the ideal camera");
-        camera = idealCalibration(sets, params.flags, inliers);
+        camera = idealCalibration(sets, params.flags, idealSets, inliers);
         progress(params, cv::format("ideal camera: f = %.2f, center (%.2f, %.2f), %d of %d line "
                                     "images kept", camera.f, camera.center.x(), camera.center.y(),
                                     static_cast<int>(std::count(inliers.begin(), inliers.end(), true)),
                                     static_cast<int>(sets.size())));
     }
 
-    // Stage 3: the free parameters from the ideal camera, then detection with the result.
+    // Stage 3: the free parameters from the ideal camera over the sets that it kept; for a
+    // distorted model, from there the detections with the distorted camera.
     detail::MaskedRefinement refined;
     try
     {
-        if (!free.extended())
-        {
-            // The robust calibration's own optimum, for its bundle and covariance.
-            detail::InlierTest test;
-            test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
-            refined = detail::refineMasked(sets, inliers, camera, free, kCriteria,
-                                           test.huberThreshold());
-        }
-        else
-            refined = refineFrom(sets, inliers, camera, free);
+        refined = detail::refineMasked(sets, inliers, camera, free, kCriteria, huberThreshold(sets));
         if (free.extended())
         {
-            progress(params, cv::format("distorted camera: f = %.2f, %d of %d line images kept",
+            progress(params, cv::format("distorted camera from the ideal one: f = %.2f, k1 = %.4f",
                                         refined.bundle.intrinsics.f,
-                                        static_cast<int>(std::count(refined.inliers.begin(),
-                                                                    refined.inliers.end(), true)),
-                                        static_cast<int>(sets.size())));
+                                        refined.bundle.intrinsics.distortion[0]));
             camera = refined.bundle.intrinsics;
             const Eigen::Vector2d rim = rimCenter(greys, usable, camera);
             if (rim.allFinite())
@@ -361,10 +365,8 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
             {
                 sets = detectAll(greys, usable, &camera, params, owner,
                                  "detection with the distorted camera");
-                detail::InlierTest test;
-                test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
                 refined = detail::refineMasked(sets, std::vector<bool>(sets.size(), true), camera,
-                                               free, kCriteria, test.huberThreshold());
+                                               free, kCriteria, huberThreshold(sets));
                 camera = refined.bundle.intrinsics;
                 progress(params, cv::format("distorted camera: f = %.2f, center (%.2f, %.2f), "
                                             "k1 = %.4f", camera.f, camera.center.x(),

@@ -88,9 +88,9 @@ The stages:
    ideal model with CALIB_ROBUST on the pooled sets: a rough camera.
 2. With passes = 2, detection again with the rough camera (arcs grow and join), and the robust
    ideal calibration again.
-3. With distortion or xi in the model: the free parameters are refined from the ideal camera
-   over the sets that it kept, the rejected sets retested against the distorted camera and
-   readmitted where they fit it. The center then starts from the mirror's rim
+3. The free parameters are refined from the ideal camera over the sets that it kept (Huber's
+   loss, as CALIB_ROBUST's refinement). With distortion or xi in the model, whose ideal camera
+   comes from the 200 longest sets only, the center then starts from the mirror's rim
    (detectMirrorBoundary, averaged over the pictures where it is found, when it lies within a
    tenth of the horizon's radius of the line images' center), and three times the pictures
    are detected with the distorted camera and every set returned refines it (Huber's loss).
@@ -102,9 +102,10 @@ The stages:
 The deviations are those of a covariance that treats each line image as one measurement (see
 PictureCalibration::stdDeviations). They do not include what the start and the detection do to
 the estimate, and on real pictures they are several times smaller than its distance from a
-chessboard calibration (README, "Calibrating from pictures"). With checkPlausibility, a camera that is not believable
-throws cv::Exception (Error::StsNoConv) with one line that says why, rather than being
-returned: a mirror center outside the image, a horizon (the rays 90 degrees off the axis)
+chessboard calibration (README, "Calibrating from pictures").
+
+With checkPlausibility, a camera that is not believable throws cv::Exception
+(Error::StsNoConv) with one line that says why, rather than being returned: a mirror center outside the image, a horizon (the rays 90 degrees off the axis)
 larger than the picture's diagonal or smaller than a twentieth of its smaller side, a
 distortion that is not one-to-one over the rays of the kept points (see
 distortionMonotonicRadius), or a rayDeviation above a twentieth of the horizon's radius (the
