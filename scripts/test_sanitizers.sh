@@ -46,9 +46,10 @@ export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 #   ...ReachesTheBoundWithFullDistortion on 40 points, which runs here.
 # - CalibrateFromPictures.TheRealPicturesAgainstTheirChessboard and ...TheDistortedRender-
 #   WithItsDistortion: the distorted pipeline on three whole pictures and on the room (25 s and
-#   5 s in the standard build); the distorted model's stages run here only as far as
-#   CalibrateFromPictures.RefusesAFlatPhotograph takes them. Likewise OmniparaRectify.OnAReal-
+#   5 s in the standard build), and ...RefusesAFlatPhotograph (a robust calibration of 69 sets
+#   of a dense grid, twice: 6 s in the standard build, over 14 minutes here). The refusals
+#   of bad input and of a blank picture run here. Likewise OmniparaRectify.OnAReal-
 #   Picture..., a real picture calibrated and rectified twice: the calibration runs here in the
 #   CalibrateFromPictures tests, --sets in OmniparaRectify.FailsWithOneLineOnBadInput.
-excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSix(Noisy)?GridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*|DistortedRender\.ThePipelineEstimatesTheDistortionWithinItsDeviations|RealPicture\.TheFullDistortionCameraFileIsUsedByOmnidirAsIs|DistortionCalibration\.ReachesTheBoundWithFullDistortionAtOnePixelOnDenseLines|CalibrateFromPictures\.TheRealPicturesAgainstTheirChessboard|CalibrateFromPictures\.TheDistortedRenderWithItsDistortion|OmniparaRectify\.OnARealPictureAsksForThePlanesSetsAndRectifiesTheOnesItSuggests)$'
+excluded='^(RobustCalibration\.KeepsEverythingOnCleanData|Calibration\.EscapesAFalseBasinOfTheFirstAspectEstimate|Pipeline\.CalibratesTheSix(Noisy)?GridRendersOfTable1|Pipeline\.CalibratesARealPictureStablyUnderSmallChangesOfTheDetector|OmniparaCalibrateImage\.WritesTheCameraAndOneOverlayAPicture|RectifyRealPictures\..*|Renders/DetectOnRender\.FindsTrueLineImagesThatCalibrate/(corridor|ceiling) .*|Real/DetectOnRealPicture\..*|DistortedRender\.ThePipelineEstimatesTheDistortionWithinItsDeviations|RealPicture\.TheFullDistortionCameraFileIsUsedByOmnidirAsIs|DistortionCalibration\.ReachesTheBoundWithFullDistortionAtOnePixelOnDenseLines|CalibrateFromPictures\.TheRealPicturesAgainstTheirChessboard|CalibrateFromPictures\.TheDistortedRenderWithItsDistortion|OmniparaRectify\.OnARealPictureAsksForThePlanesSetsAndRectifiesTheOnesItSuggests|CalibrateFromPictures\.RefusesAFlatPhotograph)$'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$excluded"

@@ -113,17 +113,20 @@ TEST(CalibrateFromPictures, RefusesAFlatPhotograph)
                      cv::Scalar(40), 3, cv::LINE_AA, 4);
         }
     cv::GaussianBlur(flat, flat, cv::Size(), 0.8);
+    // Refused on the rough camera already, whatever the model.
     for (const op::PictureCalibrationParams& params : {op::PictureCalibrationParams(), fullModel()})
         expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{flat}, cv::noArray(), params); },
-                      "calibrateFromPictures");
+                      "a flat photograph?");
 }
 
 TEST(CalibrateFromPictures, ReportsEveryLineImageWithItsPicture)
 {
-    std::vector<cv::Mat> images;
-    for (int i = 0; i < 2; ++i)
-        images.push_back(cv::imread(kData + "/render/table1/grid_clean_" + std::to_string(i) + ".png",
-                                    cv::IMREAD_GRAYSCALE));
+    // The paper's Fig. 5 scene and its mirror image: two pictures of one camera (its center is
+    // the picture's, which the flip keeps).
+    std::vector<cv::Mat> images(2);
+    images[0] = cv::imread(kData + "/render/ceiling.png", cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(images[0].empty());
+    cv::flip(images[0], images[1], 1);
     const op::PictureCalibration c = op::calibrateFromPictures(images);
     ASSERT_GE(c.lineImages.size(), 10u);
     ASSERT_EQ(c.pictureOf.size(), c.lineImages.size());

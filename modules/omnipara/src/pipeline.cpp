@@ -249,14 +249,17 @@ Eigen::Vector2d rimCenter(const std::vector<Mat>& greys, const Mat& mask,
     return (center - camera.center).norm() <= 0.1 * 2 * camera.f ? center : nan;
 }
 
-/// Refuses a camera that is not believable, with one line.
-void checkPlausible(const detail::MaskedRefinement& refined, Size imageSize, double rayDeviation)
+/// Throws one line saying why the camera is not believable.
+[[noreturn]] void refuse(const std::string& why)
 {
-    const detail::Intrinsics& c = refined.bundle.intrinsics;
-    const auto refuse = [](const std::string& why) {
-        CV_Error(Error::StsNoConv, cv::format("%s: not a believable paracatadioptric camera: %s",
-                                              kFunction, why.c_str()));
-    };
+    CV_Error(Error::StsNoConv, cv::format("%s: not a believable paracatadioptric camera: %s",
+                                          kFunction, why.c_str()));
+}
+
+/// Refuses a camera whose mirror center or horizon no paracatadioptric picture has: checked on
+/// the rough camera too, where a flat photograph already shows.
+void checkCenterAndHorizon(const detail::Intrinsics& c, Size imageSize)
+{
     if (!(c.center.x() >= 0 && c.center.x() <= imageSize.width && c.center.y() >= 0 &&
           c.center.y() <= imageSize.height))
         refuse(cv::format("its mirror center (%.1f, %.1f) is outside the %dx%d picture",
@@ -269,6 +272,14 @@ void checkPlausible(const detail::MaskedRefinement& refined, Size imageSize, dou
     if (!(horizon >= std::min(imageSize.width, imageSize.height) / 20.0))
         refuse(cv::format("its horizon (radius 2f = %.1f px) is under a twentieth of the "
                           "picture's side", horizon));
+}
+
+/// Refuses a camera that is not believable, with one line.
+void checkPlausible(const detail::MaskedRefinement& refined, Size imageSize, double rayDeviation)
+{
+    const detail::Intrinsics& c = refined.bundle.intrinsics;
+    checkCenterAndHorizon(c, imageSize);
+    const double horizon = 2 * c.f;
     const double limit = detail::monotonicRadius(c.distortion[0], c.distortion[1]);
     double reach = 0;
     for (size_t i = 0; i < refined.bundle.rotations.size(); ++i)
@@ -327,6 +338,8 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
     std::vector<bool> inliers;
     std::vector<Points2d> sets = detectAll(greys, usable, nullptr, params, owner, "detection");
     detail::Intrinsics camera = idealCalibration(sets, params.flags, idealSets, inliers);
+    if (params.checkPlausibility)
+        checkCenterAndHorizon(camera, size);
     progress(params, cv::format("ideal camera: f = %.2f, center (%.2f, %.2f), %d of %d line "
                                 "images kept", camera.f, camera.center.x(), camera.center.y(),
                                 static_cast<int>(std::count(inliers.begin(), inliers.end(), true)),
@@ -434,13 +447,14 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
             {
                 try
                 {
-                    const detail::MaskedRefinement alone =
-                            detail::refineMasked(sets, own, camera, free, kCriteria);
+                    const detail::MaskedRefinement alone = detail::refineMasked(
+                            sets, own, camera, free, kCriteria, huberThreshold(sets));
                     distance = rayDistance(alone.bundle.intrinsics, camera);
                     deviation = rayDeviationOf(alone.bundle.intrinsics, alone.result.lineCovariance);
                 }
                 catch (const cv::Exception&)
                 {
+                    // Its line images alone do not refine a camera: NaN says so.
                 }
             }
             result.pictureRayDistance.push_back(distance);

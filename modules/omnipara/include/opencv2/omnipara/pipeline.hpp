@@ -73,7 +73,10 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibration
     CV_PROP std::vector<uchar> inliers;
     /** @brief With two or more pictures, per picture: the RMS distance in pixels, over the
     directions of rayDeviation, between where the camera calibrated from that picture's kept
-    line images alone and the pooled camera put the rays. Empty for one picture. */
+    line images alone (refined from the pooled camera) and the pooled camera put the rays; NaN
+    for a picture whose kept line images do not refine a camera alone. Empty for one picture.
+    The sets were detected with the pooled camera, so this shows disagreement that the
+    detection has not already removed. */
     CV_PROP std::vector<double> pictureRayDistance;
     /** @brief Per picture, the rayDeviation of its own camera: pictureRayDistance in these
     units tells whether the pictures agree (about 1 or less) or not (3 and more). */
