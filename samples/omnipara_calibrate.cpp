@@ -106,7 +106,7 @@ int runImages(const cv::CommandLineParser& parser)
     options.method = method;
     options.fov = parser.get<double>("fov");
     options.passes = parser.get<int>("passes");
-    // Progress where a person watches: a picture takes seconds, ten a minute.
+    // Progress where a person watches: a picture takes seconds, ten half a minute.
     options.progress = isatty(fileno(stderr)) != 0;
     options.output = parser.get<std::string>("output");
     options.overlay = parser.get<std::string>("overlay");
