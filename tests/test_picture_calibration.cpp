@@ -156,6 +156,37 @@ TEST(CalibrateFromPictures, ReportsEveryLineImageWithItsPicture)
     }
 }
 
+TEST(CalibrateFromPictures, DeviationsAreTheLinesSpreadNotBelowThePointNoise)
+{
+    // The deviations treat each line image as one measurement (a sandwich covariance). Where
+    // the points err independently they are about those of the point noise; errors shared
+    // along a detected edge widen them. Measured, against calibrateParacatadioptric's on the
+    // same kept sets: 0.85 to 1.8 times on the ceiling render, 1.9 to 2.6 times on a noisy
+    // JPEG grid. A sandwich that lost its factor or its scale leaves this range.
+    for (const std::string name : {"ceiling.png", "table1/grid_noisy_0.jpg"})
+    {
+        SCOPED_TRACE(name);
+        const cv::Mat image = cv::imread(kData + "/render/" + name, cv::IMREAD_GRAYSCALE);
+        ASSERT_FALSE(image.empty());
+        const op::PictureCalibration c = op::calibrateFromPictures(std::vector<cv::Mat>{image});
+        std::vector<cv::Mat> kept;
+        for (size_t i = 0; i < c.lineImages.size(); ++i)
+            if (c.inliers[i])
+                kept.push_back(c.lineImages[i]);
+        cv::Matx33d K;
+        cv::Mat points;
+        op::calibrateParacatadioptric(kept, K, op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW,
+                                      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
+                                                       100, 1e-10), points);
+        for (int k = 0; k < 3; ++k)  // f, cx, cy
+        {
+            const double ratio = c.stdDeviations.at<double>(k) / points.at<double>(k);
+            EXPECT_GT(ratio, 0.6) << "parameter " << k;
+            EXPECT_LT(ratio, 4.0) << "parameter " << k;
+        }
+    }
+}
+
 TEST(CalibrateFromPictures, TheDistortedRenderWithItsDistortion)
 {
     // The room through a lens with k1 = -0.06 (data/render/detect_room_distorted): the camera
