@@ -62,11 +62,11 @@ struct Picture
 {
     std::string imagePath;
     cv::Mat image;
-    std::vector<cv::Point3d> world;     ///< measured corners, world frame (target plane z = 0)
+    std::vector<cv::Point3d> world;     ///< measured corners on the board (z = 0), mirrored
     std::vector<cv::Point2d> pixels;    ///< their measured pixels
     std::vector<cv::Point2d> exact;     ///< their exact pixels (the ground truth)
     std::vector<cv::Vec2i> lattice;     ///< their (i, j) on the grid
-    cv::Matx33d poseR;                  ///< camera from world, from the ground truth
+    cv::Matx33d poseR;                  ///< camera from board, from the ground truth
     cv::Vec3d poseT;
 };
 
@@ -117,10 +117,15 @@ Set loadSet(const std::string& prefix, int count)
                                 static_cast<int>(fs["device"]["central"]),
                                 static_cast<double>(fs["device"]["mirror_tilt_degrees"]),
                                 static_cast<double>(fs["device"]["lens_distance_m"]));
-        const cv::Matx33d Rwc(R);
+        // The pose is the device's (its frame is the module's scene frame); the corners are in
+        // the camera frame, the scene frame with y reversed (F). A catadioptric picture is a
+        // mirror image, so the corners are paired with the board's coordinates mirrored, F
+        // again, as a chessboard detector pairs them by their order in the picture: the board
+        // to camera map F Rwc^T F is then a rotation.
+        const cv::Matx33d Rwc(R), F(1, 0, 0, 0, -1, 0, 0, 0, 1);
         const cv::Vec3d twc(t.reshape(1, 3));
-        p.poseR = Rwc.t();
-        p.poseT = -(Rwc.t() * twc);
+        p.poseR = F * Rwc.t() * F;
+        p.poseT = -(F * Rwc.t() * twc);
         // The corners the render shows, refined in the image.
         std::vector<cv::Point2f> refined;
         std::vector<int> index;
@@ -144,15 +149,15 @@ Set loadSet(const std::string& prefix, int count)
             if (cv::norm(got - truth) > 1.0)
                 continue;
             const cv::Vec3d Xc(corners.at<double>(k, 0), corners.at<double>(k, 1), corners.at<double>(k, 2));
-            const cv::Vec3d Xw = Rwc * Xc + twc;
+            const cv::Vec3d Xw = Rwc * (F * Xc) + twc;
             // The grid's corners lie 2 mm above the board, on a lattice 0.1 m apart from -0.8.
-            p.world.emplace_back(Xw[0], Xw[1], 0);
+            p.world.emplace_back(Xw[0], -Xw[1], 0);
             p.pixels.push_back(got);
             p.exact.push_back(truth);
             p.lattice.emplace_back(static_cast<int>(std::lround((Xw[0] + 0.8) / 0.1)),
                                    static_cast<int>(std::lround((Xw[1] + 0.8) / 0.1)));
         }
-        // The world frame is moved down by the corners' 2 mm: the poses follow.
+        // The board frame is moved down by the corners' 2 mm: the poses follow.
         p.poseT = p.poseT + p.poseR * cv::Vec3d(0, 0, 0.002);
         set.pictures.push_back(p);
     }

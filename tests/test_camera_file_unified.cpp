@@ -323,7 +323,8 @@ TEST(CameraFileUnified, OmnidirUsesAWrittenFileAsItIs)
     cv::Mat theirX, theirY, ourX, ourY;
     cv::omnidir::initUndistortRectifyMap(omniK, omniD, omniXi, R, newK, viewSize, CV_32FC1,
                                          theirX, theirY, cv::omnidir::RECTIFY_PERSPECTIVE);
-    op::initUnwarpMaps(K, D, xi, R, newK, viewSize, CV_32FC1, ourX, ourY, op::VIEW_PERSPECTIVE);
+    op::initUnwarpMaps(K, D, xi, R, newK, viewSize, CV_32FC1, ourX, ourY,
+                       op::VIEW_PERSPECTIVE | op::VIEW_CAMERA_FRAME);
     double mapWorst = 0;
     for (int y = 0; y < viewSize.height; ++y)
         for (int x = 0; x < viewSize.width; ++x)

@@ -304,7 +304,7 @@ TEST(RealPicture, TheFullDistortionCameraFileIsUsedByOmnidirAsIs)
     cv::omnidir::initUndistortRectifyMap(K, D, xi, cv::Matx33d::eye(), newK, cv::Size(640, 480),
                                          CV_32FC1, ox, oy, cv::omnidir::RECTIFY_PERSPECTIVE);
     op::initUnwarpMaps(K, D, xi.at<double>(0), cv::noArray(), newK, cv::Size(640, 480), CV_32FC1,
-                       ux, uy);
+                       ux, uy, op::VIEW_PERSPECTIVE | op::VIEW_CAMERA_FRAME);
     EXPECT_LT(cv::norm(ox, ux, cv::NORM_INF), 1e-3);
     EXPECT_LT(cv::norm(oy, uy, cv::NORM_INF), 1e-3);
 }

@@ -292,17 +292,17 @@ void expectTable1SetNearTruth(const std::string& set, const std::string& extensi
 }
 
 // The issue's targets are 0.5 px and 0.3 % on the clean renders, 1 px and 0.5 % on the noisy
-// ones (noise, blur and JPEG). Measured: clean 0.037 px and -0.014 %, noisy 0.060 px and
-// -0.007 % (0.61 px and 1.21 px before thin stripes were corrected; README, "Table 1 on
-// renders"). The bounds fail a result 1.5 times worse.
+// ones (noise, blur and JPEG). Measured (scripts/table1.sh, column (b)): clean 0.031 px and
+// -0.022 %, noisy 0.020 px and -0.009 % (0.56 px and 1.12 px without the correction of thin
+// stripes, column (b0)). The bounds fail a result 1.5 times worse.
 TEST(Pipeline, CalibratesTheSixGridRendersOfTable1)
 {
-    expectTable1SetNearTruth("grid_clean", ".png", 0.055, 0.0002);
+    expectTable1SetNearTruth("grid_clean", ".png", 0.047, 0.00033);
 }
 
 TEST(Pipeline, CalibratesTheSixNoisyGridRendersOfTable1)
 {
-    expectTable1SetNearTruth("grid_noisy", ".jpg", 0.09, 0.0001);
+    expectTable1SetNearTruth("grid_noisy", ".jpg", 0.03, 0.00014);
 }
 
 TEST(Pipeline, CalibratesTheCeilingRenderFromOnePicture)

@@ -42,9 +42,13 @@ struct PlaneScene
     cv::Matx33d K;
     cv::Vec4d D = cv::Vec4d(0, 0, 0, 0);  ///< the camera's lens distortion (k1, k2, p1, p2)
     double xi = 1;                        ///< and its xi (the unified model)
-    cv::Vec3d N, u1, u2;
+    cv::Vec3d N, u1, u2;  ///< camera frame (of projectPoints), where the lines are made
     std::vector<cv::Mat> lines;
     std::vector<int> groups;
+
+    /// The normal in the scene frame, as estimatePlaneOrientation reports it and
+    /// initRectifyMaps takes it: the camera frame with y reversed.
+    cv::Vec3d sceneN() const { return {N[0], -N[1], N[2]}; }
 };
 
 cv::Vec3d rotate(const cv::Vec3d& v, const cv::Vec3d& axisAngle)
@@ -112,7 +116,11 @@ cv::Vec3d toVec(const cv::Mat& m)
     return cv::Vec3d(m.reshape(1, 3));
 }
 
-/// The pixels of `pixels` in the rectified view (R, newK), by the view's own model.
+/// The scene frame is the camera frame with y reversed (and back).
+cv::Vec3d flipY(const cv::Vec3d& X) { return {X[0], -X[1], X[2]}; }
+
+/// The pixels of `pixels` in the rectified view (R from the scene frame, newK), by the view's
+/// own model.
 std::vector<cv::Point2d> toRectified(const cv::Mat& pixels, const cv::Matx33d& K,
                                      const cv::Matx33d& R, const cv::Matx33d& newK)
 {
@@ -121,7 +129,7 @@ std::vector<cv::Point2d> toRectified(const cv::Mat& pixels, const cv::Matx33d& K
     std::vector<cv::Point2d> out;
     for (int i = 0; i < static_cast<int>(rays.total()); ++i)
     {
-        const cv::Vec3d v = newK * (R * rays.at<cv::Vec3d>(i));
+        const cv::Vec3d v = newK * (R * flipY(rays.at<cv::Vec3d>(i)));
         out.emplace_back(v[0] / v[2], v[1] / v[2]);
     }
     return out;
@@ -296,7 +304,7 @@ TEST(EstimatePlaneOrientation, ExactWithoutNoise)
                                                         vps, horizon, flags);
         EXPECT_LT(rms, 1e-8);
         // Sign included: the normal faces the viewpoint.
-        EXPECT_LT(angleDeg(toVec(normal), s.N), 1e-7) << flags;
+        EXPECT_LT(angleDeg(toVec(normal), s.sceneN()), 1e-7) << flags;
         ASSERT_EQ(vps.rows, 4);
         ASSERT_EQ(vps.type(), CV_64FC2);
         // The vanishing points are the images of +-u, the first of each pair with u_z >= 0.
@@ -340,7 +348,7 @@ TEST(EstimatePlaneOrientation, NormalFacesTheViewpointForPlanesOnEitherSide)
     addFamily(s, s.u2, cv::normalize(s.N.cross(s.u2)), 1, 6, 0.4, 0.1, 1.0, 5, 40, rng, 0);
     cv::Mat normal;
     op::estimatePlaneOrientation(s.lines, s.groups, s.K, normal);
-    EXPECT_LT(angleDeg(toVec(normal), s.N), 1e-6);
+    EXPECT_LT(angleDeg(toVec(normal), s.sceneN()), 1e-6);
 }
 
 TEST(EstimatePlaneOrientation, DeviationsAreHonestUnderNoise)
@@ -359,8 +367,8 @@ TEST(EstimatePlaneOrientation, DeviationsAreHonestUnderNoise)
         op::estimatePlaneOrientation(s.lines, s.groups, s.K, normal, stdDev);
         op::estimatePlaneOrientation(s.lines, s.groups, s.K, closed, cv::noArray(), cv::noArray(),
                                      cv::noArray(), op::PLANE_CLOSED_FORM);
-        sumErr2 += std::pow(angleDeg(toVec(normal), s.N) * CV_PI / 180, 2);
-        sumClosed2 += std::pow(angleDeg(toVec(closed), s.N) * CV_PI / 180, 2);
+        sumErr2 += std::pow(angleDeg(toVec(normal), s.sceneN()) * CV_PI / 180, 2);
+        sumClosed2 += std::pow(angleDeg(toVec(closed), s.sceneN()) * CV_PI / 180, 2);
         sumPred2 += std::pow(cv::norm(stdDev), 2);
     }
     const double rmsErr = std::sqrt(sumErr2 / trials), rmsPred = std::sqrt(sumPred2 / trials);
@@ -383,7 +391,7 @@ TEST(EstimatePlaneOrientation, MoreThanTwoSetsShareOneHorizon)
     addFamily(s, u3, cv::normalize(s.N.cross(u3)), 7, 4, 0.5, 0.05, 1.5, 6, 40, rng, 0);
     cv::Mat normal, vps;
     op::estimatePlaneOrientation(s.lines, s.groups, s.K, normal, cv::noArray(), vps);
-    EXPECT_LT(angleDeg(toVec(normal), s.N), 1e-7);
+    EXPECT_LT(angleDeg(toVec(normal), s.sceneN()), 1e-7);
     EXPECT_EQ(vps.rows, 6);
 }
 
@@ -422,7 +430,7 @@ TEST(GroupParallelLineImages, FindsTheFamiliesWithoutLabels)
     // The labels go straight into estimatePlaneOrientation.
     cv::Mat normal;
     op::estimatePlaneOrientation(lines, groups, s.K, normal);
-    EXPECT_LT(angleDeg(toVec(normal), s.N), 0.5);
+    EXPECT_LT(angleDeg(toVec(normal), s.sceneN()), 0.5);
 
     op::LineGroupingParams params;
     params.maxGroups = 1;
@@ -456,7 +464,7 @@ TEST(RectifyDistorted, ExactWithoutNoiseThroughDistortionAndXi)
         const double rms = op::estimatePlaneOrientation(s.lines, s.groups, s.K, s.D, s.xi, normal,
                                                         stdDev, vps, horizon, flags);
         EXPECT_LT(rms, 1e-7);
-        EXPECT_LT(angleDeg(toVec(normal), s.N), 1e-6);
+        EXPECT_LT(angleDeg(toVec(normal), s.sceneN()), 1e-6);
         // The vanishing points through the same camera.
         ASSERT_EQ(vps.rows, 4);
         for (int g = 0; g < 2; ++g)
@@ -474,7 +482,7 @@ TEST(RectifyDistorted, ExactWithoutNoiseThroughDistortionAndXi)
     // Ignoring the distortion and xi bends every line image: the ideal camera's fit is off.
     cv::Mat ignoring;
     const double rmsIgnoring = op::estimatePlaneOrientation(s.lines, s.groups, s.K, ignoring);
-    EXPECT_GT(angleDeg(toVec(ignoring), s.N), 0.5);
+    EXPECT_GT(angleDeg(toVec(ignoring), s.sceneN()), 0.5);
     EXPECT_GT(rmsIgnoring, 0.1);
     // An empty D and xi = 1 is the form without them, to the last bit.
     cv::RNG rng2(1);
@@ -505,9 +513,9 @@ TEST(RectifyDistorted, NoisyNormalAsGoodAsWithoutDistortionAndBetterThanIgnoring
         op::estimatePlaneOrientation(ideal.lines, ideal.groups, ideal.K, nIdeal);
         op::estimatePlaneOrientation(dist.lines, dist.groups, dist.K, dist.D, dist.xi, nWith, sd);
         op::estimatePlaneOrientation(dist.lines, dist.groups, dist.K, nIgnoring);
-        sumIdeal += std::pow(angleDeg(toVec(nIdeal), ideal.N), 2);
-        sumWith += std::pow(angleDeg(toVec(nWith), dist.N), 2);
-        sumIgnoring += std::pow(angleDeg(toVec(nIgnoring), dist.N), 2);
+        sumIdeal += std::pow(angleDeg(toVec(nIdeal), ideal.sceneN()), 2);
+        sumWith += std::pow(angleDeg(toVec(nWith), dist.sceneN()), 2);
+        sumIgnoring += std::pow(angleDeg(toVec(nIgnoring), dist.sceneN()), 2);
         sumPredicted += std::pow(cv::norm(sd) * 180 / CV_PI, 2);
     }
     const double rmsIdeal = std::sqrt(sumIdeal / trials), rmsWith = std::sqrt(sumWith / trials),
@@ -573,14 +581,14 @@ TEST(RectifyDistorted, InitRectifyMapsTakesTheDistortionAndXi)
     const cv::Size size(400, 300);
     const double scale = 120;
     cv::Mat map1, map2, newK, R;
-    op::initRectifyMaps(s.K, s.D, s.xi, s.N, size, scale, CV_32FC1, map1, map2, 20,
+    op::initRectifyMaps(s.K, s.D, s.xi, s.sceneN(), size, scale, CV_32FC1, map1, map2, 20,
                         cv::Point2d(0.1, -0.2), 360, newK, R);
     const cv::Matx33d Rm(R), Km(newK);
     // The map at a view pixel is the camera pixel of its ray, through D and xi.
     for (int y : {10, 150, 290})
         for (int x : {10, 200, 390})
         {
-            const cv::Vec3d X = Rm.t() * (Km.inv() * cv::Vec3d(x, y, 1));
+            const cv::Vec3d X = flipY(Rm.t() * (Km.inv() * cv::Vec3d(x, y, 1)));
             cv::Mat pix;
             op::projectPoints(std::vector<cv::Vec3d>{X}, pix, s.K, s.D, s.xi);
             EXPECT_NEAR(map1.at<float>(y, x), pix.at<cv::Vec2d>(0)[0], 1e-3);
@@ -591,9 +599,9 @@ TEST(RectifyDistorted, InitRectifyMapsTakesTheDistortionAndXi)
     op::initUnwarpMaps(s.K, s.D, s.xi, R, newK, size, CV_32FC1, u1, u2);
     EXPECT_EQ(cv::norm(u1, map1, cv::NORM_INF), 0);
     EXPECT_EQ(cv::norm(u2, map2, cv::NORM_INF), 0);
-    op::initRectifyMaps(s.K, s.N, size, scale, CV_32FC1, i1, i2, 20, cv::Point2d(0.1, -0.2));
+    op::initRectifyMaps(s.K, s.sceneN(), size, scale, CV_32FC1, i1, i2, 20, cv::Point2d(0.1, -0.2));
     EXPECT_GT(cv::norm(i1, map1, cv::NORM_INF), 1.0);
-    EXPECT_THROW(op::initRectifyMaps(s.K, cv::Vec4d(0, 0, 0, 0), std::nan(""), s.N, size, scale,
+    EXPECT_THROW(op::initRectifyMaps(s.K, cv::Vec4d(0, 0, 0, 0), std::nan(""), s.sceneN(), size, scale,
                                      CV_32FC1, map1, map2), cv::Exception);
 }
 
@@ -696,7 +704,7 @@ TEST(InitRectifyMaps, MapsPlanePointsToTheirPixels)
     const cv::Size size(400, 300);
     const double scale = 120;
     cv::Mat map1, map2, newK, R;
-    op::initRectifyMaps(s.K, s.N, size, scale, CV_32FC1, map1, map2, 20, cv::Point2d(0.1, -0.2),
+    op::initRectifyMaps(s.K, s.sceneN(), size, scale, CV_32FC1, map1, map2, 20, cv::Point2d(0.1, -0.2),
                         360, newK, R);
     ASSERT_EQ(map1.size(), size);
     // A plane point at (x, y) from the foot, in the view's axes, at distance d.
@@ -707,15 +715,15 @@ TEST(InitRectifyMaps, MapsPlanePointsToTheirPixels)
     for (double x : {-0.3, 0.0, 0.4})
         for (double y : {-0.2, 0.1, 0.3})
         {
-            const cv::Vec3d X = Rm.t() * cv::Vec3d(x * d, y * d, d);
-            EXPECT_NEAR(X.dot(s.N), -d, 1e-12);  // on the plane
+            const cv::Vec3d X = Rm.t() * cv::Vec3d(x * d, y * d, d);  // scene frame
+            EXPECT_NEAR(X.dot(s.sceneN()), -d, 1e-12);  // on the plane
             cv::Mat pix;
-            op::projectPoints(std::vector<cv::Vec3d>{X}, pix, s.K);
+            op::projectPoints(std::vector<cv::Vec3d>{flipY(X)}, pix, s.K);
             const cv::Point2d q(Km(0, 2) + scale * x, Km(1, 2) + scale * y);
             const cv::Point2d p(pix.at<cv::Vec2d>(0)[0], pix.at<cv::Vec2d>(0)[1]);
             // The map at the integer pixel nearest q, against the pixel of its own ray.
             const cv::Point qi(cvRound(q.x), cvRound(q.y));
-            const cv::Vec3d Xi = Rm.t() * (Km.inv() * cv::Vec3d(qi.x, qi.y, 1));
+            const cv::Vec3d Xi = flipY(Rm.t() * (Km.inv() * cv::Vec3d(qi.x, qi.y, 1)));
             op::projectPoints(std::vector<cv::Vec3d>{Xi}, pix, s.K);
             EXPECT_NEAR(map1.at<float>(qi), pix.at<cv::Vec2d>(0)[0], 1e-3);
             EXPECT_NEAR(map2.at<float>(qi), pix.at<cv::Vec2d>(0)[1], 1e-3);
@@ -726,7 +734,7 @@ TEST(InitRectifyMaps, MapsPlanePointsToTheirPixels)
     op::initUnwarpMaps(s.K, cv::noArray(), 1.0, R, newK, size, CV_32FC1, u1, u2);
     EXPECT_EQ(cv::norm(u1, map1, cv::NORM_INF), 0);
     EXPECT_EQ(cv::norm(u2, map2, cv::NORM_INF), 0);
-    EXPECT_THROW(op::initRectifyMaps(s.K, s.N, size, 0, CV_32FC1, map1, map2), cv::Exception);
+    EXPECT_THROW(op::initRectifyMaps(s.K, s.sceneN(), size, 0, CV_32FC1, map1, map2), cv::Exception);
     EXPECT_THROW(op::initRectifyMaps(s.K, cv::Vec3d(0, 0, 0), size, 10, CV_32FC1, map1, map2),
                  cv::Exception);
 }
@@ -890,8 +898,8 @@ TEST(RectifyCeiling, RenderedTiltedPoses)
     {
         const r::Pose p = scene.posePresets[pose];
         const r::GroundTruth truth = renderer.groundTruth(device, p);
-        // The world's x axis in the camera frame.
-        const cv::Vec3d worldX = p.R.t() * cv::Vec3d(1, 0, 0);
+        // The world's x axis in the camera frame of the edges.
+        const cv::Vec3d worldX = flipY(p.R.t() * cv::Vec3d(1, 0, 0));
         checkCeiling(fromTruth(truth, device.cameraMatrix(), worldX, 10),
                      "pose " + std::to_string(pose));
     }
@@ -1027,8 +1035,10 @@ TEST(OmniparaRectify, UsesTheDistortionAndXiOfTheCameraFile)
         const size_t at = run.out.find("plane normal (");
         EXPECT_NE(at, std::string::npos) << run.out;
         if (at != std::string::npos)
+        {
             EXPECT_EQ(std::sscanf(run.out.c_str() + at, "plane normal (%lf, %lf, %lf)",
                                   &normal[0], &normal[1], &normal[2]), 3);
+        }
         return cv::imread(output);
     };
     op::writeCameraFile(tempPath("distorted.yml"), s.K, s.D, s.xi, picture.size());
@@ -1038,8 +1048,8 @@ TEST(OmniparaRectify, UsesTheDistortionAndXiOfTheCameraFile)
     const cv::Mat idealRectified = rectify("ideal.yml", ideal);
     ASSERT_FALSE(rectified.empty());
     // Printed with 6 decimals.
-    EXPECT_LT(angleDeg(withD, s.N), 1e-3);
-    EXPECT_GT(angleDeg(ideal, s.N), 0.5);
+    EXPECT_LT(angleDeg(withD, s.sceneN()), 1e-3);
+    EXPECT_GT(angleDeg(ideal, s.sceneN()), 0.5);
 
     const double scale = 100 / std::tan(60 * CV_PI / 180);  // --fov 120 over 200 pixels
     cv::Mat map1, map2, expected;
@@ -1116,11 +1126,12 @@ TEST(RectifyCeiling, DetectedLineImagesOfTheTiltedRender)
                 cv::norm(stdDev) * 180 / CV_PI, angle);
 }
 
-TEST(RectifyRealPictures, CorridorCeilingTilesMeetAtRightAngles)
+TEST(RectifyRealPictures, CorridorFloorTilesMeetAtRightAngles)
 {
     // C. Mei's corridor pictures (../shared/real/, not part of the repository): calibrated from
-    // their own line images, the ceiling's two families of tile joints rectified. The joints
-    // are perpendicular; the estimate does not use it.
+    // their own line images, the floor's two families of tile joints rectified. The joints
+    // are perpendicular; the estimate does not use it. The floor is below the viewpoint, on
+    // the side of the lens (+z, the image center, where the camera's holder stands).
     const std::string dir = OMNIPARA_REAL_DIR;
     for (const std::string name : {"img_para_002.png", "img_para_005.png"})
     {
@@ -1136,7 +1147,7 @@ TEST(RectifyRealPictures, CorridorCeilingTilesMeetAtRightAngles)
         cv::Mat groups, directions;
         const int count = op::groupParallelLineImages(lines, K, groups, directions);
         ASSERT_GE(count, 2);
-        // The ceiling's families: the two largest sets whose direction is across the mirror
+        // The floor's families: the two largest sets whose direction is across the mirror
         // axis (the camera stands upright; the largest set of all is the vertical edges).
         std::vector<int> chosen;
         for (int g = 0; g < count && chosen.size() < 2; ++g)
@@ -1151,6 +1162,8 @@ TEST(RectifyRealPictures, CorridorCeilingTilesMeetAtRightAngles)
         }
         cv::Mat normal, stdDev, vps;
         op::estimatePlaneOrientation(lines, groups, K, normal, stdDev, vps);
+        // From the floor up towards the viewpoint: along -z.
+        EXPECT_LT(normal.at<double>(2), -0.9);
         // The families' directions on the plane, from their vanishing points.
         cv::Mat rays;
         op::backprojectPoints(vps, rays, K);

@@ -112,14 +112,17 @@ double distanceToPolyline(cv::Point2d p, const std::vector<cv::Point2d>& curve)
     return best;
 }
 
-/// The pixels of dense points along a camera-frame segment, through cv::omnidir with xi = 1
+/// The camera frame of projectPoints (and cv::omnidir) is the device frame with y reversed.
+cv::Vec3d cameraFromDevice(const cv::Vec3d& X) { return {X[0], -X[1], X[2]}; }
+
+/// The pixels of dense points along a device-frame segment, through cv::omnidir with xi = 1
 /// and distortion D: the reference, independent of the renderer.
 std::vector<cv::Point2d> omnidirCurve(const cv::Vec3d& a, const cv::Vec3d& b, const r::Device& device)
 {
     const int count = 4000;
     cv::Mat X(1, count, CV_64FC3), pixels;
     for (int i = 0; i < count; ++i)
-        X.at<cv::Vec3d>(i) = a + (b - a) * (static_cast<double>(i) / (count - 1));
+        X.at<cv::Vec3d>(i) = cameraFromDevice(a + (b - a) * (static_cast<double>(i) / (count - 1)));
     cv::omnidir::projectPoints(X, pixels, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
                                cv::Mat(device.cameraMatrix()), 1.0, cv::Mat(device.distortion).t());
     std::vector<cv::Point2d> curve;
@@ -134,7 +137,7 @@ struct EdgeFit
     double rms = 0, rmsIdeal = 0;  ///< against the device's model, and against the undistorted one
 };
 
-/// The pixels of `count` points along a camera-frame segment through the device, by
+/// The pixels of `count` points along a device-frame segment through the device, by
 /// r::projectThroughDevice (the ground truth's projection); NaN where it does not project.
 std::vector<cv::Point2d> deviceCurve(const cv::Vec3d& a, const cv::Vec3d& b, const r::Device& device,
                                      int count)
@@ -245,11 +248,46 @@ TEST(RenderDevice, CentralRaysAreTheModelsBackprojection)
         ++mirror;
         std::vector<cv::Vec3d> rays;
         op::backprojectPoints(std::vector<cv::Point2d>{pixel}, rays, device.cameraMatrix());
-        EXPECT_LT(cv::norm(ray.direction - rays[0]), 1e-12);
+        EXPECT_LT(cv::norm(cameraFromDevice(ray.direction) - rays[0]), 1e-12);
         // The reflected ray passes through the focus, the single viewpoint.
         EXPECT_LT(cv::norm(ray.origin.cross(ray.direction)), 1e-15);
     }
     EXPECT_GT(mirror, 1000);
+}
+
+// The physics, by hand: a point X of the device frame (z towards the lens, the focus at the
+// origin) is seen in the direction d = X / |X| at the mirror point P = d 2 f0 / (1 + d_z) of
+// the paraboloid z = f0 - (x^2 + y^2) / (4 f0) (its polar form about the focus), which the
+// telecentric lens images straight along -z. A right-handed lens looking along -z has its
+// image's x along +x and its y (rows, growing downwards) along -y, since (+x) cross (-y) = -z:
+// the pixel is c + (f / f0) (P_x, -P_y). The renderer, and projectPoints of the camera-frame
+// ray diag(1, -1, 1) X, put a few points there; a renderer and a model flipped together would
+// not.
+TEST(RenderDevice, ImagesPointsWhereTheMirrorAndARightHandedLensPutThem)
+{
+    r::Device device = smallDevice(400, 80);
+    device.fov = 240;
+    device.lensDiscAngle = 0;
+    const double f0 = device.mirrorFocal;
+    const cv::Vec3d points[] = {{1, 0, 0}, {0, 1, 0}, {0.3, 0.5, 0.8}, {-2, 1, -0.5},
+                                {0.1, -0.2, 3}, {-1, -1, 0.2}};
+    for (const cv::Vec3d& X : points)
+    {
+        const cv::Vec3d d = cv::normalize(X);
+        const cv::Vec3d P = d * (2 * f0 / (1 + d[2]));
+        ASSERT_NEAR(P[2], f0 - (P[0] * P[0] + P[1] * P[1]) / (4 * f0), 1e-15);  // on the mirror
+        const cv::Point2d expected = device.center + (device.f / f0) * cv::Point2d(P[0], -P[1]);
+        cv::Point2d rendered;
+        ASSERT_TRUE(r::projectThroughDevice(device, X, rendered)) << X;
+        EXPECT_LT(cv::norm(rendered - expected), 1e-9) << X;
+        const r::DeviceRay ray = r::traceDevice(device, expected);
+        EXPECT_EQ(ray.kind, r::DeviceRay::MIRROR) << X;
+        EXPECT_LT(cv::norm(ray.direction - d), 1e-12) << X;
+        cv::Mat projected;
+        op::projectPoints(std::vector<cv::Vec3d>{cameraFromDevice(X)}, projected,
+                          device.cameraMatrix());
+        EXPECT_LT(cv::norm(cv::Point2d(projected.at<cv::Vec2d>(0)) - expected), 1e-9) << X;
+    }
 }
 
 TEST(RenderDevice, ClosedFormOfTheIdealDeviceIsTheGeneralIntersection)

@@ -70,12 +70,16 @@ struct ViewCase
     bool useFloat = false;
     /// Pass R as a Rodrigues vector.
     bool useRotationVector = false;
+    /// R is taken from the camera frame (VIEW_CAMERA_FRAME, cv::omnidir's maps) rather than the
+    /// scene frame, whose views omnidir makes with R diag(1, -1, 1).
+    bool cameraFrame = true;
 
     std::string describe() const
     {
         std::ostringstream s;
         s << viewName(view) << " " << size << " xi=" << xi << " D=" << D << " fov=" << fov
           << (useFloat ? " CV_32F" : " CV_64F") << (useRotationVector ? " rvec" : " R 3x3")
+          << (cameraFrame ? " camera frame" : " scene frame")
           << "\nK=" << K << "\nnewK=" << newK << "\nR=" << R;
         return s.str();
     }
@@ -139,18 +143,33 @@ cv::Mat rotationInput(const ViewCase& s)
     return asInput(s.R, s.useFloat);
 }
 
+/// The reflection between the camera frame and the scene frame.
+const cv::Matx33d kFlipY(1, 0, 0, 0, -1, 0, 0, 0, 1);
+
 void ourMaps(const ViewCase& s, int m1type, cv::Mat& map1, cv::Mat& map2)
 {
     op::initUnwarpMaps(asInput(s.K, s.useFloat), distortionInput(s), s.xi, rotationInput(s),
-                       asInput(s.newK, s.useFloat), s.size, m1type, map1, map2, s.view, s.fov);
+                       asInput(s.newK, s.useFloat), s.size, m1type, map1, map2,
+                       s.view | (s.cameraFrame ? op::VIEW_CAMERA_FRAME : 0), s.fov);
 }
 
 void omnidirMaps(const ViewCase& s, cv::Mat& mapX, cv::Mat& mapY)
 {
     cv::Mat xi(1, 1, CV_64F, cv::Scalar(s.xi));
-    cv::omnidir::initUndistortRectifyMap(asInput(s.K, s.useFloat), distortionInput(s), xi,
-                                         rotationInput(s), asInput(s.newK, s.useFloat), s.size,
-                                         CV_32FC1, mapX, mapY, s.view);
+    // The scene frame's views are omnidir's with R diag(1, -1, 1) (its inverse takes the view's
+    // rays to diag(1, -1, 1) R^-1 X_v), a 3x3 matrix of the values ours gets: a reflection has
+    // no Rodrigues vector.
+    cv::Mat R = rotationInput(s);
+    if (!s.cameraFrame)
+    {
+        CV_Assert(!s.useRotationVector);
+        R = cv::Mat(cv::Matx33d(R) * kFlipY);
+        if (s.useFloat)
+            R.convertTo(R, CV_32F);
+    }
+    cv::omnidir::initUndistortRectifyMap(asInput(s.K, s.useFloat), distortionInput(s), xi, R,
+                                         asInput(s.newK, s.useFloat), s.size, CV_32FC1, mapX,
+                                         mapY, s.view);
 }
 
 /// The ray of view pixel (u, v) in the view's frame, from the formulas of UnwarpViews.
@@ -179,20 +198,24 @@ cv::Vec3d viewRay(int view, const cv::Matx33d& newK, double u, double v)
 /// What initUnwarpMaps must decide for one pixel, from the header's formulas.
 struct PixelTruth
 {
-    cv::Vec3d ray;         // X = R^T X_v, in the camera frame
-    bool valid;            // projects and is inside the field of view
-    bool nearBoundary;     // within numerical reach of either condition's boundary
+    cv::Vec3d ray;         // X = R^T X_v in the camera frame (diag(1, -1, 1) R^T X_v for the scene's)
+    bool valid;            // projects, is inside the field of view and short of the fold radius
+    bool nearBoundary;     // within numerical reach of a condition's boundary
 };
 
 PixelTruth pixelTruth(const ViewCase& s, int u, int v)
 {
     PixelTruth t;
-    t.ray = s.R.t() * viewRay(s.view, s.newK, u, v);
+    t.ray = (s.cameraFrame ? s.R.t() : kFlipY * s.R.t()) * viewRay(s.view, s.newK, u, v);
     const double n = cv::norm(t.ray);
     const double projects = (t.ray[2] + s.xi * n) / n;  // sign of z + xi |X|
     const double angle = std::acos(std::max(-1.0, std::min(1.0, t.ray[2] / n))) * 180 / CV_PI;
-    t.valid = projects > 0 && angle <= s.fov / 2;
-    t.nearBoundary = std::abs(projects) < 1e-6 || std::abs(angle - s.fov / 2) < 1e-4;
+    // The normalised radius against the one where the radial distortion folds over.
+    const double r = std::hypot(t.ray[0], t.ray[1]) / (t.ray[2] + s.xi * n);
+    const double fold = op::distortionMonotonicRadius(s.D);
+    t.valid = projects > 0 && angle <= s.fov / 2 && r < fold;
+    t.nearBoundary = std::abs(projects) < 1e-6 || std::abs(angle - s.fov / 2) < 1e-4 ||
+                     (std::isfinite(fold) && projects > 0 && std::abs(r - fold) < 1e-6 * fold);
     return t;
 }
 
@@ -331,14 +354,16 @@ void expectCaseMatchesOmnidir(const ViewCase& s, cv::Mat& ourX, cv::Mat& ourY, M
                                   << ": ours " << c.oursAtWorst << ", omnidir " << c.refAtWorst;
 }
 
-void expectMapsMatchOmnidir(int view, bool highResolution = false)
+void expectMapsMatchOmnidir(int view, bool highResolution = false, bool cameraFrame = true)
 {
     cv::RNG rng(1000 + view + (highResolution ? 100 : 0));
     long long compared = 0, total = 0;
     double worstError = 0, worstInside4096 = 0;
     for (int i = 0; i < 12; ++i)
     {
-        const ViewCase s = randomSetup(rng, view, i, highResolution);
+        ViewCase s = randomSetup(rng, view, i, highResolution);
+        s.cameraFrame = cameraFrame;
+        s.useRotationVector = s.useRotationVector && cameraFrame;  // see omnidirMaps
         SCOPED_TRACE("case " + std::to_string(i) + ": " + s.describe());
         cv::Mat ourX, ourY;
         MapComparison c;
@@ -547,16 +572,18 @@ TEST(InitUnwarpMaps, MatchesOmnidirCylindrical) { expectMapsMatchOmnidir(op::VIE
 TEST(InitUnwarpMaps, MatchesOmnidirLongLat) { expectMapsMatchOmnidir(op::VIEW_LONGLAT); }
 
 // A panorama turned about the mirror axis only (R^-1 e_z = e_z: a 360-degree view and its
-// turns) is projected with one divisor per row, computed apart from the other views; against
-// omnidir as they are, over turns, xi, aspect, skew and fields of view that put rows behind the
-// mirror's horizon and outside the field of view.
+// turns, in the camera frame and reflected in the scene frame) is projected with one divisor
+// per row, computed apart from the other views; against omnidir as they are, over turns, xi,
+// aspect, skew and fields of view that put rows behind the mirror's horizon and outside the
+// field of view.
 TEST(InitUnwarpMaps, MatchesOmnidirOnPanoramasTurnedAboutTheAxis)
 {
     cv::RNG rng(77);
     long long compared = 0, outside = 0, total = 0;
-    for (int i = 0; i < 8; ++i)
+    for (int i = 0; i < 16; ++i)
     {
-        ViewCase s = randomSetup(rng, op::VIEW_CYLINDRICAL, 2 * i);  // even cases: no distortion
+        ViewCase s = randomSetup(rng, op::VIEW_CYLINDRICAL, 2 * (i / 2));  // no distortion
+        s.cameraFrame = i % 2 == 0;  // and the scene frame's reflection about the axis
         s.useFloat = s.useRotationVector = false;
         s.R = op::viewRotation(rng.uniform(-180.0, 180.0), 0, 0);
         const double fovs[] = {360, 220, 180, 250};
@@ -701,6 +728,7 @@ TEST(InitUnwarpMaps, MarksExactlyTheRaysOutsideTheFieldOfView)
     for (int i = 0; i < 8; ++i)
     {
         ViewCase s = randomSetup(rng, op::VIEW_CYLINDRICAL, 2 * i);  // no distortion
+        s.cameraFrame = i % 2 == 0;
         s.useFloat = s.useRotationVector = false;
         s.R = op::viewRotation(rng.uniform(-180.0, 180.0), 0, 0);
         s.newK = op::panoramaViewMatrix(s.size, -85, 85);
@@ -709,6 +737,60 @@ TEST(InitUnwarpMaps, MarksExactlyTheRaysOutsideTheFieldOfView)
         SCOPED_TRACE("panorama case " + std::to_string(i) + ": " + s.describe());
         expectMarksExactlyTheRaysOutside(s);
     }
+}
+
+// The default views take R from the scene frame: omnidir's maps of R diag(1, -1, 1) (the
+// panoramas turned about the mirror axis, whose R^-1 is then a reflection, are in
+// MatchesOmnidirOnPanoramasTurnedAboutTheAxis).
+TEST(InitUnwarpMaps, SceneFrameViewsAreOmnidirsOfTheReflectedRotation)
+{
+    for (int view : kViews)
+        expectMapsMatchOmnidir(view, false, false);
+}
+
+// A radial distortion that folds over inside the field of view (1 + 3 k1 r^2 = 0 at r = 1.29,
+// 104.4 degrees off the axis, under the 110 of a 220-degree camera) would show the rays beyond
+// the fold a second time, inside the rim. A panorama up to 30 degrees above the horizon keeps
+// only the rays before it: down its middle column the source radius grows with the elevation
+// wherever the map is valid, and the rays past the fold are cut.
+TEST(InitUnwarpMaps, CutsTheRaysBeyondTheDistortionsFold)
+{
+    ViewCase s;
+    s.cameraFrame = false;
+    s.view = op::VIEW_CYLINDRICAL;
+    s.K = op::composeCameraMatrix(100, cv::Point2d(320, 240));
+    s.D = cv::Vec4d(-0.2, 0, 0, 0);
+    s.fov = 220;
+    s.size = cv::Size(360, 400);
+    s.newK = op::panoramaViewMatrix(s.size, -60, 30);
+    const double foldDeg = 2 * std::atan(op::distortionMonotonicRadius(s.D)) * 180 / CV_PI;
+    ASSERT_NEAR(foldDeg, 104.48, 0.01);
+    cv::Mat mapX, mapY;
+    ourMaps(s, CV_32FC1, mapX, mapY);
+    const int mid = s.size.width / 2;
+    double previous = -1;
+    int valid = 0, cut = 0;
+    for (int row = s.size.height - 1; row >= 0; --row)  // elevation increasing
+    {
+        const float x = mapX.at<float>(row, mid), y = mapY.at<float>(row, mid);
+        // The elevation of the row: its angle off the mirror axis is 90 + elevation.
+        const cv::Vec3d ray = viewRay(s.view, s.newK, mid, row);
+        const double offAxis = 90 + std::atan(-ray[2]) * 180 / CV_PI;
+        if (isOutsideMarker(x, y))
+        {
+            EXPECT_GT(offAxis, foldDeg - 1e-3) << "row " << row;
+            ++cut;
+            continue;
+        }
+        EXPECT_LT(offAxis, foldDeg + 1e-3) << "row " << row;
+        const double radius = std::hypot(x - 320, y - 240);
+        EXPECT_GT(radius, previous) << "row " << row;
+        previous = radius;
+        ++valid;
+    }
+    EXPECT_GT(valid, 100);
+    EXPECT_GT(cut, 10);
+    expectMarksExactlyTheRaysOutside(s);
 }
 
 // xi < 1: the rays in the cone around -z with z + xi |X| <= 0 do not project, even at 360 degrees.
@@ -787,47 +869,66 @@ TEST(InitUnwarpMaps, FieldOfViewIsTheFullAngle)
     }
 }
 
-// With R = I the perspective view is the source seen along +z, not mirrored or transposed: its
-// center is the mirror center, right is right and down is down.
-TEST(InitUnwarpMaps, IdentityViewIsUprightAndUnmirrored)
+// With R = I the perspective view looks along +z at the mirror center with the scene frame's
+// axes: right is the source's right and down is its up, the source reflected top to bottom (the
+// mirror's reflection undone). With VIEW_CAMERA_FRAME, cv::omnidir's: right is right and down
+// is down, the source as it is.
+TEST(InitUnwarpMaps, IdentityViewReflectsTheSourceTopToBottom)
 {
-    ViewCase s;
-    s.size = cv::Size(41, 31);
-    s.newK = op::perspectiveViewMatrix(s.size, 60);
-    s.K = op::composeCameraMatrix(100, cv::Point2d(300, 200));
-    cv::Mat mapX, mapY;
-    ourMaps(s, CV_32FC1, mapX, mapY);
-    EXPECT_NEAR(mapX.at<float>(15, 20), 300, 1e-3);
-    EXPECT_NEAR(mapY.at<float>(15, 20), 200, 1e-3);
-    EXPECT_GT(mapX.at<float>(15, 40), 300 + 10);
-    EXPECT_NEAR(mapY.at<float>(15, 40), 200, 1e-3);
-    EXPECT_GT(mapY.at<float>(30, 20), 200 + 10);
-    EXPECT_NEAR(mapX.at<float>(30, 20), 300, 1e-3);
+    for (bool cameraFrame : {false, true})
+    {
+        SCOPED_TRACE(cameraFrame ? "camera frame" : "scene frame");
+        ViewCase s;
+        s.cameraFrame = cameraFrame;
+        s.size = cv::Size(41, 31);
+        s.newK = op::perspectiveViewMatrix(s.size, 60);
+        s.K = op::composeCameraMatrix(100, cv::Point2d(300, 200));
+        cv::Mat mapX, mapY;
+        ourMaps(s, CV_32FC1, mapX, mapY);
+        EXPECT_NEAR(mapX.at<float>(15, 20), 300, 1e-3);
+        EXPECT_NEAR(mapY.at<float>(15, 20), 200, 1e-3);
+        EXPECT_GT(mapX.at<float>(15, 40), 300 + 10);
+        EXPECT_NEAR(mapY.at<float>(15, 40), 200, 1e-3);
+        if (cameraFrame)
+            EXPECT_GT(mapY.at<float>(30, 20), 200 + 10);
+        else
+            EXPECT_LT(mapY.at<float>(30, 20), 200 - 10);
+        EXPECT_NEAR(mapX.at<float>(30, 20), 300, 1e-3);
+    }
 }
 
 // The panorama of panoramaViewMatrix, R = I: the middle column looks along +x (right of the
 // mirror center), the top row lies farther from the center than the bottom row (elevation
-// grows away from +z, which images at the center), and azimuth grows towards +y (down).
+// grows away from +z, which images at the center), and azimuth grows towards +y: the source's
+// top in the scene frame, its bottom in the camera frame.
 TEST(InitUnwarpMaps, PanoramaMiddleColumnIsRightOfMirrorCenter)
 {
-    ViewCase s;
-    s.view = op::VIEW_CYLINDRICAL;
-    s.size = cv::Size(360, 60);
-    s.newK = op::panoramaViewMatrix(s.size, -60, 20);
-    const cv::Point2d c(300, 200);
-    s.K = op::composeCameraMatrix(100, c);
-    cv::Mat mapX, mapY;
-    ourMaps(s, CV_32FC1, mapX, mapY);
-    const int mid = s.size.width / 2;
-    EXPECT_NEAR(mapY.at<float>(30, mid), c.y, 1e-3);
-    EXPECT_GT(mapX.at<float>(30, mid), c.x);
-    EXPECT_GT(mapX.at<float>(0, mid), mapX.at<float>(59, mid));  // top row farther out
-    // Elevation 20 (top) images at radius 2f tan((90 + 20) / 2), the bottom (-60) at 2f tan(15).
-    EXPECT_NEAR(mapX.at<float>(0, mid) - c.x, 200 * std::tan(55 * CV_PI / 180), 1e-2);
-    EXPECT_NEAR(mapX.at<float>(59, mid) - c.x, 200 * std::tan(15 * CV_PI / 180), 1e-2);
-    // A quarter turn to the right: azimuth +90 degrees, the direction +y, below the center.
-    EXPECT_NEAR(mapX.at<float>(30, mid + 90), c.x, 1e-3);
-    EXPECT_GT(mapY.at<float>(30, mid + 90), c.y);
+    for (bool cameraFrame : {false, true})
+    {
+        SCOPED_TRACE(cameraFrame ? "camera frame" : "scene frame");
+        ViewCase s;
+        s.cameraFrame = cameraFrame;
+        s.view = op::VIEW_CYLINDRICAL;
+        s.size = cv::Size(360, 60);
+        s.newK = op::panoramaViewMatrix(s.size, -60, 20);
+        const cv::Point2d c(300, 200);
+        s.K = op::composeCameraMatrix(100, c);
+        cv::Mat mapX, mapY;
+        ourMaps(s, CV_32FC1, mapX, mapY);
+        const int mid = s.size.width / 2;
+        EXPECT_NEAR(mapY.at<float>(30, mid), c.y, 1e-3);
+        EXPECT_GT(mapX.at<float>(30, mid), c.x);
+        EXPECT_GT(mapX.at<float>(0, mid), mapX.at<float>(59, mid));  // top row farther out
+        // Elevation 20 (top) images at radius 2f tan((90 + 20) / 2), the bottom (-60) at 2f tan(15).
+        EXPECT_NEAR(mapX.at<float>(0, mid) - c.x, 200 * std::tan(55 * CV_PI / 180), 1e-2);
+        EXPECT_NEAR(mapX.at<float>(59, mid) - c.x, 200 * std::tan(15 * CV_PI / 180), 1e-2);
+        // A quarter turn to the right: azimuth +90 degrees, the direction +y.
+        EXPECT_NEAR(mapX.at<float>(30, mid + 90), c.x, 1e-3);
+        if (cameraFrame)
+            EXPECT_GT(mapY.at<float>(30, mid + 90), c.y);
+        else
+            EXPECT_LT(mapY.at<float>(30, mid + 90), c.y);
+    }
 }
 
 // R in every form that the header allows gives the same maps: 3x3, the Rodrigues vector as
@@ -835,6 +936,7 @@ TEST(InitUnwarpMaps, PanoramaMiddleColumnIsRightOfMirrorCenter)
 TEST(InitUnwarpMaps, TakesRotationInEveryForm)
 {
     ViewCase s;
+    s.cameraFrame = false;  // the default of the calls below
     s.K = op::composeCameraMatrix(150, cv::Point2d(320, 240), 1.1, 0.02);
     s.newK = op::perspectiveViewMatrix(s.size, 90);
     s.fov = 220;

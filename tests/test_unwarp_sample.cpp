@@ -300,10 +300,11 @@ TEST(OmniparaUnwarpSample, LongLatRowsAreThePanoramaRowsOfTheSameElevation)
         EXPECT_LT(cv::norm(longlat.x.row(row), pano.x.row(row), cv::NORM_INF), 1e-2) << row;
         EXPECT_LT(cv::norm(longlat.y.row(row), pano.y.row(row), cv::NORM_INF), 1e-2) << row;
     }
-    // The middle row is the horizon, radius 2f, with the azimuth +90 (towards +y) at 3/4 width.
+    // The middle row is the horizon, radius 2f, with the azimuth +90 (towards the scene frame's
+    // +y, the image's top) at 3/4 width.
     const cv::Matx33d K = testK();
     EXPECT_NEAR(longlat.x.at<float>(50, 270), K(0, 2), 1e-3);
-    EXPECT_NEAR(longlat.y.at<float>(50, 270), K(1, 2) + 60, 1e-3);
+    EXPECT_NEAR(longlat.y.at<float>(50, 270), K(1, 2) - 60, 1e-3);
     EXPECT_NEAR(longlat.x.at<float>(50, 180), K(0, 2) + 60, 1e-3);  // azimuth 0: +x
 
     // The poles: the bottom row (elevation -90, +z) images at the mirror center; the top row

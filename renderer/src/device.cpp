@@ -1,5 +1,5 @@
-// The device: pixel -> lens ray -> paraboloid mirror -> ray into the scene, in the camera
-// (lens) frame. Everything here is closed form.
+// The device: pixel -> lens ray -> paraboloid mirror -> ray into the scene, in the device
+// frame (the module's scene frame). Everything here is closed form.
 //
 // Why the mirror is not an Embree geometry: every lens ray meets the mirror first (nothing lies
 // between lens and mirror), so the mirror needs no acceleration structure, and its analytic
@@ -140,6 +140,10 @@ DeviceRay DeviceGeometry::trace(Point2d pixel) const
     Vec2d m(mxd, myd);
     if (distorted && !undistort(device.distortion, Vec2d(mxd, myd), m))
         return ray;
+    // A right-handed lens looking along -z: the image's columns along +x and its rows, whose y
+    // grows downwards, along -y. (Mapping rows to +y would be a mirror-image lens, whose
+    // reflection would cancel the mirror's.)
+    m[1] = -m[1];
 
     if (central)
     {
@@ -223,13 +227,14 @@ DeviceRay traceDevice(const Device& device, Point2d pixel)
 
 namespace {
 
-/// The pixel of camera-frame direction X for the central device (eq. 1, then distortion).
+/// The pixel of device-frame direction X for the central device: eq. 1 of its camera-frame
+/// ray (x, -y, z), then distortion.
 bool projectCentral(const Device& device, const Vec3d& X, Point2d& pixel)
 {
     const double rho = norm(X), denom = X[2] + rho;
     if (!(rho > 0) || !(denom > rho * 1e-15))
         return false;
-    const Vec2d m = detail::distort(device.distortion, Vec2d(X[0] / denom, X[1] / denom));
+    const Vec2d m = detail::distort(device.distortion, Vec2d(X[0] / denom, -X[1] / denom));
     const Matx33d K = device.cameraMatrix();
     pixel = Point2d(K(0, 0) * m[0] + K(0, 1) * m[1] + K(0, 2), K(1, 1) * m[1] + K(1, 2));
     return true;

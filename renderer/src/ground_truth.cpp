@@ -14,7 +14,7 @@ namespace render {
 
 namespace {
 
-/// Whether the device sees the camera-frame point X at `pixel`: inside the image, through
+/// Whether the device sees the device-frame point X at `pixel`: inside the image, through
 /// the mirror (not on the lens disc), and with nothing of the scene in between.
 bool seen(const Device& device, const Pose& pose, const detail::Tracer& tracer, const Vec3d& X,
           Point2d& pixel)
@@ -54,15 +54,16 @@ Mat rimPoints(const Device& device)
         const Vec3d q = R * Vec3d(r * std::cos(phi), r * std::sin(phi), f0 - r * r / (4 * f0)) +
                         device.mirrorShift;
         // Where the lens ray through q crosses z = 0 (along the axis for a telecentric lens).
+        // The lens images the device's -y along the rows (see DeviceGeometry::trace).
         const double s = device.lensDistance == 0 ? 1 : device.lensDistance / (device.lensDistance - q[2]);
-        const Vec2d m = detail::distort(device.distortion, Vec2d(s * q[0], s * q[1]) / (2 * f0));
+        const Vec2d m = detail::distort(device.distortion, Vec2d(s * q[0], -s * q[1]) / (2 * f0));
         points.at<double>(i, 0) = K(0, 0) * m[0] + K(0, 1) * m[1] + K(0, 2);
         points.at<double>(i, 1) = K(1, 1) * m[1] + K(1, 2);
     }
     return points;
 }
 
-/// The visible image points of the camera-frame segment [a, b], about `spacing` pixels apart.
+/// The visible image points of the device-frame segment [a, b], about `spacing` pixels apart.
 Mat edgePoints(const Device& device, const Pose& pose, const detail::Tracer& tracer,
                const Vec3d& a, const Vec3d& b, double spacing)
 {
@@ -121,13 +122,16 @@ GroundTruth Renderer::groundTruth(const Device& device, const Pose& pose,
         CV_Error(Error::StsBadArg, "groundTruth: pointSpacing must be more than 0.01 pixel");
     const Scene& scene = impl_->scene;
     const Matx33d K = device.cameraMatrix(), Rt = pose.R.t();
-    auto toCamera = [&](const Vec3d& X) { return Vec3d(Rt * (X - pose.t)); };
+    auto toDevice = [&](const Vec3d& X) { return Vec3d(Rt * (X - pose.t)); };
+    // The module's camera frame is the device frame with y reversed (projectCentral).
+    auto toCamera = [](const Vec3d& X) { return Vec3d(X[0], -X[1], X[2]); };
     GroundTruth truth;
 
     for (const Edge& worldEdge : scene.edges)
     {
+        const Vec3d a = toDevice(worldEdge.a), b = toDevice(worldEdge.b);
         GroundTruth::EdgeImage image;
-        image.edge = {toCamera(worldEdge.a), toCamera(worldEdge.b), worldEdge.object};
+        image.edge = {toCamera(a), toCamera(b), worldEdge.object};
         Vec3d n = image.edge.a.cross(image.edge.b);
         if (norm(n) < 1e-9 * norm(image.edge.a) * norm(image.edge.b))
             continue;  // the line passes through the viewpoint: it images to a point
@@ -136,8 +140,7 @@ GroundTruth Renderer::groundTruth(const Device& device, const Pose& pose,
             n = -n;
         image.normal = n;
         image.conic = lineImageConic(n, K);
-        image.points = edgePoints(device, pose, impl_->tracer, image.edge.a, image.edge.b,
-                                  options.pointSpacing);
+        image.points = edgePoints(device, pose, impl_->tracer, a, b, options.pointSpacing);
         if (!image.points.empty())
             truth.edges.push_back(image);
     }
@@ -148,9 +151,9 @@ GroundTruth Renderer::groundTruth(const Device& device, const Pose& pose,
     truth.cornerVisible = Mat::zeros(corners, 1, CV_8U);
     for (int i = 0; i < corners; ++i)
     {
-        const Vec3d X = toCamera(scene.corners[i]);
+        const Vec3d X = toDevice(scene.corners[i]), inCamera = toCamera(X);
         for (int c = 0; c < 3; ++c)
-            truth.corners.at<double>(i, c) = X[c];
+            truth.corners.at<double>(i, c) = inCamera[c];
         Point2d pixel(std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN());
         const bool visible = seen(device, pose, impl_->tracer, X, pixel);
         if (!visible)
@@ -166,7 +169,7 @@ GroundTruth Renderer::groundTruth(const Device& device, const Pose& pose,
     truth.lensDiscConic = normalisedCircleConic(K, std::tan(device.lensDiscAngle * CV_PI / 360));
 
     for (const Plane& plane : scene.planes)
-        truth.planes.push_back({plane.name, Rt * plane.normal, toCamera(plane.point)});
+        truth.planes.push_back({plane.name, Rt * plane.normal, toDevice(plane.point)});
     return truth;
 }
 

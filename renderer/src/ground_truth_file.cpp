@@ -138,7 +138,7 @@ void writeGroundTruth(const std::string& path, const Device& device, const Pose&
        << "points" << asFloat(truth.rimPoints) << "}";
     fs << "lens_disc" << "{" << "conic" << Mat(truth.lensDiscConic)
        << "radius_normalised" << std::tan(device.lensDiscAngle * CV_PI / 360) << "}";
-    // Planes n . X = d in the camera frame.
+    // Planes n . X = d in the scene (device) frame.
     fs << "planes" << "[";
     for (const Plane& plane : truth.planes)
         fs << "{" << "name" << plane.name << "normal" << Mat(plane.normal).t()

@@ -596,7 +596,9 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
                 ++count;
             }
 
-    writeVec3(model.N, normal);
+    // The normal is reported in the scene frame (the camera frame with y reversed), where the
+    // views of planeViewRotation and initRectifyMaps take it.
+    writeVec3(Vector3d(model.N.x(), -model.N.y(), model.N.z()), normal);
     if (stdDeviations.needed())
     {
         if (refineMl)

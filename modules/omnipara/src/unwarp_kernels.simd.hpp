@@ -269,22 +269,23 @@ inline void perspectiveRowRay(const ViewGeometry& g, int row, double at0[3], dou
     }
 }
 
-/// Whether a VIEW_CYLINDRICAL view is a panorama turned about the mirror axis only (R^-1 a
-/// rotation about z, and q constant along rows) on a camera without distortion, which
-/// panoramaRow projects.
+/// Whether a VIEW_CYLINDRICAL view is a panorama turned about the mirror axis only (R^-1
+/// keeps z: a rotation about it, or one followed by the reflection of the scene frame, and q
+/// constant along rows) on a camera without distortion, which panoramaRow projects.
 inline bool panoramaAboutTheAxis(const ViewGeometry& g)
 {
     const double* R = g.Rinv;
     return !g.distorted && g.newKInv[3] == 0 && R[2] == 0 && R[5] == 0 && R[6] == 0 &&
-           R[7] == 0 && R[8] == 1 && R[0] == R[4] && R[1] == -R[3];
+           R[7] == 0 && R[8] == 1;
 }
 
 /// A row of such a panorama: x = cu xc + su xs + cx and y = cu yc + su ys + cy in the
 /// column's cu = cos(a u) and su = sin(a u) (the tables of ViewGeometry), where valid. The ray
-/// (cos(p + psi), sin(p + psi), q), psi the turn, has the same length and z along the row, so
-/// the projection's divisor z + xi rho, its validity (and its form behind the horizon, as
-/// projectRays) are the row's, computed once in double precision; and cos(p + psi), sin(p +
-/// psi) are those of a u by the angle-addition formulas.
+/// (X, Y, q) = (A (cos p, sin p), q), A the upper-left 2x2 block of R^-1 (orthonormal), has the
+/// same length and z along the row, so the projection's divisor z + xi rho, its validity (and
+/// its form behind the horizon, as projectRays) are the row's, computed once in double
+/// precision; and cos p, sin p, with p = a u + pv, are those of a u by the angle-addition
+/// formulas.
 struct PanoramaRow
 {
     double xc, xs, yc, ys;
@@ -309,13 +310,14 @@ inline PanoramaRow panoramaRowOf(const ViewGeometry& g, int row)
         r.valid = r.valid && num > rho * 1e-12 * d;
         inv = d / num;
     }
-    // (X, Y) = (cu alpha + su beta, su alpha - cu beta), and x = (fx X + s Y) inv + cx,
-    // y = fy Y inv + cy.
-    const double c = g.Rinv[0], s = g.Rinv[3];
+    // cos p = cu cP - su sP and sin p = su cP + cu sP, so X = cu Xc + su Xs, Y = cu Yc + su Ys;
+    // then x = (fx X + s Y) inv + cx, y = fy Y inv + cy.
+    const double* A = g.Rinv;
     const double cP = g.cosPv[row], sP = g.sinPv[row];
-    const double alpha = c * cP - s * sP, beta = -(c * sP + s * cP);
-    r.xc = (g.fx * alpha - g.s * beta) * inv, r.xs = (g.fx * beta + g.s * alpha) * inv;
-    r.yc = -g.fy * beta * inv, r.ys = g.fy * alpha * inv;
+    const double Xc = A[0] * cP + A[1] * sP, Xs = A[1] * cP - A[0] * sP;
+    const double Yc = A[3] * cP + A[4] * sP, Ys = A[4] * cP - A[3] * sP;
+    r.xc = (g.fx * Xc + g.s * Yc) * inv, r.xs = (g.fx * Xs + g.s * Ys) * inv;
+    r.yc = g.fy * Yc * inv, r.ys = g.fy * Ys * inv;
     return r;
 }
 

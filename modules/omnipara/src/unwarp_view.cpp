@@ -3,6 +3,7 @@
 #include "precomp.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "unwarp_view.hpp"
 
@@ -52,6 +53,29 @@ Matx33d rotationFromVector(const Vec3d& r)
            std::sin(theta) * cross;
 }
 
+/// The cosine of the angle to the mirror axis at which rays reach the normalised radius r,
+/// -1 when no ray does. The radius of the unified model, sin(theta) / (cos(theta) + xi),
+/// increases with theta while 1 + xi cos(theta) > 0, up to its supremum there.
+double cosOfAngleAtRadius(double r, double xi)
+{
+    if (!std::isfinite(r))
+        return -1;
+    const double thetaMax = xi > 1 ? std::acos(-1 / xi) : CV_PI;
+    auto radius = [xi](double theta) {
+        const double d = std::cos(theta) + xi;
+        return d > 0 ? std::sin(theta) / d : std::numeric_limits<double>::infinity();
+    };
+    if (radius(thetaMax * (1 - 1e-12)) <= r)
+        return -1;
+    double lo = 0, hi = thetaMax;
+    for (int i = 0; i < 100 && hi - lo > 1e-15; ++i)
+    {
+        const double mid = (lo + hi) / 2;
+        (radius(mid) < r ? lo : hi) = mid;
+    }
+    return std::cos(lo);
+}
+
 }  // namespace
 
 ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, Size size,
@@ -59,10 +83,13 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
     : size_(size)
 {
     ViewGeometry& g = geometry_;
+    sceneFrame_ = (view & VIEW_CAMERA_FRAME) == 0;
+    view &= ~VIEW_CAMERA_FRAME;
     if (view < 1 || view > 4)
         CV_Error(Error::StsBadArg, cv::format("%s: unknown view %d (VIEW_PERSPECTIVE, "
                                               "VIEW_CYLINDRICAL, VIEW_LONGLAT or "
-                                              "VIEW_STEREOGRAPHIC)", caller, view));
+                                              "VIEW_STEREOGRAPHIC, optionally with "
+                                              "VIEW_CAMERA_FRAME)", caller, view));
     g.view = view;
     checkViewSize(size, caller, "the view's size");
     g.width = size.width;
@@ -97,6 +124,10 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
         CV_Error(Error::StsOutOfRange, cv::format("%s: fieldOfView must be in (0, 360] "
                                                   "degrees, got %g", caller, fieldOfView));
     g.cosHalfFov = fieldOfView == 360 ? -1 : std::cos(fieldOfView * CV_PI / 360);
+    // Beyond the radius where the radial distortion folds over, a source pixel would show two
+    // rays: those rays are cut like the ones outside the field of view.
+    g.cosHalfFov = std::max(g.cosHalfFov, cosOfAngleAtRadius(
+        distortionMonotonicRadius(Vec4d(g.k1, g.k2, g.p1, g.p2)), xi));
 
     const Matx33d nk = readMatrix3x3(newK, caller, "newK");
     if (view != 1 && (nk(2, 0) != 0 || nk(2, 1) != 0 || nk(2, 2) != 1))
@@ -110,6 +141,8 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
         CV_Error(Error::StsBadArg, cv::format("%s: newK must be invertible", caller));
     for (int i = 0; i < 9; ++i)
         g.newKInv[i] = ki.val[i];
+
+    setRotation(Matx33d::eye());
 
     if (view == 2 || view == 3)
     {
@@ -155,7 +188,9 @@ void checkViewSize(Size size, const char* caller, const char* what, double maxPi
 
 void ViewCamera::setRotation(const Matx33d& R)
 {
-    const Matx33d Rinv = R.inv();
+    // The scene frame is the camera frame with y reversed: its rays are the camera's ones
+    // reflected, X_camera = diag(1, -1, 1) X_scene (see UnwarpViews).
+    const Matx33d Rinv = sceneFrame_ ? Matx33d(1, 0, 0, 0, -1, 0, 0, 0, 1) * R.inv() : R.inv();
     for (int i = 0; i < 9; ++i)
         geometry_.Rinv[i] = Rinv.val[i];
 }

@@ -35,6 +35,7 @@ public:
 private:
     ViewGeometry geometry_;
     Size size_;
+    bool sceneFrame_ = true;  ///< R is taken from the scene frame (no VIEW_CAMERA_FRAME)
     std::vector<double> tables_, rowTables_;
     std::vector<float> tablesF_;
 };

@@ -1,9 +1,13 @@
 // omnipara renderer: a ray tracer of the physical paracatadioptric device (a paraboloid mirror
 // seen by an orthographic or perspective lens), for images with exactly known intrinsics.
 //
-// Frames and conventions are the module's (README, "Conventions"): the camera frame has z
-// along the mirror axis towards the lens, the viewpoint (the mirror's focus) at the origin;
-// pixels are OpenCV's, (0, 0) the center of the top-left pixel. Scenes are in meters, world
+// Frames and conventions are the module's (README, "Conventions"; camera.hpp, "The camera
+// frame and the scene frame"). The device frame, in which the device is built and traced, is
+// the module's scene frame: right-handed, the viewpoint (the mirror's focus) at the origin, z
+// along the mirror axis towards the lens, x along the image's columns and y against its rows,
+// so that a render is the mirror image of its scene, as a real device's picture is. The
+// module's camera frame (projectPoints') is the device frame with y reversed. Pixels are
+// OpenCV's, (0, 0) the center of the top-left pixel. Scenes are in meters, world
 // z up. Rendered images are linear in radiance (no gamma), so that the 50 % level of a
 // blurred edge stays on the edge.
 #ifndef OMNIPARA_RENDERER_HPP
@@ -55,7 +59,7 @@ struct Device
     void validate() const;
 };
 
-/// A ray leaving the device into the scene, in the camera frame.
+/// A ray leaving the device into the scene, in the device frame.
 struct DeviceRay
 {
     enum Kind
@@ -71,19 +75,19 @@ struct DeviceRay
 /// Follows the ray of pixel (u, v) through the lens and the mirror (analytic intersection).
 DeviceRay traceDevice(const Device& device, Point2d pixel);
 
-/// The pixel at which the device sees the camera-frame point X, or false when X is not seen
+/// The pixel at which the device sees the device-frame point X, or false when X is not seen
 /// through the mirror (outside the field of view). Exact for every device: closed form for the
 /// central ones, Gauss-Newton on traceDevice for the others.
 bool projectThroughDevice(const Device& device, const Vec3d& X, Point2d& pixel);
 
-/// Camera pose: X_world = R * X_camera + t.
+/// Device pose: X_world = R * X_device + t.
 struct Pose
 {
     Matx33d R = Matx33d::eye();
     Vec3d t = Vec3d(0, 0, 0);
 };
 
-/// A pose from a rotation vector in degrees (camera to world) and a position in meters.
+/// A pose from a rotation vector in degrees (device to world) and a position in meters.
 Pose poseFromVector(const Vec3d& rotationDegrees, const Vec3d& position);
 
 /// How a face is coloured: a texture in the face's (u, v) coordinates, in meters.
@@ -176,8 +180,8 @@ struct GroundTruth
 {
     struct EdgeImage
     {
-        Edge edge;          ///< endpoints in the camera frame
-        Vec3d normal;       ///< unit normal of the plane through the viewpoint, n_z >= 0
+        Edge edge;          ///< endpoints in the camera frame (of projectPoints)
+        Vec3d normal;       ///< unit normal of the plane through the viewpoint, n_z >= 0, camera frame
         Matx33d conic;      ///< cv::omnipara::lineImageConic(normal, K)
         Mat points;         ///< Nx2 CV_64F pixels of the visible part, through the device
     };
@@ -188,7 +192,8 @@ struct GroundTruth
     Matx33d rimConic;       ///< pixel conic of the rim of the ideal device
     Mat rimPoints;          ///< Nx2 CV_64F: the rim through the device
     Matx33d lensDiscConic;  ///< pixel conic of the lens disc's outline (ideal device)
-    std::vector<Plane> planes;  ///< camera frame
+    /// Scene frame (the device frame), as estimatePlaneOrientation reports a plane's normal.
+    std::vector<Plane> planes;
 };
 
 /// The renderer of one scene: builds the Embree scene once, then renders any device and pose.

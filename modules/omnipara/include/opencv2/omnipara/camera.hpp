@@ -42,7 +42,33 @@ last row is (0, 0, 1), K(1,0) is 0 and K(0,0), K(1,1) are positive. Anything els
 CV_EXPORTS_W void decomposeCameraMatrix(InputArray K, CV_OUT double& f, CV_OUT Point2d& center,
                                         CV_OUT double& aspect, CV_OUT double& skew);
 
+/** @defgroup omnipara_frames The camera frame and the scene frame
+
+A catadioptric picture is a mirror image of the scene: one mirror reflects it once. omnipara
+names two frames, both with their origin at the viewpoint (the mirror's focus) and \f$z\f$
+along the mirror axis towards the direction that images at the mirror center (back at the
+lens):
+
+- The **camera frame**, \f$x\f$ along the image's columns and \f$y\f$ along its rows, is
+  the frame of `cv::omnidir` and of the paper's eq. 1 (with \f$z\f$ reversed): K, D and xi
+  mean what they mean there, and projectPoints, backprojectPoints, lineImageConic,
+  simulateLineImages and the line images' normals take and give rays in it. For a camera that
+  sees the scene through one mirror it is left-handed: the scene reflected.
+- The **scene frame** is the camera frame with \f$y\f$ reversed (towards the image's top):
+  \f$X_{scene} = \mathrm{diag}(1, -1, 1)\, X_{camera}\f$. For a catadioptric camera it is the
+  scene's own, right-handed frame. The views take their rotation from it (initUnwarpMaps,
+  Unwarper, viewRotation, planeViewRotation, initRectifyMaps), so that they show the scene as
+  an eye at the viewpoint sees it, and estimatePlaneOrientation gives a plane's normal in it.
+
+A view made with VIEW_CAMERA_FRAME takes its rotation from the camera frame instead: the maps
+of `cv::omnidir::initUndistortRectifyMap`, which are mirror images for a catadioptric camera
+(and right for a camera without a mirror, such as a fisheye lens).
+ */
+
 /** @brief Projects 3D points or directions given in the camera frame to pixels.
+
+The camera frame is `cv::omnidir`'s, a mirror image of the scene for a catadioptric camera
+(see @ref omnipara_frames).
 
 The camera model is the unified model of `cv::omnidir` (Mei and Rives), whose default, xi = 1
 without distortion, is the paracatadioptric camera of the paper. A point

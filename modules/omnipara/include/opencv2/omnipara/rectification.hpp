@@ -149,7 +149,9 @@ single-channel or Nx1 2-channel CV_32F / CV_64F arrays, at least 3 distinct poin
 it). Line images with a negative label are left out; every other label must have at least two
 line images, and at least two labels are needed. groupParallelLineImages makes such labels.
 @param K Camera matrix (see composeCameraMatrix).
-@param normal Output 3x1 CV_64F unit normal \f$N\f$ in the camera frame of projectPoints.
+@param normal Output 3x1 CV_64F unit normal \f$N\f$ in the scene frame (the camera frame of
+projectPoints with \f$y\f$ reversed, right-handed for a catadioptric camera: see
+@ref omnipara_frames), as planeViewRotation and initRectifyMaps take it.
 @param stdDeviations Optional output 3x1 CV_64F: the standard deviations of the components
 of \f$N\f$, from the inverse Hessian of the fit scaled by the residual variance. Their root
 sum of squares is the expected RMS angle, in radians, between \f$N\f$ and the true normal.
@@ -177,19 +179,20 @@ CV_EXPORTS_W double estimatePlaneOrientation(InputArrayOfArrays lineImagePoints,
                                                      TermCriteria::COUNT + TermCriteria::EPS,
                                                      100, 1e-12));
 
-/** @brief The rotation from the camera frame to a virtual camera that looks straight at a
+/** @brief The rotation from the scene frame to a virtual camera that looks straight at a
 plane.
 
 The virtual camera's \f$z\f$ axis is \f$-N\f$ (towards the plane), so its image plane is
-parallel to the plane. With angle 0 its \f$x\f$ axis is the camera's \f$x\f$ axis projected
-on the plane (the camera's \f$y\f$ axis when \f$N\f$ is along \f$x\f$); angle turns the view
-about its \f$z\f$ axis, from its \f$x\f$ towards its \f$y\f$ axis. The frame is right-handed:
-the plane appears as seen from the viewpoint, not mirrored.
+parallel to the plane. With angle 0 its \f$x\f$ axis is the scene frame's \f$x\f$ axis projected
+on the plane (its \f$y\f$ axis when \f$N\f$ is along \f$x\f$); angle turns the view
+about its \f$z\f$ axis, from its \f$x\f$ towards its \f$y\f$ axis. The frame is right-handed in
+the scene frame (see @ref omnipara_frames): through initUnwarpMaps the plane appears as seen
+from the viewpoint, not mirrored (a sign on it reads).
 
 @param normal The plane's normal N (3 values, need not be unit), as estimatePlaneOrientation
 gives it.
 @param angle In-plane rotation in degrees.
-@return R (camera frame to view frame, rows the view's axes), as initUnwarpMaps takes it.
+@return R (scene frame to view frame, rows the view's axes), as initUnwarpMaps takes it.
  */
 CV_EXPORTS_W Matx33d planeViewRotation(InputArray normal, double angle = 0);
 

@@ -16,6 +16,10 @@ ray formulas of `cv::omnidir::RECTIFY_*`, so that either name works with either 
 
 For a view pixel \f$(u, v)\f$ let \f$(p, q, w)^T = \mathtt{newK}^{-1} (u, v, 1)^T\f$; the
 ray in the view's frame is then, before the rotation R is undone:
+
+The view's frame is right-handed in the scene frame (see @ref omnipara_frames): a view of a
+catadioptric camera's picture shows the scene as it is, not its mirror image. Add
+VIEW_CAMERA_FRAME to the view to take R from the camera frame instead, as `cv::omnidir` does.
  */
 enum UnwarpViews {
     /** @brief A pinhole camera: the ray \f$(p, q, w)\f$. */
@@ -29,16 +33,23 @@ enum UnwarpViews {
     /** @brief The stereographic projection from the view's \f$-y\f$ pole onto the plane
     through its \f$+y\f$ pole, as `cv::omnidir`: the ray \f$((1 - t)p/2, t, (1 - t)q/2)\f$
     with \f$t\f$ the smaller root that makes it a unit vector. */
-    VIEW_STEREOGRAPHIC = 4
+    VIEW_STEREOGRAPHIC = 4,
+    /** @brief A flag added to one of the views above: R rotates the camera frame, not the
+    scene frame, into the view's. The maps are then those of
+    `cv::omnidir::initUndistortRectifyMap`, the mirror image of the scene for a catadioptric
+    camera. */
+    VIEW_CAMERA_FRAME = 256
 };
 
 /** @brief Computes the maps from a view of the camera to the camera's image, for cv::remap
 or Unwarper::create, with the semantics of `cv::omnidir::initUndistortRectifyMap`.
 
-A view pixel \f$(u, v)\f$ looks along the ray \f$X = R^{-1} X_v\f$ in the camera frame, where
-\f$X_v\f$ is the ray of the view (UnwarpViews) and R rotates the camera frame into the view's
+A view pixel \f$(u, v)\f$ looks along the ray \f$R^{-1} X_v\f$ in the scene frame, where
+\f$X_v\f$ is the ray of the view (UnwarpViews) and R rotates the scene frame into the view's
 (the inverse, not the transpose, as `cv::omnidir` takes it: they differ for an R rounded to
-single precision).
+single precision). That ray is \f$X = \mathrm{diag}(1, -1, 1) R^{-1} X_v\f$ in the camera frame
+(see @ref omnipara_frames), or \f$X = R^{-1} X_v\f$ with VIEW_CAMERA_FRAME, which gives
+`cv::omnidir::initUndistortRectifyMap`'s maps.
 \f$X\f$ projects with the unified model of `cv::omnidir`,
 \f[
 m = \frac{1}{z + \xi \|X\|}\begin{pmatrix} x \\ y \end{pmatrix},\quad
@@ -49,9 +60,10 @@ p_1 (r^2 + 2 m_y^2) + 2 p_2 m_x m_y \end{pmatrix},\quad r = \|m\|,\quad
 which with \f$\xi = 1\f$ and no distortion is the paracatadioptric camera of projectPoints.
 
 The map holds \f$(u_s, v_s)\f$, OpenCV's pixel convention. Where the ray does not project
-(\f$z + \xi\|X\| \le 0\f$) or leaves the camera's field of view (its angle to the mirror axis
-\f$+z\f$ exceeds fieldOfView / 2) the map holds (-1, -1), which cv::remap and Unwarper
-treat as outside the source.
+(\f$z + \xi\|X\| \le 0\f$), leaves the camera's field of view (its angle to the mirror axis
+\f$+z\f$ exceeds fieldOfView / 2) or lies beyond the radius where the radial distortion folds
+over (\f$r \ge\f$ distortionMonotonicRadius(D), where a source pixel would be seen twice) the
+map holds (-1, -1), which cv::remap and Unwarper treat as outside the source.
 
 @param K Camera matrix of the source image, 3x3 CV_32F or CV_64F, upper triangular with
 K(2,2) = 1 (see composeCameraMatrix; any `cv::omnidir` camera matrix qualifies).
@@ -59,8 +71,8 @@ K(2,2) = 1 (see composeCameraMatrix; any `cv::omnidir` camera matrix qualifies).
 or empty for none.
 @param xi The mirror parameter \f$\xi\f$ of the unified model (>= 0): 1 for a parabolic
 mirror seen through an orthographic lens.
-@param R Rotation from the camera frame to the view's: 3x3 or a 3-vector (Rodrigues), CV_32F
-or CV_64F; empty for the identity. See viewRotation. A 3x3 matrix that is not a rotation
+@param R Rotation from the scene frame (the camera frame with VIEW_CAMERA_FRAME) to the view's:
+3x3 or a 3-vector (Rodrigues), CV_32F or CV_64F; empty for the identity. See viewRotation. A 3x3 matrix that is not a rotation
 (orthonormal within 1e-6, determinant +1) throws.
 @param newK Intrinsics of the view, 3x3 CV_32F or CV_64F, invertible, with last row (0, 0, 1)
 for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix and panoramaViewMatrix.
@@ -71,7 +83,7 @@ map2 is released) or CV_16SC2 (map1 holds the integer parts and map2, CV_16UC1, 
 the 1/32-pixel fractions, as cv::convertMaps makes them).
 @param map1 Output map, size `size`, of type m1type.
 @param map2 Output map (see m1type).
-@param view One of UnwarpViews.
+@param view One of UnwarpViews, optionally with VIEW_CAMERA_FRAME added.
 @param fieldOfView The camera's full field of view in degrees, in (0, 360]; 360 leaves only
 the rays that do not project out.
  */
@@ -97,8 +109,10 @@ Elevation is the angle above the mirror's horizon plane \f$z = 0\f$, positive aw
 direction \f$+z\f$ that images at the mirror center (the paper's own \f$z\f$, eq. 1): a
 camera of 180 degrees sees the elevations from -90 (the mirror center) to 0 (the circle of
 radius \f$2f\f$). The panorama's top row is at maxElevation, its bottom row at minElevation;
-its columns cover the azimuths \f$[-\pi, \pi)\f$ with 0, the direction \f$+x\f$, at the middle
-column, increasing to the right; it is upright and not mirrored when \f$-z\f$ is up.
+its columns cover the azimuths \f$[-\pi, \pi)\f$ of the scene frame (see @ref omnipara_frames)
+with 0, the direction \f$+x\f$ (the source image's right of the mirror center), at the middle
+column, increasing to the right, towards \f$+y\f$ (the image's top). When \f$-z\f$ is up (the
+mirror above the lens) the panorama is upright and shows the scene as it is, not mirrored.
 
 @param size Size of the panorama: at least 1x2, each side at most 32767.
 @param minElevation Elevation of the bottom row in degrees, in (-90, 90).
@@ -108,17 +122,20 @@ column, increasing to the right; it is upright and not mirrored when \f$-z\f$ is
  */
 CV_EXPORTS_W Matx33d panoramaViewMatrix(Size size, double minElevation, double maxElevation);
 
-/** @brief The rotation R (camera frame to view frame) of a view aimed by yaw, pitch and roll.
+/** @brief The rotation R (scene frame to view frame) of a view aimed by yaw, pitch and roll.
 
 With all three 0 the view looks along the mirror axis \f$+z\f$ (the direction imaged at the
-mirror center), its \f$x\f$ and \f$y\f$ axes along the source image's. The view's axes in
-the camera frame are the columns of \f$R^T = R_z(\mathrm{yaw})\, R_x(\mathrm{pitch})\,
-R_z(\mathrm{roll})\f$, right-handed rotations about the camera's axes. Read from the right:
-roll turns the view about its optical axis (still the mirror axis), pitch then tilts that axis
-about the camera's \f$x\f$ axis towards \f$-y\f$ (with roll 0, up in the view), and yaw last
-turns the whole view about the mirror axis, from \f$+x\f$ towards \f$+y\f$. The optical axis
-is \f$R^T (0, 0, 1)^T = (\sin\mathrm{yaw} \sin\mathrm{pitch}, -\cos\mathrm{yaw}
-\sin\mathrm{pitch}, \cos\mathrm{pitch})\f$.
+mirror center) with its \f$x\f$ and \f$y\f$ axes along the scene frame's (see
+@ref omnipara_frames): the region around the mirror center, turned upside down from the
+source image as the scene shows it. The view's axes in the scene frame are the columns of
+\f$R^T = R_z(\mathrm{yaw})\, R_x(\mathrm{pitch})\, R_z(\mathrm{roll})\f$, right-handed
+rotations about the frame's axes. Read from the right: roll turns the view about its optical
+axis (still the mirror axis), pitch then tilts that axis about \f$x\f$ towards \f$-y\f$ (with
+roll 0, up in the view; with yaw 0, the source image's bottom), and yaw last turns the whole
+view about the mirror axis, from \f$+x\f$ towards \f$+y\f$ (from the image's right towards its
+top). The optical axis is \f$R^T (0, 0, 1)^T = (\sin\mathrm{yaw} \sin\mathrm{pitch},
+-\cos\mathrm{yaw} \sin\mathrm{pitch}, \cos\mathrm{pitch})\f$. With VIEW_CAMERA_FRAME the same
+R is taken in the camera frame, as `cv::omnidir` takes it.
 
 @param yaw Degrees.
 @param pitch Degrees.

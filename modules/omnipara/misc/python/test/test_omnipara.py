@@ -26,6 +26,10 @@ DATA_DIR = os.environ.get("OMNIPARA_DATA_DIR", os.path.join(REPO, "data"))
 KNOWN_ASPECT = op.CALIB_FIX_ASPECT_RATIO | op.CALIB_FIX_SKEW
 CRITERIA = (cv.TERM_CRITERIA_COUNT + cv.TERM_CRITERIA_EPS, 100, 1e-10)
 
+# The scene frame (views, plane normals) is the camera frame (rays of projectPoints) with y
+# reversed: multiplying by this takes a vector from either to the other.
+CAMERA_FROM_SCENE = np.array([1.0, -1.0, 1.0])
+
 
 def simulate(seed=0, **fields):
     """The paper's scene (SimulationParams' defaults) with the given fields changed."""
@@ -429,7 +433,8 @@ class UnwarpTest(unittest.TestCase):
         self.assertEqual((map2.shape, map2.dtype), ((120, 160), np.float32))
         u, v = np.meshgrid(np.arange(size[0]), np.arange(size[1]))
         pixels = np.stack([u.ravel(), v.ravel(), np.ones(u.size)], axis=1)
-        rays = (R.T @ np.linalg.inv(newK) @ pixels.T).T
+        # R takes the scene frame to the view's; the camera frame is the scene's with y reversed.
+        rays = (R.T @ np.linalg.inv(newK) @ pixels.T).T * CAMERA_FROM_SCENE
         expected, _, valid = op.projectPoints(rays, self.K)
         self.assertTrue(np.all(valid == 255))
         expected = expected.reshape(size[1], size[0], 2)
@@ -600,7 +605,8 @@ class RectificationTest(unittest.TestCase):
             rms, normal, std, vps, horizon = op.estimatePlaneOrientation(
                 lines, groups, self.K, flags=flags)
             self.assertLess(rms, 1e-8)
-            np.testing.assert_allclose(normal.ravel(), N, atol=1e-9)
+            # The normal in the scene frame, N in the camera frame of the lines.
+            np.testing.assert_allclose(normal.ravel(), N * CAMERA_FROM_SCENE, atol=1e-9)
             self.assertEqual(vps.shape[0], 4)
             horizon_expected = np.asarray(op.lineImageConic(N, self.K))
             self.assertLess(min(np.abs(horizon - horizon_expected).max(),
@@ -620,7 +626,7 @@ class RectificationTest(unittest.TestCase):
         rms, normal, std, _, _ = op.estimatePlaneOrientation(lines32, groups, self.K)
         self.assertGreater(rms, 0.3)
         self.assertLess(rms, 0.7)
-        err = np.arccos(np.clip(normal.ravel() @ N, -1, 1))
+        err = np.arccos(np.clip(normal.ravel() @ (N * CAMERA_FROM_SCENE), -1, 1))
         self.assertLess(err, 4 * np.linalg.norm(std) + 1e-9)
         self.assertLess(np.degrees(err), 0.5)
 
@@ -636,7 +642,8 @@ class RectificationTest(unittest.TestCase):
         np.testing.assert_array_equal(same, groups == groups[0])
         self.assertEqual(directions.shape[0], 2)
         _, normal, _, _, _ = op.estimatePlaneOrientation(lines, found, self.K)
-        self.assertLess(np.degrees(np.arccos(np.clip(normal.ravel() @ N, -1, 1))), 0.5)
+        self.assertLess(np.degrees(np.arccos(np.clip(normal.ravel() @ (N * CAMERA_FROM_SCENE),
+                                                     -1, 1))), 0.5)
 
     def test_rectify_maps_look_straight_at_the_plane(self):
         _, _, N, _ = self.plane()
@@ -864,7 +871,8 @@ class DetectionTest(unittest.TestCase):
         p.imageBlurSigma = 0.5
         self.assertEqual((p.stripeCorrection, p.imageBlurSigma), (False, 0.5))
         # Without the correction the edges of the grid's thin bars sit farther from their true
-        # line images: the sets' mean signed offsets grow.
+        # line images: the sets' mean signed offsets grow (0.033 to 0.072 px, the bounds of
+        # StripeCorrection.PutsTheEdgesOfThinBarsOnTheirTrueEdges/detect_grid).
         fs = cv.FileStorage(os.path.join(DATA_DIR, "render", "detect_grid.yml.gz"),
                             cv.FILE_STORAGE_READ)
         edges = fs.getNode("edges")
@@ -881,8 +889,8 @@ class DetectionTest(unittest.TestCase):
             return float(np.median(offsets))
 
         corrected = median_offset(op.LineImageDetectorParams())
-        self.assertLess(corrected, 0.035)
-        self.assertGreater(median_offset(p), 2.5 * corrected)
+        self.assertLess(corrected, 0.05)
+        self.assertGreater(median_offset(p), 1.8 * corrected)
         p.imageBlurSigma = 51
         assert_raises_cv(self, "imageBlurSigma", op.detectLineImages, self.image, None, params=p)
 
@@ -1086,7 +1094,7 @@ class DistortionApiTest(unittest.TestCase):
                 pixels, _, _ = op.projectPoints(X, self.K, D=D, xi=xi)
                 lines.append(pixels.reshape(-1, 2) + rng.normal(0, sigma, (len(X), 2)))
                 groups.append(g)
-        return lines, np.array(groups, np.int32), N
+        return lines, np.array(groups, np.int32), N * CAMERA_FROM_SCENE  # the scene frame's
 
     def test_rectification_takes_the_distortion_and_xi(self):
         lines, groups, N = self.plane(self.D, self.xi)
