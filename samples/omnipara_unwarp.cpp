@@ -273,7 +273,11 @@ std::string perViewPath(const std::string& path, size_t index, size_t count, con
         return path;
     const std::filesystem::path p(path);
     const std::string tag = "_" + std::to_string(index) + "_" + kind;
-    return (p.parent_path() / (p.stem().string() + tag + p.extension().string())).string();
+    // A compressed name keeps both of its extensions: maps.yml.gz -> maps_0_panorama.yml.gz.
+    std::filesystem::path stem = p.stem(), extension = p.extension();
+    if (extension == ".gz" && stem.has_extension())
+        extension = stem.extension().string() + ".gz", stem = stem.stem();
+    return (p.parent_path() / (stem.string() + tag + extension.string())).string();
 }
 
 /// PREFIX (no extension to keep) with "_index_kind" appended with several views.
@@ -482,6 +486,17 @@ private:
 
 void saveMaps(const std::string& path, const cv::Mat& mapX, const cv::Mat& mapY)
 {
+    if (std::filesystem::path(path).extension() == ".gz")
+    {
+        // cv::FileStorage compresses a file named *.gz itself (not one written to memory).
+        cv::FileStorage fs(path, cv::FileStorage::WRITE);
+        if (!fs.isOpened())
+            throw std::runtime_error("cannot write " + path + ": not a YAML, JSON or XML file "
+                                     "name with .gz");
+        fs << "map_x" << mapX << "map_y" << mapY;
+        fs.release();
+        return;
+    }
     cv::FileStorage fs = omnipara_samples::memoryStorageFor(path);
     fs << "map_x" << mapX << "map_y" << mapY;
     omnipara_samples::writeFileReplacing(path, fs.releaseAndGetString());

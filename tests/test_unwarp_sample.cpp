@@ -345,6 +345,29 @@ TEST(OmniparaUnwarpSample, SaveMapsRoundTripsToInitUnwarpMaps)
     EXPECT_EQ(maxDifference(panorama.y, expectedPanorama.y), 0);
 }
 
+// A .gz name gets a gzip file (its magic bytes), per view with both extensions kept, holding
+// the same maps.
+TEST(OmniparaUnwarpSample, SaveMapsCompressesAGzName)
+{
+    const std::string camera = writeTestCamera(), maps = tempPath("m.yml.gz");
+    const SampleRun run = runUnwarp("--camera=" + camera + " --fov=220 --save-maps=" + maps +
+                                    " --view=perspective:yaw=20,pitch=40,roll=5,fov=70,size=64x48"
+                                    " --view=panorama:elev=-40..10,size=128x32,yaw=15");
+    ASSERT_EQ(run.status, 0) << run.err;
+    const std::string path = tempPath("m_0_perspective.yml.gz");
+    std::ifstream file(path, std::ios::binary);
+    ASSERT_TRUE(file.good()) << path;
+    unsigned char magic[2] = {0, 0};
+    file.read(reinterpret_cast<char*>(magic), 2);
+    EXPECT_EQ(magic[0], 0x1f);
+    EXPECT_EQ(magic[1], 0x8b);
+    const Maps perspective = readMapFile(path);
+    const Maps expected = perspectiveMaps(20, 40, 5, 70, cv::Size(64, 48), 220);
+    EXPECT_EQ(maxDifference(perspective.x, expected.x), 0);
+    EXPECT_EQ(maxDifference(perspective.y, expected.y), 0);
+    EXPECT_TRUE(exists(tempPath("m_1_panorama.yml.gz")));
+}
+
 /// The ffmpeg maps of the view perspective:pitch=80,fov=120,size=100x70 with --fov=200.
 struct FfmpegMaps
 {
