@@ -7,8 +7,9 @@
 // The scene is an equirectangular panorama drawn here (sky, ground tiles, colored blocks on the
 // horizon, a grid every 30 degrees of azimuth and 15 of elevation, text labels that show a
 // mirrored view at once). Every camera pixel is back-projected to its ray (backprojectPoints)
-// and looks the panorama up at the ray's azimuth and elevation, the elevation positive away
-// from +z as in panoramaViewMatrix, so that -z is the sky. A dark disc around the mirror
+// and looks the panorama up at the ray's azimuth and elevation in the scene frame (the camera
+// frame with y reversed), the elevation positive away from +z as in panoramaViewMatrix, so
+// that -z is the sky: the frames are mirror images of the scene, as a real device's are. A dark disc around the mirror
 // center stands for the lens seen in the mirror; outside the field of view the image is
 // black. This is the bundled data/demo_video.mp4; a ray-traced renderer will replace it.
 #include <cmath>
@@ -36,7 +37,7 @@ const char* const kKeys =
         "{turn           | 15  | rotation of the camera about its axis in degrees per second }";
 
 // The panorama: column j is the azimuth -180 + (j + 0.5) * 360 / W degrees (0 = camera +x,
-// increasing towards +y), row i the elevation 90 - (i + 0.5) * 180 / H.
+// increasing towards the scene frame's +y), row i the elevation 90 - (i + 0.5) * 180 / H.
 const int kPanoWidth = 2048, kPanoHeight = 1024;
 // The lens seen in the mirror covers the rays within this angle of +z.
 const double kLensHalfAngle = 18;
@@ -179,7 +180,7 @@ int run(const cv::CommandLineParser& parser)
         for (int x = 0; x < fine; ++x)
         {
             const cv::Vec3f r = rays.at<cv::Vec3f>(y * fine + x);
-            const double azimuth = std::atan2(r[1], r[0]);
+            const double azimuth = std::atan2(-r[1], r[0]);  // in the scene frame
             const double elevation = std::asin(std::max(-1.f, std::min(1.f, -r[2])));
             baseX.at<float>(y, x) = static_cast<float>((azimuth + CV_PI) / (2 * CV_PI) * kPanoWidth - 0.5);
             mapY.at<float>(y, x) = static_cast<float>((CV_PI / 2 - elevation) / CV_PI * kPanoHeight - 0.5);

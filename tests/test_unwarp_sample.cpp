@@ -644,6 +644,22 @@ TEST(OmniparaUnwarpSample, BundledVideoGivesThePerspectiveAndPanoramaOfTheReadme
     ASSERT_EQ(panorama.size(), 100u);
     EXPECT_EQ(perspective[0].size(), cv::Size(640, 480));
     EXPECT_EQ(panorama[0].size(), cv::Size(1024, 256));
+    // The video is a mirror image of its scene, as a real device's: the panorama shows the
+    // scene's blocks on the horizon in the order of their azimuths (omnipara_synth_video), the
+    // red one at -165 degrees (column 43), the cyan one at +15 (column 555). Mirrored, the red
+    // one would be at +165.
+    auto meanColumn = [&](bool (*is)(const cv::Vec3b&)) {
+        double sum = 0;
+        int count = 0;
+        for (int u = 0; u < panorama[0].cols; ++u)
+            if (is(panorama[0].at<cv::Vec3b>(38, u)))  // 3 degrees above the horizon
+                sum += u, ++count;
+        return count > 10 ? sum / count : -1.0;
+    };
+    const double red = meanColumn([](const cv::Vec3b& p) { return p[2] > 150 && p[1] < 90 && p[0] < 90; });
+    const double cyan = meanColumn([](const cv::Vec3b& p) { return p[0] > 150 && p[1] > 150 && p[2] < 90; });
+    EXPECT_NEAR(red, 43, 15);
+    EXPECT_NEAR(cyan, 555, 15);
     std::remove(tempPath("demo_0_perspective.avi").c_str());
     std::remove(tempPath("demo_1_panorama.avi").c_str());
 }
