@@ -451,6 +451,21 @@ class UnwarpTest(unittest.TestCase):
         np.testing.assert_allclose(map1[59:61, 79:81].mean(), 320, atol=1e-3)
         np.testing.assert_allclose(map2[59:61, 79:81].mean(), 240, atol=1e-3)
 
+    def test_views_take_the_scene_frame_and_the_flag_gives_omnidirs(self):
+        """With R = I a view shows the source reflected top to bottom (the mirror's reflection
+        undone); VIEW_CAMERA_FRAME gives cv::omnidir's maps, the source as it is: the same
+        maps, their rows in reverse order."""
+        size = (160, 120)
+        newK = op.perspectiveViewMatrix(size, 90.0)
+        scene_x, scene_y = op.initUnwarpMaps(self.K, None, 1.0, None, newK, size, cv.CV_32FC1)
+        camera_x, camera_y = op.initUnwarpMaps(
+            self.K, None, 1.0, None, newK, size, cv.CV_32FC1,
+            view=op.VIEW_PERSPECTIVE | op.VIEW_CAMERA_FRAME)
+        self.assertLess(scene_y[110, 80], 240 - 50)  # the view's bottom: the image's top
+        self.assertGreater(camera_y[110, 80], 240 + 50)
+        np.testing.assert_allclose(scene_x, camera_x[::-1], atol=1e-3)
+        np.testing.assert_allclose(scene_y, camera_y[::-1], atol=1e-3)
+
     def test_unwarper_from_maps_equals_remap(self):
         _, _, map1, map2 = self.perspective_maps(np.asarray(op.viewRotation(-20, 60, 0)))
         # A view into a larger image, as apply() allows.
