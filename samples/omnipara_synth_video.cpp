@@ -9,9 +9,9 @@
 // mirrored view at once). Every camera pixel is back-projected to its ray (backprojectPoints)
 // and looks the panorama up at the ray's azimuth and elevation in the scene frame (the camera
 // frame with y reversed), the elevation positive away from +z as in panoramaViewMatrix, so
-// that -z is the sky: the frames are mirror images of the scene, as a real device's are. A dark disc around the mirror
-// center stands for the lens seen in the mirror; outside the field of view the image is
-// black. This is the bundled data/demo_video.mp4; a ray-traced renderer will replace it.
+// that -z is the sky: the frames are mirror images of the scene, as a real device's are. A
+// dark disc around the mirror center stands for the lens seen in the mirror; outside the
+// field of view the image is black. This is the bundled data/demo_video.mp4.
 #include <cmath>
 #include <cstdio>
 #include <string>

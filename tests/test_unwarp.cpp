@@ -198,7 +198,7 @@ cv::Vec3d viewRay(int view, const cv::Matx33d& newK, double u, double v)
 /// What initUnwarpMaps must decide for one pixel, from the header's formulas.
 struct PixelTruth
 {
-    cv::Vec3d ray;         // X = R^T X_v in the camera frame (diag(1, -1, 1) R^T X_v for the scene's)
+    cv::Vec3d ray;         // in the camera frame: R^T X_v, or diag(1, -1, 1) R^T X_v
     bool valid;            // projects, is inside the field of view and short of the fold radius
     bool nearBoundary;     // within numerical reach of a condition's boundary
 };

@@ -181,7 +181,7 @@ struct GroundTruth
     struct EdgeImage
     {
         Edge edge;          ///< endpoints in the camera frame (of projectPoints)
-        Vec3d normal;       ///< unit normal of the plane through the viewpoint, n_z >= 0, camera frame
+        Vec3d normal;       ///< its plane's unit normal, n_z >= 0, camera frame
         Matx33d conic;      ///< cv::omnipara::lineImageConic(normal, K)
         Mat points;         ///< Nx2 CV_64F pixels of the visible part, through the device
     };

@@ -14,12 +14,12 @@ namespace omnipara {
 /** @brief The kinds of view that initUnwarpMaps and Unwarper make, with the values and the
 ray formulas of `cv::omnidir::RECTIFY_*`, so that either name works with either function.
 
-For a view pixel \f$(u, v)\f$ let \f$(p, q, w)^T = \mathtt{newK}^{-1} (u, v, 1)^T\f$; the
-ray in the view's frame is then, before the rotation R is undone:
-
 The view's frame is right-handed in the scene frame (see @ref omnipara_frames): a view of a
 catadioptric camera's picture shows the scene as it is, not its mirror image. Add
 VIEW_CAMERA_FRAME to the view to take R from the camera frame instead, as `cv::omnidir` does.
+
+For a view pixel \f$(u, v)\f$ let \f$(p, q, w)^T = \mathtt{newK}^{-1} (u, v, 1)^T\f$; the
+ray in the view's frame is then, before the rotation R is undone:
  */
 enum UnwarpViews {
     /** @brief A pinhole camera: the ray \f$(p, q, w)\f$. */
@@ -72,8 +72,8 @@ or empty for none.
 @param xi The mirror parameter \f$\xi\f$ of the unified model (>= 0): 1 for a parabolic
 mirror seen through an orthographic lens.
 @param R Rotation from the scene frame (the camera frame with VIEW_CAMERA_FRAME) to the view's:
-3x3 or a 3-vector (Rodrigues), CV_32F or CV_64F; empty for the identity. See viewRotation. A 3x3 matrix that is not a rotation
-(orthonormal within 1e-6, determinant +1) throws.
+3x3 or a 3-vector (Rodrigues), CV_32F or CV_64F; empty for the identity. See viewRotation. A
+3x3 matrix that is not a rotation (orthonormal within 1e-6, determinant +1) throws.
 @param newK Intrinsics of the view, 3x3 CV_32F or CV_64F, invertible, with last row (0, 0, 1)
 for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix and panoramaViewMatrix.
 @param size Size of the view, each side in [1, 32767] (the range of CV_16SC2 maps), and at
@@ -126,8 +126,8 @@ CV_EXPORTS_W Matx33d panoramaViewMatrix(Size size, double minElevation, double m
 
 With all three 0 the view looks along the mirror axis \f$+z\f$ (the direction imaged at the
 mirror center) with its \f$x\f$ and \f$y\f$ axes along the scene frame's (see
-@ref omnipara_frames): the region around the mirror center, turned upside down from the
-source image as the scene shows it. The view's axes in the scene frame are the columns of
+@ref omnipara_frames): the region around the mirror center, reflected top to bottom from the
+source image, as the scene shows it. The view's axes in the scene frame are the columns of
 \f$R^T = R_z(\mathrm{yaw})\, R_x(\mathrm{pitch})\, R_z(\mathrm{roll})\f$, right-handed
 rotations about the frame's axes. Read from the right: roll turns the view about its optical
 axis (still the mirror axis), pitch then tilts that axis about \f$x\f$ towards \f$-y\f$ (with
