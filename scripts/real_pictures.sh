@@ -21,7 +21,7 @@ done
 # Both pictures of the first camera pooled (one --mask serves every --image, so the masked camera
 # is calibrated picture by picture only).
 $calibrate --image=$real/img_para_002.png --image=$real/img_para_005.png --output=$out/img_para_both.yml
-# Real devices (issue 12): the first camera's pictures, alone and pooled, with the radial and the
+# Real devices: the first camera's pictures, alone and pooled, with the radial and the
 # full distortion model, and a perspective view down the corridor unwarped with the pooled ideal
 # and full-distortion cameras.
 for d in radial full; do
@@ -31,7 +31,7 @@ for d in radial full; do
   $calibrate --image=$real/img_para_002.png --image=$real/img_para_005.png --distortion=$d \
       --output=$out/img_para_both_$d.yml
 done
-view=perspective:yaw=180,pitch=70,fov=100,size=640x480
+view=perspective:yaw=0,pitch=70,fov=100,size=640x480
 build/bin/omnipara_unwarp --camera=$out/img_para_both.yml --input=$real/img_para_002.png \
     --view=$view --output=docs/figures/corridor_ideal.png
 build/bin/omnipara_unwarp --camera=$out/img_para_both_full.yml --input=$real/img_para_002.png \
