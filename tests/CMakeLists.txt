@@ -4,7 +4,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core ccalib imgcodecs)
 
 file(GLOB omnipara_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(NOT OMNIPARA_BUILD_RENDERER)
-  list(FILTER omnipara_test_sources EXCLUDE REGEX "test_(renderer|handedness)[.]cpp$")
+  list(FILTER omnipara_test_sources EXCLUDE REGEX "test_renderer[.]cpp$")
 endif()
 add_executable(omnipara_tests ${omnipara_test_sources})
 target_link_libraries(omnipara_tests PRIVATE opencv_omnipara opencv_core opencv_ccalib

@@ -2,18 +2,34 @@
 // made from it (perspective, panorama, longitude-latitude, a rectified plane) shows the scene
 // as an eye at the viewpoint sees it. The scene is rendered through the physical device (a
 // right-handed lens, test_renderer.cpp holds it to the mirror equation), so that nothing here
-// shares a convention with the views it checks.
+// shares a convention with the views it checks; a real picture's text confirms it.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
+#ifdef OMNIPARA_HAVE_RENDERER
 #include <omnipara/renderer.hpp>
+#endif
 
 namespace {
 
 namespace op = cv::omnipara;
+
+/// viewRotation's yaw and pitch that aim a view's axis at the unit direction d.
+cv::Matx33d aimedAt(const cv::Vec3d& d)
+{
+    const double pitch = std::acos(d[2]) * 180 / CV_PI;
+    const double yaw = std::atan2(d[0], -d[1]) * 180 / CV_PI;
+    return op::viewRotation(yaw, pitch, 0);
+}
+
+#ifdef OMNIPARA_HAVE_RENDERER
 namespace r = cv::omnipara::render;
 
 /// Three coloured squares on a wall at x = 2 m: red, green and blue at the corners of an L.
@@ -101,14 +117,6 @@ protected:
         return out;
     }
 
-    /// viewRotation's yaw and pitch that aim a view's axis at direction d.
-    static cv::Matx33d aimedAt(const cv::Vec3d& d)
-    {
-        const double pitch = std::acos(d[2]) * 180 / CV_PI;
-        const double yaw = std::atan2(d[0], -d[1]) * 180 / CV_PI;
-        return op::viewRotation(yaw, pitch, 0);
-    }
-
     Mark mark;
     r::Device device;
     cv::Mat picture;
@@ -165,6 +173,85 @@ TEST_F(Handedness, TheRectifiedWallKeepsTheScenes)
                         0, cv::Point2d(0.11, 0.26));
     cv::remap(picture, rectified, mapX, mapY, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
     EXPECT_EQ(orientationIn(rectified), mark.orientation());
+}
+
+#endif  // OMNIPARA_HAVE_RENDERER
+
+/// The best normalised correlation in `view` of `patch` scaled by `scale` and turned by any
+/// multiple of 6 degrees.
+double bestMatchAtAnyAngle(const cv::Mat& view, const cv::Mat& patch, double scale)
+{
+    double best = -1;
+    const int side = cvCeil(scale * std::hypot(patch.cols, patch.rows));
+    for (int angle = 0; angle < 360; angle += 6)
+    {
+        cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(patch.cols / 2.f, patch.rows / 2.f),
+                                            angle, scale);
+        M.at<double>(0, 2) += (side - patch.cols) / 2.0;
+        M.at<double>(1, 2) += (side - patch.rows) / 2.0;
+        cv::Mat turned, mask, scores;
+        cv::warpAffine(patch, turned, M, cv::Size(side, side), cv::INTER_LINEAR);
+        cv::warpAffine(cv::Mat::ones(patch.size(), CV_32F), mask, M, cv::Size(side, side),
+                       cv::INTER_NEAREST);
+        cv::matchTemplate(view, turned, scores, cv::TM_CCOEFF_NORMED, mask);
+        cv::patchNaNs(scores, -1);
+        double m = 0;
+        cv::minMaxLoc(scores, nullptr, &m);
+        best = std::max(best, m);
+    }
+    return best;
+}
+
+// The strap of the camera in paracat_1024x768_02.jpg reads "SONY" mirrored in the picture, as
+// in any mirror. A perspective view of it, from the camera that calibrateFromPictures finds,
+// holds the picture's crop of the text flipped left to right (turned and scaled, at a
+// correlation near 0.95), not the crop as it is: the text reads. With VIEW_CAMERA_FRAME it is
+// the other way round. Which of the two a view holds is decided by its content, at any angle.
+TEST(HandednessOnARealPicture, AViewOfTheStrapHoldsThePicturesTextFlipped)
+{
+    const std::string dir = OMNIPARA_REAL_DIR;
+    const cv::Mat picture = cv::imread(dir + "/paracat_1024x768_02.jpg", cv::IMREAD_GRAYSCALE);
+    const cv::Mat disc = cv::imread(dir + "/paracat_1024x768_02.pbm", cv::IMREAD_GRAYSCALE);
+    if (picture.empty() || disc.empty())
+        GTEST_SKIP() << dir << "/paracat_1024x768_02.{jpg,pbm} are not there";
+    const cv::Mat usable = disc == 0;  // the mask's black pixels are the mirror's disc
+    const op::PictureCalibration c = op::calibrateFromPictures(std::vector<cv::Mat>{picture}, usable);
+
+    // The text, about 24 x 44 px around (524, 500), and the direction of its center.
+    cv::Mat text;
+    picture(cv::Rect(512, 478, 24, 44)).convertTo(text, CV_32F);
+    cv::Mat ray;
+    op::backprojectPoints(std::vector<cv::Point2d>{{524, 500}}, ray, c.K);
+    const cv::Vec3d inCamera = ray.at<cv::Vec3d>(0), inScene(inCamera[0], -inCamera[1], inCamera[2]);
+
+    const cv::Size size(300, 300);
+    const cv::Matx33d newK = op::perspectiveViewMatrix(size, 25);
+    for (bool cameraFrame : {false, true})
+    {
+        SCOPED_TRACE(cameraFrame ? "VIEW_CAMERA_FRAME" : "scene frame");
+        cv::Mat mapX, mapY, view;
+        op::initUnwarpMaps(c.K, cv::noArray(), 1.0, aimedAt(cameraFrame ? inCamera : inScene),
+                           newK, size, CV_32FC1, mapX, mapY,
+                           op::VIEW_PERSPECTIVE | (cameraFrame ? op::VIEW_CAMERA_FRAME : 0));
+        cv::remap(picture, view, mapX, mapY, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+        view.convertTo(view, CV_32F);
+        // The view's pixels per picture pixel at its center, from the maps' derivatives.
+        const int u = size.width / 2, v = size.height / 2;
+        const double dxdu = mapX.at<float>(v, u + 1) - mapX.at<float>(v, u);
+        const double dxdv = mapX.at<float>(v + 1, u) - mapX.at<float>(v, u);
+        const double dydu = mapY.at<float>(v, u + 1) - mapY.at<float>(v, u);
+        const double dydv = mapY.at<float>(v + 1, u) - mapY.at<float>(v, u);
+        const double scale = 1 / std::sqrt(std::abs(dxdu * dydv - dxdv * dydu));
+        cv::Mat flipped;
+        cv::flip(text, flipped, 1);
+        const double asIs = bestMatchAtAnyAngle(view, text, scale);
+        const double mirrored = bestMatchAtAnyAngle(view, flipped, scale);
+        std::printf("[ measured ] %s: the text matches %.3f as it is, %.3f flipped\n",
+                    cameraFrame ? "VIEW_CAMERA_FRAME" : "scene frame", asIs, mirrored);
+        const double reads = cameraFrame ? asIs : mirrored, doesNot = cameraFrame ? mirrored : asIs;
+        EXPECT_GT(reads, 0.8);
+        EXPECT_LT(doesNot, reads - 0.2);
+    }
 }
 
 }  // namespace
