@@ -224,8 +224,10 @@ TEST(CameraFileUnified, MalformedKeysThrowNamingTheFileAndTheKey)
             {"a NaN xi", [nan](cv::FileStorage& fs) { fs << "xi" << nan; }, "xi"},
             {"an infinite xi", [](cv::FileStorage& fs) { fs << "xi" << HUGE_VAL; }, "xi"},
             {"a string xi", [](cv::FileStorage& fs) { fs << "xi" << "one"; }, "xi"},
-            {"a matrix xi", [](cv::FileStorage& fs) { fs << "xi" << cv::Mat::ones(1, 1, CV_64F); },
+            {"a 1x2 matrix xi", [](cv::FileStorage& fs) { fs << "xi" << cv::Mat::ones(1, 2, CV_64F); },
              "xi"},
+            {"a negative 1x1 matrix xi",
+             [](cv::FileStorage& fs) { fs << "xi" << cv::Mat(1, 1, CV_64F, cv::Scalar(-1)); }, "xi"},
     };
     for (const char* extension : {".yml", ".json"})
         for (const Case& c : cases)
@@ -241,6 +243,73 @@ TEST(CameraFileUnified, MalformedKeysThrowNamingTheFileAndTheKey)
             // The old form refuses it with the same message (it must not read it as ideal).
             expectErrorMentions([&] { op::readCameraFile(path, K, size); }, {path, key});
         }
+}
+
+// What a user of cv::omnidir writes with cv::FileStorage from omnidir::calibrate's outputs: K,
+// D and xi (a 1x1 matrix, as calibrate returns it) under their own names or under
+// camera_matrix and distortion_coefficients, without camera_model: a catadioptric camera.
+TEST(CameraFileUnified, ReadsTheFilesOfOmnidirUsers)
+{
+    const cv::Mat xiMatrix(1, 1, CV_64F, cv::Scalar(kXi));
+    const std::vector<std::pair<std::string, std::function<void(cv::FileStorage&)>>> forms = {
+            {"K, D, xi 1x1", [&](cv::FileStorage& fs) {
+                 fs << "K" << cv::Mat(kK) << "D" << cv::Mat(kD).t() << "xi" << xiMatrix;
+             }},
+            {"camera_matrix, distortion_coefficients, xi", [&](cv::FileStorage& fs) {
+                 fs << "camera_matrix" << cv::Mat(kK) << "distortion_coefficients"
+                    << cv::Mat(kD) << "xi" << kXi;
+             }},
+            {"K, D, camera_model", [&](cv::FileStorage& fs) {
+                 fs << "camera_model" << "paracatadioptric" << "K" << cv::Mat(kK) << "D"
+                    << cv::Mat(kD) << "xi" << xiMatrix;
+             }}};
+    for (const auto& form : forms)
+    {
+        SCOPED_TRACE(form.first);
+        const std::string path = pathOf("omnidir.yml");
+        {
+            cv::FileStorage fs(path, cv::FileStorage::WRITE);
+            form.second(fs);
+        }
+        cv::Mat K, D;
+        double xi = 0;
+        cv::Size size;
+        op::readCameraFile(path, K, D, xi, size);
+        EXPECT_EQ(cv::norm(K, cv::Mat(kK), cv::NORM_INF), 0);
+        EXPECT_EQ(cv::norm(D.reshape(1, 4), cv::Mat(kD), cv::NORM_INF), 0);
+        EXPECT_EQ(xi, kXi);
+        EXPECT_EQ(size, cv::Size());
+        std::remove(path.c_str());
+    }
+}
+
+// What the reader cannot take it says in one line, with what it expected.
+TEST(CameraFileUnified, RefusesOtherModelsAndAmbiguousKeysSayingWhatItExpected)
+{
+    cv::Mat K, D;
+    double xi = 0;
+    cv::Size size;
+    const std::string path = pathOf("other.yml");
+    auto write = [&](const std::function<void(cv::FileStorage&)>& keys) {
+        cv::FileStorage fs(path, cv::FileStorage::WRITE);
+        keys(fs);
+    };
+    auto read = [&] { op::readCameraFile(path, K, D, xi, size); };
+    write([](cv::FileStorage& fs) { fs << "camera_model" << "fisheye" << "K" << cv::Mat(kK); });
+    expectErrorMentions(read, {path, "camera_model: fisheye", "expected paracatadioptric"});
+    write([](cv::FileStorage& fs) {
+        fs << "K" << cv::Mat(kK) << "camera_matrix" << cv::Mat(kK);
+    });
+    expectErrorMentions(read, {path, "both `camera_matrix` and `K`"});
+    write([](cv::FileStorage& fs) { fs << "f" << 300.0 << "xi" << 1.0; });
+    expectErrorMentions(read, {path, "no camera matrix", "`camera_matrix` or `K`"});
+    // A pinhole camera's file, as OpenCV's calibration sample writes it: 5 coefficients.
+    write([](cv::FileStorage& fs) {
+        fs << "camera_matrix" << cv::Mat(kK) << "distortion_coefficients"
+           << cv::Mat::zeros(5, 1, CV_64F);
+    });
+    expectErrorMentions(read, {path, "`distortion_coefficients` must hold 4 values", "got 5"});
+    std::remove(path.c_str());
 }
 
 TEST(CameraFileUnified, WriterRejectsBadDistortionXiAndDeviations)

@@ -182,9 +182,10 @@ TEST_F(FailureTest, UnwarpRefusesADirectoryAsInput)
                        "cannot read " + dir_);
 }
 
-TEST_F(FailureTest, UnwarpRefusesAnOmnidirCameraFile)
+TEST_F(FailureTest, UnwarpTakesAnOmnidirCameraFile)
 {
-    // As cv::omnidir's calibration sample writes it: K, D and xi, no camera_model.
+    // As cv::omnidir's calibration sample writes it: K, D and xi, no camera_model. Read as a
+    // catadioptric camera (the reader's tests compare the values).
     const std::string camera = dir_ + "/omnidir.yml", image = dir_ + "/in.png";
     {
         cv::FileStorage fs(camera, cv::FileStorage::WRITE);
@@ -193,10 +194,10 @@ TEST_F(FailureTest, UnwarpRefusesAnOmnidirCameraFile)
         fs << "D" << cv::Mat::zeros(1, 4, CV_64F) << "xi" << 1.3;
     }
     ASSERT_TRUE(cv::imwrite(image, pattern(2)));
-    expectOneLineError(run("omnipara_unwarp", "--camera=" + camera + " --input=" + image +
-                                                  " --output=" + path("out.png") + kView),
-                       camera + ": does not say camera_model: paracatadioptric");
-    EXPECT_TRUE(written().empty());
+    const SampleRun r = run("omnipara_unwarp", "--camera=" + camera + " --input=" + image +
+                                                   " --output=" + path("out.png") + kView);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_FALSE(cv::imread(path("out.png")).empty());
 }
 
 TEST_F(FailureTest, UnwarpRefusesAPinholeCameraFile)
@@ -212,7 +213,7 @@ TEST_F(FailureTest, UnwarpRefusesAPinholeCameraFile)
     ASSERT_TRUE(cv::imwrite(image, pattern(2)));
     expectOneLineError(run("omnipara_unwarp", "--camera=" + camera + " --input=" + image +
                                                   " --output=" + path("out.png") + kView),
-                       "camera_model: paracatadioptric");
+                       "`distortion_coefficients` must hold 4 values, cv::omnidir's");
 }
 
 TEST_F(FailureTest, UnwarpRefusesAParacatadioptricFileWithANegativeXi)

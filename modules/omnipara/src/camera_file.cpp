@@ -197,6 +197,17 @@ double readNumber(const FileNode& node)
                                          : std::numeric_limits<double>::quiet_NaN();
 }
 
+/// The node of a quantity that a file names `name` (as writeCameraFile writes it) or `alias`
+/// (as cv::omnidir::calibrate's users often keep it), None when neither is there. Both at once
+/// is refused: they could disagree.
+FileNode nodeOf(const FileStorage& fs, const String& filename, const char* name, const char* alias)
+{
+    const FileNode a = fs[name], b = fs[alias];
+    if (!a.isNone() && !b.isNone())
+        refuse(filename, cv::format("has both `%s` and `%s`; expected one of them", name, alias));
+    return a.isNone() ? b : a;
+}
+
 /// Reads a whole camera file: K (validated; `k` as the file gives it, CV_64F), the distortion
 /// and xi (the ideal values when their keys are absent) and the image size.
 detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
@@ -229,30 +240,48 @@ detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
     if (!fs.root().isMap())
         refuse(filename, "expected a map of keys (camera_model, camera_matrix, ...) at the top "
                          "level");
+    // Without camera_model the file is cv::omnidir's (K, D and xi of a catadioptric camera).
     const FileNode model = fs["camera_model"];
-    if (!model.isString() || model.string() != kCameraModel)
-        refuse(filename, "does not say camera_model: paracatadioptric");
-    k = readMatrix(fs["camera_matrix"], filename, "camera_matrix");
+    if (!model.isNone() && (!model.isString() || model.string() != kCameraModel))
+        refuse(filename, "says camera_model: " + (model.isString() ? model.string() : "(not a string)") +
+                                 "; expected paracatadioptric, or no camera_model (a cv::omnidir camera)");
+    const FileNode kNode = nodeOf(fs, filename, "camera_matrix", "K");
+    if (kNode.isNone())
+        refuse(filename, "has no camera matrix: expected `camera_matrix` or `K`, a 3x3 matrix "
+                         "(!!opencv-matrix), with optional `distortion_coefficients` or `D` "
+                         "and `xi`");
+    const char* const kKey = fs["camera_matrix"].isNone() ? "K" : "camera_matrix";
+    k = readMatrix(kNode, filename, kKey);
     if (k.rows != 3 || k.cols != 3)
-        refuse(filename, cv::format("expected a 3x3 camera_matrix, got %dx%d", k.rows, k.cols));
+        refuse(filename, cv::format("expected a 3x3 %s, got %dx%d", kKey, k.rows, k.cols));
     // Validates the form of K and gives a message that names what is wrong.
     detail::Intrinsics in =
             detail::Intrinsics::fromCameraMatrix(k, "readCameraFile: camera file " + filename);
 
-    // xi: a number, finite and >= 0; 1 when absent.
+    // xi: a number, or a 1x1 matrix (as cv::omnidir::calibrate returns it), finite and >= 0;
+    // 1 when absent.
     const FileNode xiNode = fs["xi"];
     if (!xiNode.isNone())
     {
-        const double xi = readNumber(xiNode);
+        double xi = readNumber(xiNode);
+        if (xiNode.isMap())
+        {
+            const Mat m = readMatrix(xiNode, filename, "xi");
+            if (m.total() != 1)
+                refuse(filename, cv::format("`xi` must be a number or a 1x1 matrix, got %dx%d",
+                                            m.rows, m.cols));
+            xi = m.at<double>(0);
+        }
         if (!(xi >= 0) || !std::isfinite(xi))
-            refuse(filename, xiNode.isInt() || xiNode.isReal()
+            refuse(filename, xiNode.isInt() || xiNode.isReal() || xiNode.isMap()
                                      ? cv::format("`xi` must be finite and >= 0, got %g", xi)
-                                     : std::string("`xi` must be a number"));
+                                     : std::string("`xi` must be a number or a 1x1 matrix"));
         in.xi = xi;
     }
-    // distortion_coefficients: a matrix (as FileStorage writes a cv::Mat) or a sequence of the
-    // 4 finite values k1, k2, p1, p2; none when absent.
-    const FileNode dNode = fs["distortion_coefficients"];
+    // distortion_coefficients (or D): a matrix (as FileStorage writes a cv::Mat) or a sequence
+    // of the 4 finite values k1, k2, p1, p2; none when absent.
+    const FileNode dNode = nodeOf(fs, filename, "distortion_coefficients", "D");
+    const char* const dKey = fs["distortion_coefficients"].isNone() ? "D" : "distortion_coefficients";
     if (!dNode.isNone())
     {
         std::vector<double> values;
@@ -263,17 +292,19 @@ detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
         }
         else
         {
-            const Mat d = readMatrix(dNode, filename, "distortion_coefficients");
+            const Mat d = readMatrix(dNode, filename, dKey);
             values.assign(d.begin<double>(), d.end<double>());
         }
         if (values.size() != 4)
-            refuse(filename, cv::format("`distortion_coefficients` must hold 4 values (k1, k2, "
-                                        "p1, p2), got %zu", values.size()));
+            refuse(filename, cv::format("`%s` must hold 4 values, cv::omnidir's (k1, k2, p1, "
+                                        "p2), got %zu (a camera of another model?)", dKey,
+                                        values.size()));
         for (int i = 0; i < 4; ++i)
         {
             if (!std::isfinite(values[i]))
-                refuse(filename, "`distortion_coefficients` must hold 4 finite numbers (k1, "
-                                 "k2, p1, p2); it has NaN, Inf or a value that is not a number");
+                refuse(filename, cv::format("`%s` must hold 4 finite numbers (k1, k2, p1, "
+                                            "p2); it has NaN, Inf or a value that is not a "
+                                            "number", dKey));
             in.distortion[i] = values[i];
         }
     }

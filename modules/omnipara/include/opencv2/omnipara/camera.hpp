@@ -190,10 +190,17 @@ CV_EXPORTS_W void writeCameraFile(const String& filename, InputArray K, InputArr
 /** @brief Reads the camera matrix and image size from a camera file written by
 writeCameraFile, of an ideal camera.
 
+Besides the files of writeCameraFile it reads those that users of `cv::omnidir` write with
+cv::FileStorage from `omnidir::calibrate`'s outputs: the camera matrix under `camera_matrix` or
+`K`, the distortion under `distortion_coefficients` or `D`, `xi` as a number or a 1x1 matrix,
+and no `camera_model`. A file without `camera_model` is a catadioptric camera of
+`cv::omnidir`'s unified model, its views mirror images undone as for any (see
+@ref omnipara_frames).
+
 @param filename Path of the file (YAML, JSON or XML). A missing, empty or unparsable file, a
-directory, a `camera_model` other than `paracatadioptric`, a missing or malformed
-`camera_matrix`, or an `image_width` and `image_height` that are not both positive integers
-throws, with a message that names the file and the key. A `camera_matrix` of an integer
+directory, a `camera_model` other than `paracatadioptric`, a missing or malformed camera matrix,
+both names of one key, or an `image_width` and `image_height` that are not both positive
+integers throws, with a message that names the file and the key and says what it expected. A `camera_matrix` of an integer
 depth (`dt: i`) is accepted and converted. A file whose `distortion_coefficients` are not all
 zero or whose `xi` is not 1 throws too, since K alone would describe another camera: read it
 with the overload that returns D and xi.
@@ -205,10 +212,10 @@ CV_EXPORTS_W void readCameraFile(const String& filename, OutputArray K, CV_OUT S
 /** @overload
 
 Reads the camera of the unified model: K, the lens distortion and xi. A file without
-`distortion_coefficients` has no distortion and one without `xi` has xi = 1 (the ideal
-camera, as written before these keys). A `distortion_coefficients` that is not a matrix or a
-sequence of 4 finite numbers, or an `xi` that is not a finite number >= 0, throws, naming the
-file and the key; everything else as above.
+`distortion_coefficients` (or `D`) has no distortion and one without `xi` has xi = 1 (the
+ideal camera, as written before these keys). A distortion that is not a matrix or a sequence
+of 4 finite numbers (5 is a pinhole camera's), or an `xi` that is not a finite number >= 0 or
+a 1x1 matrix of one, throws, naming the file and the key; everything else as above.
 
 @param filename Path of the file (YAML, JSON or XML).
 @param K Output camera matrix, 3x3 CV_64F.

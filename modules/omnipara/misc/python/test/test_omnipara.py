@@ -1022,7 +1022,7 @@ class UnifiedModelTest(unittest.TestCase):
 
 
 class DistortionApiTest(unittest.TestCase):
-    """Issue 12's camera of the unified model (K, D, xi) through the camera files and the
+    """The camera of the unified model (K, D, xi) through the camera files and the
     rectification: both forms of readCameraFile and writeCameraFile reached from Python, the
     distortion and xi written under cv::omnidir's keys, and the plane found through them."""
 
@@ -1090,6 +1090,20 @@ class DistortionApiTest(unittest.TestCase):
             fs.release()
             assert_raises_cv(self, "`distortion_coefficients` must hold 4 values",
                              op.readCameraFile, path, D=None)
+
+    def test_reads_the_camera_files_of_omnidir_users(self):
+        """K, D and xi as omnidir.calibrate returns them (xi a 1x1 matrix), no camera_model."""
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "omnidir.yml")
+            fs = cv.FileStorage(path, cv.FILE_STORAGE_WRITE)
+            fs.write("K", np.asarray(self.K))
+            fs.write("D", np.asarray(self.D, np.float64).reshape(1, 4))
+            fs.write("xi", np.array([[self.xi]]))
+            fs.release()
+            K, D, xi, size = op.readCameraFile(path, D=None)
+            np.testing.assert_array_equal(K, self.K)
+            np.testing.assert_array_equal(D.ravel(), np.asarray(self.D).ravel())
+            self.assertEqual(xi, self.xi)
 
     def plane(self, D, xi, sigma=0.0, seed=0):
         """RectificationTest's plane seen through K, D and xi."""
