@@ -257,7 +257,8 @@ TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
     cv::Mat Ki;
     op::readCameraFile(idealCamera, Ki, size);
     double fi;
-    op::decomposeCameraMatrix(Ki, fi, c, aspect, skew);
+    cv::Point2d ci;
+    op::decomposeCameraMatrix(Ki, fi, ci, aspect, skew);
     EXPECT_LT(std::abs(f - fTrue), 0.5 * std::abs(fi - fTrue)) << f << " against the ideal " << fi;
     // The radial camera fits its line images better than the best ideal camera fits the same
     // line images.
@@ -277,8 +278,10 @@ TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
     const double idealStraightness = straightnessRms(r, cv::Matx33d(Ki), cv::Mat(), 1.0);
     EXPECT_LT(straightness, 0.085);
     EXPECT_LT(straightness, 0.5 * idealStraightness);
-    std::printf("[ info     ] unwarped true edges straight to %.4f px RMS (radial), %.4f px (ideal)\n",
-                straightness, idealStraightness);
+    std::printf("[ info     ] radial from the detected edges: f %.2f +- %.2f (ideal model %.2f), k1 "
+                "%.4f +- %.4f, center %.2f px off; unwarped true edges straight to %.4f px RMS "
+                "(radial), %.4f px (ideal)\n", f, sd.at<double>(0), fi, D.at<double>(0),
+                sd.at<double>(6), cv::norm(c - cTrue), straightness, idealStraightness);
 }
 
 TEST(RealPicture, TheFullDistortionCameraFileIsUsedByOmnidirAsIs)
