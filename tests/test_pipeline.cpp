@@ -305,6 +305,46 @@ TEST(Pipeline, CalibratesTheSixNoisyGridRendersOfTable1)
     expectTable1SetNearTruth("grid_noisy", ".jpg", 0.03, 0.00014);
 }
 
+/// The cells of the row of omnipara_table1's first table whose label starts with `label`.
+std::vector<std::string> tableRow(const std::string& out, const std::string& label)
+{
+    std::vector<std::string> cells;
+    const size_t at = out.find("| " + label);
+    if (at == std::string::npos)
+        return cells;
+    std::istringstream row(out.substr(at, out.find('\n', at) - at));
+    std::string cell;
+    std::getline(row, cell, '|');  // before the first bar
+    while (std::getline(row, cell, '|'))
+        cells.push_back(cell);
+    return cells;
+}
+
+// Columns (c) and (d) of omnipara_table1 calibrate from the grid's corners: a catadioptric
+// picture is a mirror image, so the corners must be paired with the board mirrored, as a
+// chessboard detector pairs them. Paired as they lie, the two land 12 to 21 px off.
+TEST(OmniparaTable1, TheCornerMethodsFindTheCleanSetsCamera)
+{
+    const SampleRun run = runSample("omnipara_table1", "--set=" + kData +
+                                                           "/render/table1/grid_clean --count=2 --fov-error=0");
+    ASSERT_EQ(run.status, 0) << run.err;
+    const std::vector<std::string> header = tableRow(run.out, "| (a)");
+    const std::vector<std::string> center = tableRow(run.out, "center error from the truth");
+    const std::vector<std::string> f = tableRow(run.out, "f error from the truth");
+    ASSERT_FALSE(center.empty()) << run.out;
+    ASSERT_EQ(center.size(), f.size());
+    for (const char* column : {"(c) evaluation algorithm", "(d) cv::omnidir"})
+    {
+        SCOPED_TRACE(column);
+        size_t k = 0;
+        while (k < header.size() && header[k].find(column) == std::string::npos)
+            ++k;
+        ASSERT_LT(k, center.size()) << run.out;
+        EXPECT_LT(std::atof(center[k].c_str()), 0.5) << center[k];  // measured 0.15, 0.08 px
+        EXPECT_LT(std::abs(std::atof(f[k].c_str())), 0.3) << f[k];   // and +0.07, +0.06 %
+    }
+}
+
 TEST(Pipeline, CalibratesTheCeilingRenderFromOnePicture)
 {
     // The paper's Fig. 5 scene, 256x256, f = 56: one picture, two families of bars.
