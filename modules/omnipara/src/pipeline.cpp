@@ -434,30 +434,33 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
         checkPlausible(refined, size, result.rayDeviation);
 
     // Each picture alone, from the pooled camera, against it.
-    const double huber = greys.size() > 1 ? huberThreshold(sets) : 0;
-    for (size_t p = 0; greys.size() > 1 && p < greys.size(); ++p)
+    if (greys.size() > 1)
     {
-        std::vector<bool> own(sets.size());
-        for (size_t i = 0; i < sets.size(); ++i)
-            own[i] = refined.inliers[i] && owner[i] == static_cast<int>(p);
-        double distance = std::numeric_limits<double>::quiet_NaN();
-        double deviation = std::numeric_limits<double>::quiet_NaN();
-        if (std::count(own.begin(), own.end(), true) > static_cast<long>(free.indices().size()))
+        const double huber = huberThreshold(sets);
+        for (size_t p = 0; p < greys.size(); ++p)
         {
-            try
+            std::vector<bool> own(sets.size());
+            for (size_t i = 0; i < sets.size(); ++i)
+                own[i] = refined.inliers[i] && owner[i] == static_cast<int>(p);
+            double distance = std::numeric_limits<double>::quiet_NaN();
+            double deviation = std::numeric_limits<double>::quiet_NaN();
+            if (std::count(own.begin(), own.end(), true) > static_cast<long>(free.indices().size()))
             {
-                const detail::MaskedRefinement alone =
-                        detail::refineMasked(sets, own, camera, free, kCriteria, huber);
-                distance = rayDistance(alone.bundle.intrinsics, camera);
-                deviation = rayDeviationOf(alone.bundle.intrinsics, alone.result.lineCovariance);
+                try
+                {
+                    const detail::MaskedRefinement alone =
+                            detail::refineMasked(sets, own, camera, free, kCriteria, huber);
+                    distance = rayDistance(alone.bundle.intrinsics, camera);
+                    deviation = rayDeviationOf(alone.bundle.intrinsics, alone.result.lineCovariance);
+                }
+                catch (const cv::Exception&)
+                {
+                    // Its line images alone do not refine a camera: NaN says so.
+                }
             }
-            catch (const cv::Exception&)
-            {
-                // Its line images alone do not refine a camera: NaN says so.
-            }
+            result.pictureRayDistance.push_back(distance);
+            result.pictureRayDeviation.push_back(deviation);
         }
-        result.pictureRayDistance.push_back(distance);
-        result.pictureRayDeviation.push_back(deviation);
     }
     progress(params, cv::format("camera: f = %.2f, center (%.2f, %.2f), rays within %.2f px",
                                 camera.f, camera.center.x(), camera.center.y(), result.rayDeviation));

@@ -108,11 +108,11 @@ the estimate, and on real pictures they are several times smaller than its dista
 chessboard calibration (README, "Calibrating from pictures").
 
 With checkPlausibility, a camera that is not believable throws cv::Exception
-(Error::StsNoConv) with one line that says why, rather than being returned: a mirror center outside the image, a horizon (the rays 90 degrees off the axis)
-larger than the picture's diagonal or smaller than a twentieth of its smaller side, a
-distortion that is not one-to-one over the rays of the kept points (see
-distortionMonotonicRadius), or a rayDeviation above a twentieth of the horizon's radius (the
-line images do not determine the camera). A flat photograph and a blank picture fail so.
+(Error::StsNoConv) with one line that says why, rather than being returned: a mirror center
+outside the image, a horizon (the rays 90 degrees off the axis) larger than the picture's
+diagonal or smaller than a twentieth of its smaller side, a distortion that is not one-to-one
+over the rays of the kept points (see distortionMonotonicRadius), or a rayDeviation above a
+twentieth of the horizon's radius (the line images do not determine the camera). A flat photograph and a blank picture fail so.
 
 @param images The pictures of one camera: a vector of 8-bit CV_8UC1 or CV_8UC3 (BGR) images of
 one size, at least one.
