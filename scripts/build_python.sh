@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Builds OpenCV's Python bindings, cv2 with cv2.omnipara in it, from OpenCV's own source at the
-# system's version (Debian 12: 4.6.0), with this repository's modules/ as
-# OPENCV_EXTRA_MODULES_PATH and a minimal BUILD_LIST, for /usr/bin/python3.
+# Builds cv2 for Python with cv2.omnipara in it and packs it into a wheel: OpenCV's own Python
+# bindings (its generator and sources, from OpenCV's source at the system's version, Debian
+# 12: 4.6.0) over every module of the system's OpenCV that OpenCV wraps, contrib's included
+# (cv2.omnidir), and over omnipara, linked against the system's OpenCV libraries
+# (python/CMakeLists.txt). The cv2 it makes can replace the system's.
 #
-# The source and the build live in a cache outside the repository, keyed by the source's
-# version: ${OMNIPARA_CACHE:-/var/cache/omnipara}/opencv-<version>/{src,build}. A later run
-# (a fresh clone included) reuses them and rebuilds only what changed; ccache is used when
-# present. At the end it prints the directory to put on PYTHONPATH, also written to
-# <cache>/opencv-<version>/pythonpath.
+# OpenCV's source is fetched once with apt-get source into a cache outside the repository,
+# ${OMNIPARA_CACHE:-/var/cache/omnipara}/opencv-<version>/src; the build is in build-python/
+# (ccache is used when present). The last line printed is the path of the wheel, for
+# `pip install`.
 #
 # Environment: OMNIPARA_CACHE (cache directory), OMNIPARA_PYTHON (interpreter, default
 # /usr/bin/python3), OMNIPARA_JOBS (parallel jobs, default 2).
@@ -29,7 +30,7 @@ work="$cache/opencv-$version"
 $sudo mkdir -p "$work"
 [ -w "$work" ] || $sudo chown "$(id -u):$(id -g)" "$cache" "$work"
 
-# One build at a time in this cache.
+# One fetch at a time into this cache.
 exec 9>"$work/lock"
 flock 9
 
@@ -64,46 +65,22 @@ if [ ! -f "$work/src/CMakeLists.txt" ]; then
   rm -rf "$work/download"
 fi
 
-# --- Configure and build -------------------------------------------------------------------
+# --- Configure, build and pack -------------------------------------------------------------
+flock -u 9
 launcher=()
-if command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-fi
-numpy_include=$("$python" -c 'import numpy; print(numpy.get_include())')
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+build="$repo/build-python"
+cmake -S "$repo" -B "$build" -G Ninja "${launcher[@]}" \
+  -DOMNIPARA_BUILD_PYTHON=ON -DOPENCV_SOURCE_DIR="$work/src" -DPython3_EXECUTABLE="$python" \
+  -DBUILD_SHARED_LIBS=OFF -DOMNIPARA_BUILD_SAMPLES=OFF -DOMNIPARA_BUILD_TESTS=OFF \
+  -DOMNIPARA_BUILD_PERF=OFF -DOMNIPARA_BUILD_RENDERER=OFF >/dev/null
+nice -n 10 cmake --build "$build" --target opencv_python3 -j "$jobs"
 
-# Debian's source lacks the bundled third-party folders: everything the minimal list does
-# not need is off. OPENCV_EXTRA_MODULES_PATH is passed on every run, so a clone at another
-# path reuses the build.
-nice -n 10 cmake -S "$work/src" -B "$work/build" -G Ninja \
-  -DCMAKE_BUILD_TYPE=Release \
-  "${launcher[@]}" \
-  -DOPENCV_EXTRA_MODULES_PATH="$repo/modules" \
-  -DBUILD_LIST=core,imgproc,features2d,flann,calib3d,python3,omnipara \
-  -DPYTHON3_EXECUTABLE="$python" \
-  -DPYTHON_DEFAULT_EXECUTABLE="$python" \
-  -DPYTHON3_NUMPY_INCLUDE_DIRS="$numpy_include" \
-  -DBUILD_opencv_python2=OFF \
-  -DWITH_EIGEN=ON \
-  -DBUILD_TESTS=OFF -DBUILD_PERF_TESTS=OFF -DBUILD_EXAMPLES=OFF -DBUILD_DOCS=OFF \
-  -DBUILD_JAVA=OFF -DBUILD_opencv_apps=OFF \
-  -DWITH_OPENJPEG=OFF -DWITH_JASPER=OFF -DWITH_QUIRC=OFF \
-  -DWITH_IPP=OFF -DWITH_ITT=OFF -DWITH_OPENCL=OFF -DWITH_CUDA=OFF -DWITH_ADE=OFF \
-  -DWITH_PROTOBUF=OFF -DWITH_FFMPEG=OFF -DWITH_GSTREAMER=OFF -DWITH_V4L=OFF \
-  -DWITH_GTK=OFF -DWITH_QT=OFF -DWITH_VTK=OFF -DWITH_1394=OFF -DWITH_TBB=OFF \
-  -DWITH_LAPACK=OFF -DWITH_OPENEXR=OFF -DWITH_WEBP=OFF -DWITH_TIFF=OFF -DWITH_PNG=OFF \
-  -DWITH_JPEG=OFF -DWITH_IMGCODEC_HDR=OFF -DWITH_IMGCODEC_SUNRASTER=OFF \
-  -DWITH_IMGCODEC_PXM=OFF -DWITH_IMGCODEC_PFM=OFF \
-  -DOPENCV_ENABLE_NONFREE=OFF \
-  -DOPENCV_PYTHON3_INSTALL_PATH="$work/install/python"
-
-# Fail here, not in Python, when the module was not picked up (Eigen missing, for example).
-grep -q '^HAVE_opencv_omnipara:INTERNAL=ON' "$work/build/CMakeCache.txt" ||
-  { echo "build_python: OpenCV's build disabled omnipara (see $work/build/CMakeCache.txt)" >&2; exit 1; }
-
-nice -n 10 cmake --build "$work/build" --target opencv_python3 -j "$jobs"
-
-# The loader package (python_loader/cv2) finds the extension in lib/python3 of the build.
-echo "$work/build/python_loader" >"$work/pythonpath"
-PYTHONPATH="$work/build/python_loader" "$python" -c \
-  'import cv2; cv2.omnipara.calibrateParacatadioptric; print("build_python: cv2", cv2.__version__, "from", cv2.__file__)'
-echo "PYTHONPATH=$work/build/python_loader"
+extension=$(find "$build/python" -maxdepth 1 -name 'cv2.*.so' | head -n 1)
+PYTHONPATH="$build/python" "$python" -c 'import cv2; cv2.omnipara.calibrateFromPictures' ||
+  { echo "build_python: the cv2 built in $build/python does not import" >&2; exit 1; }
+project_version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
+rm -rf "$build/dist"
+"$python" python/make_wheel.py "$extension" "$build/dist" --version="$project_version" \
+  --opencv-version="$(pkg-config --modversion opencv4)" \
+  --numpy-version="$("$python" -c 'import numpy; print(numpy.__version__)')"

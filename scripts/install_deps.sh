@@ -10,9 +10,11 @@ packages=(
   libembree-dev          # Embree 3.13, the renderer's ray tracing (renderer/)
   libopenimageio-dev     # OpenImageIO 2.4, the renderer's image files
   ffmpeg                 # ffmpeg's remap filter, which a test feeds the maps of omnipara_unwarp
-  ccache                 # compiler cache for the in-tree OpenCV build (scripts/build_python.sh)
-  python3-dev python3-numpy python3-pytest  # cv2.omnipara: built and tested for /usr/bin/python3
-  dpkg-dev               # apt-get source (scripts/build_python.sh)
+  ccache                 # compiler cache (scripts/test.sh, scripts/build_python.sh)
+  python3-dev python3-numpy  # cv2 with cv2.omnipara, built for /usr/bin/python3 (scripts/build_python.sh)
+  python3-venv           # the virtual environment the wheel is tested in (scripts/test_python.sh)
+  python3-opencv         # the system's cv2, whose every name the wheel's cv2 must have
+  dpkg-dev               # apt-get source: OpenCV's source for its Python bindings
   pkgconf                # pkg-config, for the install test (scripts/test_install.sh)
   clang-14               # the sanitizer build and the fuzzers (scripts/test_sanitizers.sh)
   libclang-rt-14-dev     # clang's ASan, UBSan and libFuzzer runtimes (-fsanitize=fuzzer)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds everything and runs every test: the standalone build and
 # its GoogleTest suite, the same suite under AddressSanitizer and UndefinedBehaviorSanitizer,
-# the libFuzzer harnesses for a bounded time, cv2.omnipara from OpenCV's own build and its
-# Python tests, and the installed tree used from another CMake project and from pkg-config.
+# the libFuzzer harnesses for a bounded time, cv2 with cv2.omnipara built as a wheel and its
+# Python tests in a new virtual environment, and the installed tree used from another CMake
+# project and from pkg-config.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache finds the objects of another checkout of the same sources (paths below here are
@@ -26,7 +27,7 @@ bash scripts/test_sanitizers.sh build-sanitize
 stage "fuzzing: each libFuzzer harness for a bounded time"
 bash scripts/test_fuzz.sh build-sanitize
 
-stage "Python bindings (OpenCV's in-tree build) and Python tests"
+stage "Python: cv2 with cv2.omnipara as a wheel, tested in a new virtual environment"
 bash scripts/build_python.sh
 bash scripts/test_python.sh
 

@@ -14,9 +14,10 @@ if(DEFINED OPENCV_INITIAL_PASS)
   return()
 endif()
 
-# Standalone: a plain shared library against the system's OpenCV and Eigen.
+# Standalone: a plain library against the system's OpenCV and Eigen, shared unless
+# BUILD_SHARED_LIBS is off (the Python build links it into cv2).
 file(GLOB omnipara_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(opencv_omnipara SHARED ${omnipara_sources})
+add_library(opencv_omnipara ${omnipara_sources})
 add_library(omnipara::omnipara ALIAS opencv_omnipara)
 target_include_directories(opencv_omnipara PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -25,7 +26,8 @@ target_link_libraries(opencv_omnipara PUBLIC opencv_core PRIVATE opencv_imgproc 
 # CV_EXPORTS marks the symbols for export only when CVAPI_EXPORTS is defined.
 target_compile_definitions(opencv_omnipara PRIVATE CVAPI_EXPORTS)
 set_target_properties(opencv_omnipara PROPERTIES CXX_VISIBILITY_PRESET hidden
-                                                 VISIBILITY_INLINES_HIDDEN ON)
+                                                 VISIBILITY_INLINES_HIDDEN ON
+                                                 POSITION_INDEPENDENT_CODE ON)
 target_compile_options(opencv_omnipara PRIVATE -Wall -Wextra)
 
 # OpenCV's CPU dispatch, as ocv_add_dispatched_file does it inside OpenCV's build (Debian does

@@ -5,7 +5,7 @@
 truth, as build/bin/omnipara_calibrate does in C++; then unwarps a frame to a panorama with the
 estimate.
 
-    PYTHONPATH=<build>/python_loader /usr/bin/python3 samples/python/calibrate.py \
+    PYTHONPATH=build-python/python /usr/bin/python3 samples/python/calibrate.py \
         [--points data/simulated_lines.yml] [--estimate-aspect] [--output camera.yml] \
         [--panorama panorama.pgm]
 

@@ -3,9 +3,10 @@
 # LICENSE file found in the top-level directory of this distribution.
 """Tests of cv2.omnipara, the module as OpenCV's own Python bindings wrap it.
 
-Run with pytest against the cv2 of an in-tree OpenCV build (scripts/build_python.sh):
+Run with pytest against the cv2 that scripts/build_python.sh builds (scripts/test_python.sh
+installs its wheel into a virtual environment and runs them there), or from its build folder:
 
-    PYTHONPATH=<build>/python_loader /usr/bin/python3 -m pytest modules/omnipara/misc/python/test
+    PYTHONPATH=build-python/python /usr/bin/python3 -m pytest modules/omnipara/misc/python/test
 
 The classes are plain unittest.TestCase, so OpenCV's own runner (modules/python/test) loads
 them too. One class per public header; a new header gets a class of its own below, using the
