@@ -19,9 +19,14 @@ namespace omnipara {
 /** @brief Options of calibrateFromPictures. */
 struct CV_EXPORTS_W_SIMPLE PictureCalibrationParams
 {
-    CV_WRAP PictureCalibrationParams()
-        : flags(CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW), passes(2), progress(false),
-          checkPlausibility(true)
+    /** @brief The defaults, or the fields given. Every argument has a default, so Python takes
+    any of them by keyword: `cv2.omnipara.PictureCalibrationParams(flags=..., progress=True)`
+    (the detector's parameters are then set as a field). */
+    CV_WRAP explicit PictureCalibrationParams(int flags = omnipara::CALIB_FIX_ASPECT_RATIO |
+                                                          omnipara::CALIB_FIX_SKEW,
+                                              int passes = 2, bool progress = false,
+                                              bool checkPlausibility = true)
+        : flags(flags), passes(passes), progress(progress), checkPlausibility(checkPlausibility)
     {
     }
 

@@ -183,6 +183,17 @@ public:
     coordinates in single precision, where initUnwarpMaps uses double: it gives what remapping
     with initUnwarpMaps' maps gives except where the rounding moves a coordinate across a
     1/32-pixel step, a change of at most 1/32 pixel in position.
+
+    @param K 3x3 camera matrix of the source (see composeCameraMatrix).
+    @param D Empty, or the 4 distortion coefficients (k1, k2, p1, p2) of cv::omnidir's model.
+    @param xi Mirror parameter of the unified model (1: the parabolic mirror).
+    @param view VIEW_PERSPECTIVE, VIEW_CYLINDRICAL, VIEW_LONGLAT or VIEW_STEREOGRAPHIC, with
+    VIEW_CAMERA_FRAME OR-ed in for a rotation in the camera frame (see initUnwarpMaps).
+    @param newK 3x3 matrix of the view (perspectiveViewMatrix, panoramaViewMatrix).
+    @param size Size of the view, the images apply() writes.
+    @param srcSize Size of the source images that apply() will take.
+    @param srcType Their type: CV_8UC1, CV_8UC3 or CV_8UC4.
+    @param fieldOfView The camera's full field of view in degrees, as initUnwarpMaps takes it.
      */
     CV_WRAP static Ptr<Unwarper> createView(InputArray K, InputArray D, double xi, int view,
                                             InputArray newK, Size size, Size srcSize,

@@ -1286,6 +1286,17 @@ class PipelineTest(unittest.TestCase):
         p.detector = detector
         self.assertEqual(p.detector.maxLineImages, 50)
 
+    def test_params_take_their_fields_by_keyword(self):
+        full = op.CALIB_RADIAL_DISTORTION | op.CALIB_TANGENTIAL_DISTORTION
+        p = op.PictureCalibrationParams(flags=KNOWN_ASPECT | full, progress=True)
+        self.assertEqual(p.flags, KNOWN_ASPECT | full)
+        self.assertEqual((p.passes, p.progress, p.checkPlausibility), (2, True, True))
+        p = op.PictureCalibrationParams(passes=1, checkPlausibility=False)
+        self.assertEqual(p.flags, KNOWN_ASPECT)
+        self.assertEqual((p.passes, p.progress, p.checkPlausibility), (1, False, False))
+        with self.assertRaises(TypeError):
+            op.PictureCalibrationParams(flag=0)
+
     def test_one_call_from_pictures_to_camera(self):
         images = [read_grey_png(os.path.join(DATA_DIR, "render", "table1",
                                              "grid_clean_%d.png" % i)) for i in range(2)]
