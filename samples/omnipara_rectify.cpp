@@ -28,6 +28,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "points_file.hpp"
 #include "sample_utils.hpp"
 
 namespace {
@@ -99,17 +100,7 @@ cv::Point2d parsePair(const std::string& s, const char* what)
 /// The line images of --points, and their labels when the file has them.
 void readPoints(const std::string& path, std::vector<cv::Mat>& lines, std::vector<int>& groups)
 {
-    cv::FileStorage fs;
-    try
-    {
-        fs.open(path, cv::FileStorage::READ);
-    }
-    catch (const cv::Exception& e)
-    {
-        throw std::runtime_error(path + ": cannot parse: " + e.err);
-    }
-    if (!fs.isOpened())
-        throw std::runtime_error(path + ": cannot open");
+    const cv::FileStorage fs = omnipara_samples::openStorage(path, "points file");
     const cv::FileNode lineNode = fs["lines"], edges = fs["edges"];
     if (lineNode.isSeq())
     {

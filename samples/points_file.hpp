@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/omnipara/detail/file_storage.hpp>
 
 namespace omnipara_samples {
 
@@ -49,6 +50,9 @@ inline cv::FileStorage openStorage(const std::string& path, const std::string& w
         std::filesystem::file_size(path, ec) == 0 && !ec)
         throw std::runtime_error(path + ": the file is empty (expected a " + what +
                                  ": YAML, JSON or XML)");
+    if (cv::omnipara::detail::xmlEndsInsideTag(path))
+        throw std::runtime_error(path + ": cannot parse as YAML, JSON or XML (the XML ends "
+                                        "inside a tag)");
     cv::FileStorage fs;
     try
     {

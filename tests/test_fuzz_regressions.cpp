@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/omnipara.hpp>
+#include <opencv2/omnipara/detail/file_storage.hpp>
 
 #include "../samples/points_file.hpp"
 
@@ -38,63 +39,106 @@ const std::string kLengthErrorYaml = "%YAML:1.\n      s:2\n      :";
 // fuzz_points_file found it: a sequence at the top level, where fs["key"] asserts isMap().
 const std::string kTopLevelSequence = "%YAML:1.\n-";
 
+// fuzz_points_file found the first (10 bytes): OpenCV 4.6's XML parser reads through a null
+// pointer (SEGV) when an attribute's `=` is followed by nothing but spaces up to the end. The
+// others end inside a tag too, in the ways detail::xmlEndsInsideTag must not be fooled by:
+// after a valid header, after a `>` inside a quoted value, after a comment holding `<` and `>`.
+const char* const kXmlEndingInsideATag[] = {
+        "<?xml ero=",
+        "<?xml ero= \n",
+        "<?xml version=\"1.0\"?>\n<opencv_storage>\n<a b=",
+        "<?xml version=\"1.0\"?>\n<opencv_storage>\n<a c=\">\" b=",
+        "<?xml version=\"1.0\"?>\n<!-- <a> -->\n<opencv_storage b=",
+};
+
+/// The message with which readCameraFile refuses `path` ("no exception" when it reads it).
+std::string cameraFileRefusal(const std::string& path)
+{
+    cv::Mat K;
+    cv::Size size;
+    try
+    {
+        op::readCameraFile(path, K, size);
+    }
+    catch (const cv::Exception& e)
+    {
+        return e.err;
+    }
+    return "no exception";
+}
+
+/// The message with which the samples' openStorage refuses `path` as a points file.
+std::string pointsFileRefusal(const std::string& path)
+{
+    try
+    {
+        omnipara_samples::openStorage(path, "points file");
+    }
+    catch (const std::runtime_error& e)
+    {
+        return e.what();
+    }
+    return "no exception";
+}
+
 }  // namespace
 
 TEST(FuzzRegressions, CameraFileThatOpenCVFailsWithLengthErrorThrowsCvException)
 {
     const BytesFile file(kLengthErrorYaml);
-    cv::Mat K;
-    cv::Size size;
-    try
-    {
-        op::readCameraFile(file.path, K, size);
-        ADD_FAILURE() << "no exception";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.err.find("cannot parse camera file " + file.path), std::string::npos) << e.err;
-    }
+    const std::string message = cameraFileRefusal(file.path);
+    EXPECT_NE(message.find("cannot parse camera file " + file.path), std::string::npos) << message;
 }
 
 TEST(FuzzRegressions, PointsFileThatOpenCVFailsWithLengthErrorIsOneLine)
 {
     const BytesFile file(kLengthErrorYaml);
-    try
-    {
-        omnipara_samples::openStorage(file.path, "points file");
-        ADD_FAILURE() << "no exception";
-    }
-    catch (const std::runtime_error& e)
-    {
-        EXPECT_EQ(std::string(e.what()).find(file.path + ": cannot parse as YAML, JSON or XML"),
-                  0u)
-                << e.what();
-    }
+    const std::string message = pointsFileRefusal(file.path);
+    EXPECT_EQ(message.find(file.path + ": cannot parse as YAML, JSON or XML"), 0u) << message;
 }
 
 TEST(FuzzRegressions, TopLevelSequenceIsNamedByBothReaders)
 {
     const BytesFile file(kTopLevelSequence);
-    try
+    EXPECT_EQ(pointsFileRefusal(file.path),
+              file.path + ": expected a map of keys at the top level of the points file, got a "
+                          "sequence of 1 elements");
+    const std::string message = cameraFileRefusal(file.path);
+    EXPECT_NE(message.find(file.path + ": expected a map of keys"), std::string::npos) << message;
+}
+
+TEST(FuzzRegressions, XmlEndingInsideATagIsRefusedByBothReadersInsteadOfCrashingOpenCV)
+{
+    for (const char* bytes : kXmlEndingInsideATag)
     {
-        omnipara_samples::openStorage(file.path, "points file");
-        ADD_FAILURE() << "no exception";
+        SCOPED_TRACE(bytes);
+        const BytesFile file(bytes);
+        EXPECT_TRUE(op::detail::xmlEndsInsideTag(file.path));
+        EXPECT_EQ(pointsFileRefusal(file.path),
+                  file.path + ": cannot parse as YAML, JSON or XML (the XML ends inside a tag)");
+        const std::string message = cameraFileRefusal(file.path);
+        EXPECT_NE(message.find("cannot parse camera file " + file.path +
+                               " as YAML, JSON or XML: the XML ends inside a tag"),
+                  std::string::npos)
+                << message;
     }
-    catch (const std::runtime_error& e)
+}
+
+TEST(FuzzRegressions, XmlThatClosesItsTagsIsNotTakenForOneEndingInsideATag)
+{
+    // Quoted `<` and `>`, a comment with a quote and a tag, YAML and JSON with `<` in them.
+    const char* const complete[] = {
+            "<?xml version=\"1.0\"?>\n<opencv_storage>\n<a c=\"<\">1</a>\n</opencv_storage>\n",
+            "<?xml version=\"1.0\"?>\n<!-- \" <b -->\n<opencv_storage>\n</opencv_storage>\n",
+            "%YAML:1.0\n---\na: \"<b c=\"\n",
+            "{ \"a\": \"<b c=\" }\n",
+    };
+    for (const char* bytes : complete)
     {
-        EXPECT_EQ(std::string(e.what()),
-                  file.path + ": expected a map of keys at the top level of the points file, got "
-                              "a sequence of 1 elements");
+        SCOPED_TRACE(bytes);
+        const BytesFile file(bytes);
+        EXPECT_FALSE(op::detail::xmlEndsInsideTag(file.path));
     }
-    cv::Mat K;
-    cv::Size size;
-    try
-    {
-        op::readCameraFile(file.path, K, size);
-        ADD_FAILURE() << "no exception";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.err.find(file.path + ": expected a map of keys"), std::string::npos) << e.err;
-    }
+    const BytesFile valid(complete[0]);
+    EXPECT_NO_THROW(omnipara_samples::openStorage(valid.path, "points file"));
 }

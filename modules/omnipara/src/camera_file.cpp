@@ -12,12 +12,15 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "input_arrays.hpp"
+#include "opencv2/omnipara/detail/file_storage.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -219,6 +222,9 @@ detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
     if (std::filesystem::is_regular_file(filename, ec) &&
         std::filesystem::file_size(filename, ec) == 0 && !ec)
         refuse(filename, "the file is empty (expected YAML, JSON or XML)");
+    if (detail::xmlEndsInsideTag(filename))
+        CV_Error(Error::StsParseError, "cannot parse camera file " + filename +
+                                       " as YAML, JSON or XML: the XML ends inside a tag");
     FileStorage fs;
     try
     {
@@ -349,6 +355,47 @@ void readCameraFile(const String& filename, OutputArray K, OutputArray D, double
     xi = in.xi;
     imageSize = size;
 }
+
+namespace detail {
+
+bool xmlEndsInsideTag(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t first = text.find_first_not_of(" \t\r\n");
+    if (first == std::string::npos || text[first] != '<')
+        return false;
+    enum class State { Text, Tag, Quoted, Comment } state = State::Text;
+    char quote = 0;
+    for (size_t i = first; i < text.size(); ++i)
+    {
+        const char c = text[i];
+        switch (state)
+        {
+        case State::Text:
+            if (c == '<')
+                state = text.compare(i, 4, "<!--") == 0 ? State::Comment : State::Tag;
+            break;
+        case State::Tag:
+            if (c == '"' || c == '\'')
+                state = State::Quoted, quote = c;
+            else if (c == '>')
+                state = State::Text;
+            break;
+        case State::Quoted:
+            if (c == quote)
+                state = State::Tag;
+            break;
+        case State::Comment:
+            if (text.compare(i, 3, "-->") == 0)
+                state = State::Text, i += 2;
+            break;
+        }
+    }
+    return state == State::Tag || state == State::Quoted;
+}
+
+}  // namespace detail
 
 }  // namespace omnipara
 }  // namespace cv
