@@ -2,8 +2,8 @@
 # Installs the dependencies, builds everything and runs every test: the standalone build and
 # its GoogleTest suite, the same suite under AddressSanitizer and UndefinedBehaviorSanitizer,
 # the libFuzzer harnesses for a bounded time, cv2 with cv2.omnipara built as a wheel and its
-# Python tests in a new virtual environment, and the installed tree used from another CMake
-# project and from pkg-config.
+# Python tests in a new virtual environment, the module compiled inside OpenCV's own build, and
+# the installed tree used from another CMake project and from pkg-config.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache finds the objects of another checkout of the same sources (paths below here are
@@ -30,6 +30,9 @@ bash scripts/test_fuzz.sh build-sanitize
 stage "Python: cv2 with cv2.omnipara as a wheel, tested in a new virtual environment"
 bash scripts/build_python.sh
 bash scripts/test_python.sh
+
+stage "omnipara inside OpenCV's own build, as a contrib module"
+bash scripts/test_opencv_module.sh
 
 stage "install and consumer project"
 bash scripts/test_install.sh build
