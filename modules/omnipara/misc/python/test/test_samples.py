@@ -4,6 +4,7 @@
 """Tests of the Python program for the main job, samples/python/unwarp_video.py, run as a user
 runs it (a subprocess of this interpreter) on the bundled data."""
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -15,6 +16,7 @@ import cv2 as cv
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), *[os.pardir] * 5))
 DATA_DIR = os.environ.get("OMNIPARA_DATA_DIR", os.path.join(REPO, "data"))
 PROGRAM = os.path.join(REPO, "samples", "python", "unwarp_video.py")
+REAL_DIR = os.path.join(REPO, os.pardir, "shared", "real")
 
 
 def run(*args):
@@ -64,15 +66,20 @@ class UnwarpVideoTest(unittest.TestCase):
         self.assertAlmostEqual(red.mean(), 43, delta=15)
         self.assertAlmostEqual(cyan.mean(), 555, delta=15)
 
-    def test_calibrates_from_a_picture_and_unwarps_a_video_of_its_camera(self):
-        picture = os.path.join(DATA_DIR, "render", "corridor.png")
+    def video_of(self, picture):
+        """A video of three frames, each the picture: a video of its camera."""
         image = cv.imread(picture)
-        video = self.path("corridor.avi")
+        video = self.path(os.path.splitext(os.path.basename(picture))[0] + ".avi")
         writer = cv.VideoWriter(video, cv.VideoWriter_fourcc(*"MJPG"), 10,
                                 (image.shape[1], image.shape[0]))
         for _ in range(3):
             writer.write(image)
         writer.release()
+        return video
+
+    def test_calibrates_from_a_picture_and_unwarps_a_video_of_its_camera(self):
+        picture = os.path.join(DATA_DIR, "render", "corridor.png")
+        video = self.video_of(picture)
         result = run("--image=" + picture, "--save-camera=" + self.path("camera.yml"),
                      "--input=" + video, "--output=" + self.path("out.mkv"),
                      "--view=panorama:elev=-60..10,size=360x90")
@@ -90,6 +97,31 @@ class UnwarpVideoTest(unittest.TestCase):
         self.assertEqual(len(frames), 3)
         self.assertEqual(frames[0].shape, (90, 360, 3))
         self.assertGreater(frames[0].std(), 10)
+
+    def test_calibrates_a_real_camera_where_its_pictures_are(self):
+        picture = os.path.join(REAL_DIR, "img_para_002.png")
+        reference = os.path.join(REAL_DIR, "img_para_chessboard_reference.yml")
+        if not os.path.exists(picture) or not os.path.exists(reference):
+            self.skipTest(picture + " is not here")
+        camera = self.path("camera.yml")
+        result = run("--image=" + picture, "--distortion=radial", "--save-camera=" + camera,
+                     "--input=" + self.video_of(picture), "--output=" + self.path("out.avi"))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual(len(read_frames(self.path("out_1_panorama.avi"))), 3)
+        # The chessboard's comparison, as a user runs it. The library's call gives 2.60 and
+        # 3.40 px on this picture with this model; tests/test_picture_calibration.cpp holds the
+        # accuracy (5 px), this test that the program hands the model to it and writes its
+        # camera: without the radial distortion k1 would be 0.
+        compare = subprocess.run([sys.executable, os.path.join(REAL_DIR, "compare_to_reference.py"),
+                                  camera], capture_output=True, text=True, timeout=60)
+        self.assertEqual(compare.returncode, 0, compare.stderr)
+        found = re.search(r"center off by ([\d.]+) px.* land ([\d.]+) px", compare.stdout)
+        self.assertIsNotNone(found, compare.stdout)
+        center, rays = float(found.group(1)), float(found.group(2))
+        self.assertLess(center, 5.0, compare.stdout)
+        self.assertLess(rays, 5.0, compare.stdout)
+        _, D, _, _ = cv.omnipara.readCameraFile(camera, D=None)
+        self.assertLess(np.asarray(D).ravel()[0], -0.01)
 
     def test_refuses_bad_input_in_one_line_before_any_work(self):
         camera = "--camera=" + os.path.join(DATA_DIR, "demo_video_camera.yml")
