@@ -50,9 +50,9 @@ inline cv::FileStorage openStorage(const std::string& path, const std::string& w
         std::filesystem::file_size(path, ec) == 0 && !ec)
         throw std::runtime_error(path + ": the file is empty (expected a " + what +
                                  ": YAML, JSON or XML)");
-    if (cv::omnipara::detail::xmlEndsInsideTag(path))
-        throw std::runtime_error(path + ": cannot parse as YAML, JSON or XML (the XML ends "
-                                        "inside a tag)");
+    const std::string hazard = cv::omnipara::detail::fileStorageHazard(path);
+    if (!hazard.empty())
+        throw std::runtime_error(path + ": cannot parse as YAML, JSON or XML (" + hazard + ")");
     cv::FileStorage fs;
     try
     {

@@ -41,7 +41,7 @@ const std::string kTopLevelSequence = "%YAML:1.\n-";
 
 // fuzz_points_file found the first (10 bytes): OpenCV 4.6's XML parser reads through a null
 // pointer (SEGV) when an attribute's `=` is followed by nothing but spaces up to the end. The
-// others end inside a tag too, in the ways detail::xmlEndsInsideTag must not be fooled by:
+// others end inside a tag too, in the ways detail::fileStorageHazard must not be fooled by:
 // after a valid header, after a `>` inside a quoted value, after a comment holding `<` and `>`.
 const char* const kXmlEndingInsideATag[] = {
         "<?xml ero=",
@@ -113,7 +113,7 @@ TEST(FuzzRegressions, XmlEndingInsideATagIsRefusedByBothReadersInsteadOfCrashing
     {
         SCOPED_TRACE(bytes);
         const BytesFile file(bytes);
-        EXPECT_TRUE(op::detail::xmlEndsInsideTag(file.path));
+        EXPECT_EQ(op::detail::fileStorageHazard(file.path), "the XML ends inside a tag");
         EXPECT_EQ(pointsFileRefusal(file.path),
                   file.path + ": cannot parse as YAML, JSON or XML (the XML ends inside a tag)");
         const std::string message = cameraFileRefusal(file.path);
@@ -137,8 +137,27 @@ TEST(FuzzRegressions, XmlThatClosesItsTagsIsNotTakenForOneEndingInsideATag)
     {
         SCOPED_TRACE(bytes);
         const BytesFile file(bytes);
-        EXPECT_FALSE(op::detail::xmlEndsInsideTag(file.path));
+        EXPECT_EQ(op::detail::fileStorageHazard(file.path), "");
     }
     const BytesFile valid(complete[0]);
     EXPECT_NO_THROW(omnipara_samples::openStorage(valid.path, "points file"));
+}
+
+TEST(FuzzRegressions, NulBytesAreRefusedByBothReadersInsteadOfCrashingOpenCV)
+{
+    // Both file harnesses found it, seeded with `<?xml ero=`: a header cut by NUL bytes, the
+    // tags closed after them. OpenCV 4.6 reads through a null pointer from 64 NULs on (16 it
+    // refuses), where the tags alone look complete.
+    std::string bytes = "<?xml version=";
+    bytes += std::string(64, '\0');
+    bytes += "\n<opencv_storage>\n<xi>1.</xi>\n</opencv_storage>\n";
+    const BytesFile file(bytes);
+    EXPECT_EQ(op::detail::fileStorageHazard(file.path), "the file holds a NUL byte");
+    EXPECT_EQ(pointsFileRefusal(file.path),
+              file.path + ": cannot parse as YAML, JSON or XML (the file holds a NUL byte)");
+    const std::string message = cameraFileRefusal(file.path);
+    EXPECT_NE(message.find("cannot parse camera file " + file.path +
+                           " as YAML, JSON or XML: the file holds a NUL byte"),
+              std::string::npos)
+            << message;
 }

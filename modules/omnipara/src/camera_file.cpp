@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -222,9 +223,10 @@ detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
     if (std::filesystem::is_regular_file(filename, ec) &&
         std::filesystem::file_size(filename, ec) == 0 && !ec)
         refuse(filename, "the file is empty (expected YAML, JSON or XML)");
-    if (detail::xmlEndsInsideTag(filename))
+    const std::string hazard = detail::fileStorageHazard(filename);
+    if (!hazard.empty())
         CV_Error(Error::StsParseError, "cannot parse camera file " + filename +
-                                       " as YAML, JSON or XML: the XML ends inside a tag");
+                                       " as YAML, JSON or XML: " + hazard);
     FileStorage fs;
     try
     {
@@ -358,13 +360,20 @@ void readCameraFile(const String& filename, OutputArray K, OutputArray D, double
 
 namespace detail {
 
-bool xmlEndsInsideTag(const std::string& path)
+std::string fileStorageHazard(const std::string& path)
 {
+    std::string suffix = path.size() >= 3 ? path.substr(path.size() - 3) : path;
+    for (char& c : suffix)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (suffix == ".gz")
+        return "";
     std::ifstream in(path, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find('\0') != std::string::npos)
+        return "the file holds a NUL byte";
     const size_t first = text.find_first_not_of(" \t\r\n");
     if (first == std::string::npos || text[first] != '<')
-        return false;
+        return "";
     enum class State { Text, Tag, Quoted, Comment } state = State::Text;
     char quote = 0;
     for (size_t i = first; i < text.size(); ++i)
@@ -392,7 +401,7 @@ bool xmlEndsInsideTag(const std::string& path)
             break;
         }
     }
-    return state == State::Tag || state == State::Quoted;
+    return state == State::Tag || state == State::Quoted ? "the XML ends inside a tag" : "";
 }
 
 }  // namespace detail

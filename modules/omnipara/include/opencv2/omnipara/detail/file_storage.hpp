@@ -14,17 +14,19 @@ namespace detail {
 //! @addtogroup omnipara
 //! @{
 
-/** @brief Whether the file at `path` is XML that ends inside a tag (`<?xml a=`), which
-cv::FileStorage of OpenCV 4.6 must not be given: its XML parser reads through a null pointer
-when an attribute's `=` is followed by nothing but spaces up to the end of the input
-(persistence_xml.cpp, parseTag). Readers refuse such a file before they open it.
+/** @brief Why cv::FileStorage of OpenCV 4.6 must not be given the file at `path`, or an empty
+string when nothing is known against it. Its parsers read through a null pointer on:
+- a NUL byte in a text file ("the file holds a NUL byte"): the parsers take it for the end of
+  the line and lose their place (XML: `<?xml version=` followed by NULs);
+- XML that ends inside a tag ("the XML ends inside a tag"), where an attribute's `=` is
+  followed by nothing but spaces up to the end of the input (`<?xml a=`; persistence_xml.cpp,
+  parseTag). The file is XML when its first character after spaces is `<`; `<!-- -->` comments
+  and quoted attribute values are skipped, so a `<` or `>` inside them does not count.
 
-The file is XML when its first character after spaces is `<`; `<!-- -->` comments and quoted
-attribute values are skipped, so a `<` or `>` inside them does not count. Compressed files
-(`.gz`) are not looked into and give false. Used by readCameraFile and by the samples'
-readers.
+Compressed files (`.gz`, which cv::FileStorage inflates) are not looked into. readCameraFile
+and the samples' readers refuse a file with a reason before they open it.
 */
-CV_EXPORTS bool xmlEndsInsideTag(const std::string& path);
+CV_EXPORTS std::string fileStorageHazard(const std::string& path);
 
 //! @}
 
