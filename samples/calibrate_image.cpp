@@ -105,6 +105,15 @@ void printModel(const cv::Mat& D, double xi, const cv::Mat& sd)
     }
 }
 
+/// Whether a mask marks the picture's four corners usable and its middle not: the outside of
+/// the mirror's disc, which is what a disc mask of the other polarity gives.
+bool marksTheOutsideOfADisc(const cv::Mat& usable)
+{
+    const int w = usable.cols - 1, h = usable.rows - 1;
+    return usable.at<uchar>(0, 0) && usable.at<uchar>(0, w) && usable.at<uchar>(h, 0) &&
+           usable.at<uchar>(h, w) && !usable.at<uchar>(h / 2, w / 2);
+}
+
 }  // namespace
 
 cv::Mat readMask(const std::string& path, cv::Size size, bool invert)
@@ -200,7 +209,11 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
     }
     catch (const cv::Exception& e)
     {
-        throw std::runtime_error(e.err);
+        std::string hint;
+        if (!mask.empty() && marksTheOutsideOfADisc(mask))
+            hint = std::string("; the mask marks the picture's corners usable and its middle not: ") +
+                   (options.invertMask ? "drop --invert-mask?" : "is it inverted (--invert-mask)?");
+        throw std::runtime_error(e.err + hint);
     }
     result.K = calibration.K;
     result.D = calibration.D;

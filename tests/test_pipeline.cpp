@@ -450,6 +450,31 @@ TEST(OmniparaCalibrateImage, EdgeBlurReachesTheDetector)
     expectOneLineError(runCalibrate("--image=" + image + " --edge-blur=x --output=" + camera), "malformed");
 }
 
+TEST(OmniparaCalibrateImage, AMaskOfTheOtherPolarityIsNamedWhenTheCalibrationFails)
+{
+    // A disc mask of the render's mirror (radius 2f about the center) drawn with the disc
+    // zero: as read, its usable pixels are the outside of the mirror, where no line image is.
+    const std::string image = kData + "/render/grid.png", camera = tempPath("polarity_camera.yml");
+    cv::FileStorage truth(kData + "/render/grid.yml.gz", cv::FileStorage::READ);
+    ASSERT_TRUE(truth.isOpened());
+    const double f = static_cast<double>(truth["f"]);
+    const cv::Point center(cvRound(static_cast<double>(truth["cx"])),
+                           cvRound(static_cast<double>(truth["cy"])));
+    cv::Mat disc(256, 256, CV_8U, cv::Scalar(255));
+    cv::circle(disc, center, cvRound(2 * f), cv::Scalar(0), cv::FILLED);
+    const std::string mask = tempPath("inverted_disc.png");
+    ASSERT_TRUE(cv::imwrite(mask, disc));
+    expectOneLineError(runCalibrate("--image=" + image + " --mask=" + mask + " --output=" + camera),
+                       "the mask marks the picture's corners usable and its middle not: is it "
+                       "inverted (--invert-mask)?");
+    // With --invert-mask the same mask is the disc, and the camera is found.
+    const SampleRun inverted = runCalibrate("--image=" + image + " --mask=" + mask +
+                                            " --invert-mask --output=" + camera);
+    EXPECT_EQ(inverted.status, 0) << inverted.err;
+    std::remove(mask.c_str());
+    std::remove(camera.c_str());
+}
+
 TEST(OmniparaCalibrateImage, FailsWithOneLineOnBadInput)
 {
     const std::string camera = tempPath("never.yml"), image = kData + "/render/grid.png";
