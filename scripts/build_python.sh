@@ -23,6 +23,8 @@ opencv_source=$(bash scripts/fetch_opencv_source.sh | tail -n 1)
 # --- Configure, build and pack -------------------------------------------------------------
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# ccache finds the objects of another clone (paths below here are hashed relative to it).
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$repo}
 build="$repo/build-python"
 cmake -S "$repo" -B "$build" -G Ninja "${launcher[@]}" \
   -DOMNIPARA_BUILD_PYTHON=ON -DOPENCV_SOURCE_DIR="$opencv_source" -DPython3_EXECUTABLE="$python" \

@@ -94,6 +94,12 @@ class PictureFilesTest(unittest.TestCase):
 
 
 class VideoFilesTest(unittest.TestCase):
+    def test_has_ffmpeg_for_files_and_v4l_for_devices(self):
+        registry = cv.videoio_registry
+        self.assertTrue(registry.hasBackend(cv.CAP_FFMPEG))
+        self.assertTrue(registry.hasBackend(cv.CAP_V4L2))
+        self.assertIn(cv.CAP_FFMPEG, registry.getStreamBackends())
+
     def test_reads_every_frame_of_the_demo_video(self):
         capture = cv.VideoCapture(os.path.join(DATA_DIR, "demo_video.mp4"))
         self.assertTrue(capture.isOpened())
