@@ -81,6 +81,17 @@ std::string pointsFileRefusal(const std::string& path)
     return "no exception";
 }
 
+/// Both readers refuse `path` with `reason` before cv::FileStorage sees it.
+void expectRefusedBeforeParsing(const std::string& path, const std::string& reason)
+{
+    EXPECT_EQ(op::detail::fileStorageHazard(path), reason);
+    EXPECT_EQ(pointsFileRefusal(path), path + ": cannot parse as YAML, JSON or XML (" + reason + ")");
+    const std::string message = cameraFileRefusal(path);
+    EXPECT_NE(message.find("cannot parse camera file " + path + " as YAML, JSON or XML: " + reason),
+              std::string::npos)
+            << message;
+}
+
 }  // namespace
 
 TEST(FuzzRegressions, CameraFileThatOpenCVFailsWithLengthErrorThrowsCvException)
@@ -113,14 +124,7 @@ TEST(FuzzRegressions, XmlEndingInsideATagIsRefusedByBothReadersInsteadOfCrashing
     {
         SCOPED_TRACE(bytes);
         const BytesFile file(bytes);
-        EXPECT_EQ(op::detail::fileStorageHazard(file.path), "the XML ends inside a tag");
-        EXPECT_EQ(pointsFileRefusal(file.path),
-                  file.path + ": cannot parse as YAML, JSON or XML (the XML ends inside a tag)");
-        const std::string message = cameraFileRefusal(file.path);
-        EXPECT_NE(message.find("cannot parse camera file " + file.path +
-                               " as YAML, JSON or XML: the XML ends inside a tag"),
-                  std::string::npos)
-                << message;
+        expectRefusedBeforeParsing(file.path, "the XML ends inside a tag");
     }
 }
 
@@ -152,12 +156,5 @@ TEST(FuzzRegressions, NulBytesAreRefusedByBothReadersInsteadOfCrashingOpenCV)
     bytes += std::string(64, '\0');
     bytes += "\n<opencv_storage>\n<xi>1.</xi>\n</opencv_storage>\n";
     const BytesFile file(bytes);
-    EXPECT_EQ(op::detail::fileStorageHazard(file.path), "the file holds a NUL byte");
-    EXPECT_EQ(pointsFileRefusal(file.path),
-              file.path + ": cannot parse as YAML, JSON or XML (the file holds a NUL byte)");
-    const std::string message = cameraFileRefusal(file.path);
-    EXPECT_NE(message.find("cannot parse camera file " + file.path +
-                           " as YAML, JSON or XML: the file holds a NUL byte"),
-              std::string::npos)
-            << message;
+    expectRefusedBeforeParsing(file.path, "the file holds a NUL byte");
 }
