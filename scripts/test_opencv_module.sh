@@ -28,7 +28,7 @@ cmake -S "$opencv_source" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${lau
   { cat "$build/configure.log" >&2; echo "test_opencv_module: OpenCV's configuration failed" >&2; exit 1; }
 # The module disables itself when it cannot be built (Eigen missing, for example).
 grep -q '^HAVE_opencv_omnipara:INTERNAL=ON' "$build/CMakeCache.txt" ||
-  { echo "test_opencv_module: OpenCV's build disabled omnipara (see $build.log)" >&2; exit 1; }
+  { echo "test_opencv_module: OpenCV's build disabled omnipara (see $build/configure.log)" >&2; exit 1; }
 
 cd "$build"
 objects=$(ninja -t targets all | sed -n 's|^\(modules/omnipara/CMakeFiles/opencv_omnipara\.dir/[^:]*\.o\): .*|\1|p')
