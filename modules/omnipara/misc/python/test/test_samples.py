@@ -5,6 +5,7 @@
 runs it (a subprocess of this interpreter) on the bundled data."""
 import os
 import re
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -97,6 +98,45 @@ class UnwarpVideoTest(unittest.TestCase):
         self.assertEqual(len(frames), 3)
         self.assertEqual(frames[0].shape, (90, 360, 3))
         self.assertGreater(frames[0].std(), 10)
+
+    def test_the_mask_is_used_with_the_polarity_asked_for(self):
+        # A disc mask of the render's mirror (radius 2f about the center) drawn with the disc
+        # zero: as given, the usable pixels are the outside of the mirror, where no line image
+        # is; with --invert-mask they are the mirror.
+        picture = os.path.join(DATA_DIR, "render", "corridor.png")
+        truth = cv.FileStorage(os.path.join(DATA_DIR, "render", "corridor.yml.gz"),
+                               cv.FILE_STORAGE_READ)
+        trueK = truth.getNode("camera_matrix").mat()
+        image = cv.imread(picture, cv.IMREAD_GRAYSCALE)
+        disc = np.full(image.shape, 255, np.uint8)
+        cv.circle(disc, (round(trueK[0, 2]), round(trueK[1, 2])), round(trueK[0, 0]), 0, cv.FILLED)
+        mask = self.path("disc_zero.png")
+        self.assertTrue(cv.imwrite(mask, disc))
+        video = self.video_of(picture)
+        args = ["--image=" + picture, "--mask=" + mask, "--input=" + video,
+                "--output=" + self.path("out.avi"), "--view=panorama:size=90x30"]
+        refused = run(*args)
+        self.assertEqual(refused.returncode, 1, refused.stdout)
+        self.assertEqual(len(refused.stderr.strip().splitlines()), 1, refused.stderr)
+        self.assertIn("line images found", refused.stderr)
+        inverted = run(*args, "--invert-mask")
+        self.assertEqual(inverted.returncode, 0, inverted.stderr)
+        self.assertIn("calibrated from 1 picture(s)", inverted.stdout)
+
+    def test_draws_its_progress_on_a_terminal_only(self):
+        camera = "--camera=" + os.path.join(DATA_DIR, "demo_video_camera.yml")
+        args = [camera, "--input=" + os.path.join(DATA_DIR, "demo_video.mp4"),
+                "--output=" + self.path("demo.avi"), "--view=panorama:size=64x16"]
+        plain = run(*args)
+        self.assertEqual(plain.returncode, 0, plain.stderr)
+        self.assertEqual(plain.stderr, "")
+        # Under script(1) stderr is a terminal; the transcript comes out on script's stdout.
+        command = " ".join(shlex.quote(word) for word in [sys.executable, PROGRAM, *args])
+        tty = subprocess.run(["script", "-qec", command, "/dev/null"], capture_output=True,
+                             text=True, timeout=600)
+        self.assertEqual(tty.returncode, 0, tty.stdout)
+        self.assertIn("100/100 frames", tty.stdout)
+        self.assertIn("[" + "#" * 40 + "]", tty.stdout)
 
     def test_calibrates_a_real_camera_where_its_pictures_are(self):
         picture = os.path.join(REAL_DIR, "img_para_002.png")
