@@ -208,8 +208,13 @@ public:
      */
     CV_WRAP virtual void apply(InputArray src, OutputArray dst) const = 0;
 
-    /** @brief Re-aims a view made by createView: R as initUnwarpMaps takes it. An Unwarper
-    made from maps has no camera to turn and throws. */
+    /** @brief Re-aims a view made by createView. An Unwarper made from maps has no camera to
+    turn and throws.
+
+    @param R Rotation from the scene frame (the camera frame with VIEW_CAMERA_FRAME) to the
+    view's, as initUnwarpMaps takes it: 3x3 or a 3-vector (Rodrigues), CV_32F or CV_64F; empty
+    for the identity.
+     */
     CV_WRAP virtual void setRotation(InputArray R) = 0;
 
     /** @brief Size of the output images. */

@@ -13,6 +13,7 @@ them too. One class per public header; a new header gets a class of its own belo
 helpers at the top (simulated scenes, array layouts).
 """
 import os
+import re
 import tempfile
 import unittest
 
@@ -1324,6 +1325,33 @@ class PipelineTest(unittest.TestCase):
         assert_raises_cv(self, "not both", op.calibrateFromPictures,
                          [np.zeros((64, 64), np.uint8)], None, p)
 
+
+class DocstringTest(unittest.TestCase):
+    """help(cv2.omnipara.NAME) is enough to call NAME: each argument of every signature the
+    bindings give has its @param in the docstring (from the header's Doxygen comment)."""
+
+    def test_every_argument_is_described(self):
+        undocumented = []
+        callables = [(name, getattr(op, name)) for name in dir(op) if not name.startswith("_")]
+        for name, value in list(callables):
+            if isinstance(value, type):
+                callables += [(name + "." + m, getattr(value, m)) for m in dir(value)
+                              if not m.startswith("_")]
+        checked = 0
+        for name, value in callables:
+            if not callable(value) or isinstance(value, type):
+                continue
+            doc = value.__doc__ or ""
+            for line in doc.splitlines():
+                # The signature lines, one per overload: NAME(arguments) -> outputs.
+                if not line.startswith(name.split(".")[-1] + "(") or "->" not in line:
+                    continue
+                checked += 1
+                arguments = line.split("->")[0].split("(", 1)[1]
+                undocumented += ["%s: %s" % (name, a) for a in re.findall(r"\w+", arguments)
+                                 if "@param " + a not in doc]
+        self.assertGreater(checked, 40)
+        self.assertEqual(sorted(set(undocumented)), [])
 
 if __name__ == "__main__":
     unittest.main()
