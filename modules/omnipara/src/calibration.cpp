@@ -7,7 +7,8 @@
 
 #include "closed_form.hpp"
 #include "input_arrays.hpp"
-#include "line_image.hpp"
+#include "intrinsics.hpp"
+#include "line_image_fit.hpp"
 #include "refinement.hpp"
 #include "robust.hpp"
 
@@ -38,38 +39,6 @@ void checkResolved(const Eigen::MatrixXd& information, const detail::FreeIntrins
                                               function, data, unresolved.c_str()));
 }
 
-std::vector<Points2d> readLineImages(InputArrayOfArrays lineImagePoints, size_t minPoints,
-                                     const char* function)
-{
-    const _InputArray::KindFlag kind = lineImagePoints.kind();
-    if (kind != _InputArray::STD_VECTOR_MAT && kind != _InputArray::STD_VECTOR_VECTOR &&
-        kind != _InputArray::STD_ARRAY_MAT && kind != _InputArray::STD_VECTOR_UMAT)
-        CV_Error(Error::StsBadArg, cv::format("%s: lineImagePoints must be a vector of point "
-                                              "arrays, one per line image", function));
-    const int n = static_cast<int>(lineImagePoints.total());
-    if (n < 3)
-        CV_Error(Error::StsBadArg, cv::format("%s: need at least 3 line images, got %d",
-                                              function, n));
-    std::vector<Points2d> sets(n);
-    for (int i = 0; i < n; ++i)
-    {
-        const std::string what = cv::format("%s: line image %d", function, i);
-        sets[i] = detail::readPoints2d(lineImagePoints.getMat(i), what);
-        if (sets[i].size() < minPoints)
-            CV_Error(Error::StsBadArg, cv::format("%s has %d points, needs at least %d",
-                                                  what.c_str(), static_cast<int>(sets[i].size()),
-                                                  static_cast<int>(minPoints)));
-        std::vector<std::pair<double, double>> sorted;
-        sorted.reserve(sets[i].size());
-        for (const Eigen::Vector2d& p : sets[i])
-            sorted.emplace_back(p.x(), p.y());
-        std::sort(sorted.begin(), sorted.end());
-        if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
-            CV_Error(Error::StsBadArg, what + " has a repeated point");
-    }
-    return sets;
-}
-
 /// The square roots of the first `count` diagonal entries (5: the ideal model, 10: all).
 void writeStdDeviations(const detail::Covariance& covariance, int count, OutputArray out)
 {
@@ -93,9 +62,8 @@ double calibrate(InputArrayOfArrays lineImagePoints, InputOutputArray K, InputAr
                                     "CALIB_RADIAL_DISTORTION and CALIB_TANGENTIAL_DISTORTION need "
                                     "the overload with the outputs D and xi");
     // At xi = 1 and D = 0 a change of xi is to first order exactly one of f and k1, and
-    // nearly so elsewhere (at xi = 0.9, k1 = -0.06, 20 long line images of 40 points and 0.3 px
-    // give a bound of 0.15 on xi and 19 px on f, the median of 50 scenes): the line images do
-    // not determine them.
+    // nearly so elsewhere (computeCramerRaoBound shows it): the line images do not determine
+    // them.
     if ((flags & CALIB_ESTIMATE_XI) && (flags & CALIB_RADIAL_DISTORTION))
         CV_Error(Error::StsBadFlag, "calibrateParacatadioptric: line images do not determine xi "
                                     "together with the radial distortion (a change of xi is one "
@@ -130,8 +98,8 @@ double calibrate(InputArrayOfArrays lineImagePoints, InputOutputArray K, InputAr
                                        "model's: it needs xi = 1 and D = 0 in the guess");
     }
     const bool affine = options.estimateAspect || options.estimateSkew;
-    const std::vector<Points2d> sets = readLineImages(lineImagePoints, affine ? 5 : 3,
-                                                      "calibrateParacatadioptric");
+    const std::vector<Points2d> sets = detail::readLineImageSets(
+            lineImagePoints, 3, affine ? 5 : 3, false, "calibrateParacatadioptric");
     const int n = static_cast<int>(sets.size());
 
     // Which line images to use: all of them, or those RANSAC finds consistent (with the ideal
@@ -204,7 +172,8 @@ void cramerRaoBound(InputArrayOfArrays noiseFreeLineImagePoints, const detail::I
 {
     const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(flags);
     const std::vector<Points2d> sets =
-            readLineImages(noiseFreeLineImagePoints, 2, "computeCramerRaoBound");
+            detail::readLineImageSets(noiseFreeLineImagePoints, 3, 2, false,
+                                      "computeCramerRaoBound");
     Eigen::MatrixXd information;
     const detail::Covariance bound = detail::cramerRaoBound(sets, intrinsics, sigma, free, &information);
     if (free.extended())

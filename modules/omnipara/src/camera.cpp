@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "input_arrays.hpp"
+#include "intrinsics.hpp"
 #include "paracatadioptric_model.hpp"
 
 namespace cv {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "input_arrays.hpp"
+#include "intrinsics.hpp"
 #include "opencv2/omnipara/detail/file_storage.hpp"
 
 namespace cv {

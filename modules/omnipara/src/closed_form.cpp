@@ -8,7 +8,8 @@
 #include <Eigen/SVD>
 
 #include "circle_fit.hpp"
-#include "line_image.hpp"
+#include "intrinsics.hpp"
+#include "line_image_fit.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -154,8 +155,7 @@ void centerAndFocal(const std::vector<Points2d>& q, const AspectSkew& as, bool p
 }
 
 /// estimateAspectSkewWithInvariant from a start, then steps 3 and 4 again, in the frame of q.
-/// (A second pass changes little: measured, it lowers the accuracy slightly once the better
-/// of two starts is kept.)
+/// (A second pass adds nothing once the better of two starts is kept.)
 Intrinsics withInvariant(const std::vector<Points2d>& q, const std::vector<double>& weights,
                          const ClosedFormOptions& options, const AspectSkew& start,
                          const Eigen::Vector2d& startCenter, double startF)

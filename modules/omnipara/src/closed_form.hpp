@@ -7,6 +7,7 @@
 
 #include "affine_step.hpp"
 #include "input_arrays.hpp"
+#include "intrinsics.hpp"
 
 namespace cv {
 namespace omnipara {

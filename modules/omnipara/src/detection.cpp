@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detection_stages.hpp"
+#include "intrinsics.hpp"
 
 namespace cv {
 namespace omnipara {

@@ -17,7 +17,8 @@
 #include <limits>
 
 #include "detection_stages.hpp"
-#include "line_image.hpp"
+#include "intrinsics.hpp"
+#include "line_image_fit.hpp"
 #include "paracatadioptric_model.hpp"
 
 namespace cv {

@@ -3,14 +3,16 @@
 #ifndef OPENCV_OMNIPARA_DETECTION_STAGES_HPP
 #define OPENCV_OMNIPARA_DETECTION_STAGES_HPP
 
-// The stages of detectLineImages, one file each, data flowing one way:
-// edges (detection_edges.cpp) -> chains (detection_chains.cpp) -> arcs and their merging
-// (detection_arcs.cpp). They use the line-image fits, never the calibration.
+// The stages of detectLineImages, one file each, data flowing one way: edges
+// (detection_edges.cpp, thin stripes corrected in detection_stripes.cpp) -> chains
+// (detection_chains.cpp) -> arcs and their merging (detection_arcs.cpp). They use the
+// line-image fits, never the calibration.
 
 #include <vector>
 
 #include "circle_fit.hpp"
 #include "input_arrays.hpp"
+#include "intrinsics.hpp"
 
 namespace cv {
 namespace omnipara {

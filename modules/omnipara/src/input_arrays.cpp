@@ -2,7 +2,9 @@
 // LICENSE file found in the top-level directory of this distribution.
 #include "input_arrays.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace cv {
 namespace omnipara {
@@ -57,95 +59,43 @@ std::vector<Eigen::Vector3d> readPoints3d(InputArray points, const std::string& 
     return out;
 }
 
-Intrinsics Intrinsics::fromCameraMatrix(InputArray K, const std::string& what)
+std::vector<Points2d> readLineImageSets(InputArrayOfArrays lineImagePoints, int minSets,
+                                        size_t minPoints, bool repeatsAllowed,
+                                        const char* function)
 {
-    const Mat k = K.getMat();
-    if (k.dims != 2 || k.rows != 3 || k.cols != 3 || k.channels() != 1 ||
-        (k.depth() != CV_32F && k.depth() != CV_64F))
-        CV_Error(Error::StsBadArg, cv::format("%s: camera matrix K must be 3x3 single-channel "
-                                              "CV_32F or CV_64F, got %dx%d %s", what.c_str(),
-                                              k.rows, k.cols, typeToString(k.type()).c_str()));
-    Matx33d m;
-    k.convertTo(m, CV_64F);
-    if (!cv::checkRange(m, true))
-        CV_Error(Error::StsBadArg, what + ": camera matrix K contains NaN or Inf");
-    if (m(1, 0) != 0 || m(2, 0) != 0 || m(2, 1) != 0 || m(2, 2) != 1)
-        CV_Error(Error::StsBadArg, what + ": camera matrix K must have K(1,0) = 0 and last row "
-                                          "(0, 0, 1)");
-    if (!(m(0, 0) > 0) || !(m(1, 1) > 0))
-        CV_Error(Error::StsBadArg, what + ": camera matrix K must have positive K(0,0) and "
-                                          "K(1,1)");
-    Intrinsics in;
-    in.f = 0.5 * std::sqrt(m(0, 0) * m(1, 1));
-    in.center = Eigen::Vector2d(m(0, 2), m(1, 2));
-    in.aspect = m(0, 0) / m(1, 1);
-    in.skew = m(0, 1) / (2 * in.f);
-    return in;
-}
-
-Intrinsics Intrinsics::fromCamera(InputArray K, InputArray D, double xi, const std::string& what)
-{
-    Intrinsics in = fromCameraMatrix(K, what);
-    if (!D.empty())
+    const _InputArray::KindFlag kind = lineImagePoints.kind();
+    if (kind != _InputArray::STD_VECTOR_MAT && kind != _InputArray::STD_VECTOR_VECTOR &&
+        kind != _InputArray::STD_ARRAY_MAT && kind != _InputArray::STD_VECTOR_UMAT)
+        CV_Error(Error::StsBadArg, cv::format("%s: lineImagePoints must be a vector of point "
+                                              "arrays, one per line image", function));
+    const int n = static_cast<int>(lineImagePoints.total());
+    if (n < minSets)
+        CV_Error(Error::StsBadArg, cv::format("%s: need at least %d line images, got %d",
+                                              function, minSets, n));
+    std::vector<Points2d> sets(n);
+    for (int i = 0; i < n; ++i)
     {
-        const Mat d = D.getMat();
-        if (d.total() * d.channels() != 4 || (d.depth() != CV_32F && d.depth() != CV_64F))
-            CV_Error(Error::StsBadArg, cv::format("%s: distortion D must hold 4 values (k1, k2, "
-                                                  "p1, p2), CV_32F or CV_64F, or be empty; got "
-                                                  "%d values of type %s", what.c_str(),
-                                                  static_cast<int>(d.total() * d.channels()),
-                                                  typeToString(d.type()).c_str()));
-        Mat values;
-        // reshape needs continuous data: a column of a wider multi-channel matrix is not.
-        (d.isContinuous() ? d : d.clone()).reshape(1, 4).convertTo(values, CV_64F);
-        for (int i = 0; i < 4; ++i)
-            in.distortion[i] = values.at<double>(i);
-        if (!in.distortion.allFinite())
-            CV_Error(Error::StsBadArg, what + ": distortion D contains NaN or Inf");
+        const std::string what = cv::format("%s: line image %d", function, i);
+        sets[i] = readPoints2d(lineImagePoints.getMat(i), what);
+        if (!repeatsAllowed && sets[i].size() < minPoints)
+            CV_Error(Error::StsBadArg, cv::format("%s has %d points, needs at least %d",
+                                                  what.c_str(), static_cast<int>(sets[i].size()),
+                                                  static_cast<int>(minPoints)));
+        std::vector<std::pair<double, double>> sorted;
+        sorted.reserve(sets[i].size());
+        for (const Eigen::Vector2d& p : sets[i])
+            sorted.emplace_back(p.x(), p.y());
+        std::sort(sorted.begin(), sorted.end());
+        const size_t distinct = static_cast<size_t>(
+                std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+        if (!repeatsAllowed && distinct < sorted.size())
+            CV_Error(Error::StsBadArg, what + " has a repeated point");
+        if (distinct < minPoints)
+            CV_Error(Error::StsBadArg, cv::format("%s has %d distinct points, needs at least %d",
+                                                  what.c_str(), static_cast<int>(distinct),
+                                                  static_cast<int>(minPoints)));
     }
-    if (!(xi >= 0) || !std::isfinite(xi))
-        CV_Error(Error::StsOutOfRange, cv::format("%s: xi must be finite and >= 0, got %g",
-                                                  what.c_str(), xi));
-    in.xi = xi;
-    return in;
-}
-
-Mat Intrinsics::distortionCoefficients() const
-{
-    return (Mat_<double>(1, 4) << distortion[0], distortion[1], distortion[2], distortion[3]);
-}
-
-Matx33d Intrinsics::cameraMatrix() const
-{
-    const double alpha = std::sqrt(aspect);
-    return Matx33d(2 * f * alpha, 2 * f * skew, center.x(),
-                   0, 2 * f / alpha, center.y(),
-                   0, 0, 1);
-}
-
-Eigen::Matrix<double, 10, 1> Intrinsics::params() const
-{
-    Eigen::Matrix<double, 10, 1> p;
-    p << f, center.x(), center.y(), aspect, skew, xi, distortion;
-    return p;
-}
-
-void Intrinsics::setParams(const Eigen::Matrix<double, 10, 1>& p)
-{
-    f = p[0];
-    center = p.segment<2>(1);
-    aspect = p[3];
-    skew = p[4];
-    xi = p[5];
-    distortion = p.tail<4>();
-}
-
-Eigen::Matrix2d Intrinsics::affine() const
-{
-    const double alpha = std::sqrt(aspect);
-    Eigen::Matrix2d T;
-    T << alpha, skew, 0, 1 / alpha;
-    return T;
+    return sets;
 }
 
 }  // namespace detail

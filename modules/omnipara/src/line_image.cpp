@@ -1,11 +1,12 @@
 // This file is part of the omnipara module. It is subject to the license terms in the
 // LICENSE file found in the top-level directory of this distribution.
-#include "line_image.hpp"
+#include "line_image_fit.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include "circle_fit.hpp"
+#include "intrinsics.hpp"
 #include "paracatadioptric_model.hpp"
 
 namespace cv {

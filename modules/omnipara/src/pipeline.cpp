@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "input_arrays.hpp"
+#include "intrinsics.hpp"
 #include "paracatadioptric_model.hpp"
 #include "refinement.hpp"
 #include "robust.hpp"

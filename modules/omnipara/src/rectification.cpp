@@ -17,7 +17,8 @@
 #include <numeric>
 
 #include "input_arrays.hpp"
-#include "line_image.hpp"
+#include "intrinsics.hpp"
+#include "line_image_fit.hpp"
 #include "paracatadioptric_model.hpp"
 
 namespace cv {
@@ -34,36 +35,6 @@ using Eigen::Vector3d;
 const double kMinAxisSpread = 1e-5;
 /// Directions of two sets closer than this (radians) give no horizon.
 const double kMinDirectionAngle = 0.1 * CV_PI / 180;
-
-std::vector<Points2d> readSets(InputArrayOfArrays lineImagePoints, size_t minPoints,
-                               const char* function)
-{
-    const _InputArray::KindFlag kind = lineImagePoints.kind();
-    if (kind != _InputArray::STD_VECTOR_MAT && kind != _InputArray::STD_VECTOR_VECTOR &&
-        kind != _InputArray::STD_ARRAY_MAT && kind != _InputArray::STD_VECTOR_UMAT)
-        CV_Error(Error::StsBadArg, cv::format("%s: lineImagePoints must be a vector of point "
-                                              "arrays, one per line image", function));
-    const int n = static_cast<int>(lineImagePoints.total());
-    std::vector<Points2d> sets(n);
-    for (int i = 0; i < n; ++i)
-    {
-        const std::string what = cv::format("%s: line image %d", function, i);
-        sets[i] = detail::readPoints2d(lineImagePoints.getMat(i), what);
-        size_t distinct = 0;
-        for (size_t j = 0; j < sets[i].size() && distinct < minPoints; ++j)
-        {
-            bool seen = false;
-            for (size_t k = 0; k < j && !seen; ++k)
-                seen = sets[i][k] == sets[i][j];
-            distinct += seen ? 0 : 1;
-        }
-        if (distinct < minPoints)
-            CV_Error(Error::StsBadArg, cv::format("%s has %d distinct points, needs at least %d",
-                                                  what.c_str(), static_cast<int>(distinct),
-                                                  static_cast<int>(minPoints)));
-    }
-    return sets;
-}
 
 Vector3d readNormal(InputArray normal, const char* function)
 {
@@ -381,7 +352,7 @@ int groupLineImages(InputArrayOfArrays lineImagePoints, const Intrinsics& intrin
                                        "least 3 (any two line images share a pair of points)");
     if (params.maxGroups < 0)
         CV_Error(Error::StsOutOfRange, "groupParallelLineImages: params.maxGroups is negative");
-    const std::vector<Points2d> sets = readSets(lineImagePoints, 2, fn);
+    const std::vector<Points2d> sets = detail::readLineImageSets(lineImagePoints, 0, 2, true, fn);
     const int L = static_cast<int>(sets.size());
     std::vector<Vector3d> n(L);
     for (int j = 0; j < L; ++j)
@@ -481,7 +452,7 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
     if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
         CV_Error(Error::StsOutOfRange, "estimatePlaneOrientation: criteria.maxCount is negative");
     const bool refineMl = !(flags & PLANE_CLOSED_FORM);
-    const std::vector<Points2d> sets = readSets(lineImagePoints, 3, fn);
+    const std::vector<Points2d> sets = detail::readLineImageSets(lineImagePoints, 0, 3, true, fn);
     const int L = static_cast<int>(sets.size());
 
     Mat labelsMat = groups.getMat();

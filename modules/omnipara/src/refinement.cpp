@@ -8,7 +8,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
-#include "line_image.hpp"
+#include "intrinsics.hpp"
+#include "line_image_fit.hpp"
 #include "paracatadioptric_model.hpp"
 
 namespace cv {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "input_arrays.hpp"
+#include "intrinsics.hpp"
 
 namespace cv {
 namespace omnipara {

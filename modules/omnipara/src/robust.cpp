@@ -7,7 +7,8 @@
 #include <limits>
 
 #include "circle_fit.hpp"
-#include "line_image.hpp"
+#include "intrinsics.hpp"
+#include "line_image_fit.hpp"
 #include "paracatadioptric_model.hpp"
 
 namespace cv {

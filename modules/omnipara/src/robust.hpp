@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "closed_form.hpp"
+#include "intrinsics.hpp"
 #include "refinement.hpp"
 
 namespace cv {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "input_arrays.hpp"
+#include "intrinsics.hpp"
 #include "paracatadioptric_model.hpp"
 
 namespace cv {

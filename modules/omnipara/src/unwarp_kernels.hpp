@@ -13,11 +13,20 @@ namespace cv {
 namespace omnipara {
 namespace detail {
 
+/// The public UnwarpViews without their header (unwarp_view.cpp checks that they agree).
+enum ViewKind
+{
+    kPerspective = 1,
+    kCylindrical = 2,
+    kLongLat = 3,
+    kStereographic = 4
+};
+
 /// A view of the camera as the projection kernels take it (see unwarp.hpp for the formulas).
 struct ViewGeometry
 {
-    int view = 1;   ///< UnwarpViews
-    int width = 0;  ///< of the view
+    int view = kPerspective;  ///< a ViewKind
+    int width = 0;            ///< of the view
 
     // The camera: K, the distortion (k1, k2, p1, p2) and xi of the unified model.
     double fx = 1, fy = 1, s = 0, cx = 0, cy = 0;

@@ -367,7 +367,7 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
     const CameraConstants<T> camera(g);
 
     // Every view's quantities are affine in u along a row: value = at0 + u * perU.
-    if (g.view == 1)  // VIEW_PERSPECTIVE: the ray R^-1 newK^-1 (u, v, 1)
+    if (g.view == kPerspective)  // the ray R^-1 newK^-1 (u, v, 1)
     {
         double a[3], b[3];
         perspectiveRowRay(g, row, a, b);
@@ -384,7 +384,7 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
 
     // The other views: the angles p = Ki[0] u + (Ki[1] v + Ki[2]), q = Ki[3] u + (...).
     const double pRow = Ki[1] * v + Ki[2], qRow = Ki[4] * v + Ki[5];
-    if (g.view == 2 && panoramaAboutTheAxis(g))
+    if (g.view == kCylindrical && panoramaAboutTheAxis(g))
     {
         panoramaRow<T>(g, row, u0, n, xOut, yOut);
         return;
@@ -402,11 +402,11 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
         const int u = u0 + k;
         const V vu = laneOffsets + W::all(u);
         V a, b, c;  // the ray in the view frame
-        if (g.view == 2 || g.view == 3)  // VIEW_CYLINDRICAL, VIEW_LONGLAT
+        if (g.view == kCylindrical || g.view == kLongLat)
         {
             const V cu = vx_load(cosPu + u), su = vx_load(sinPu + u);
             const V cosP = cu * cosPRow - su * sinPRow, sinP = v_fma(su, cosPRow, cu * sinPRow);
-            if (g.view == 2)
+            if (g.view == kCylindrical)
             {
                 a = cosP, b = sinP, c = v_fma(vu, qPerU, qAt0);
             }
@@ -614,8 +614,7 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
 /// precision). (Summed from the components, |ray|^2 takes two more instructions a vector.) Steps of 32 columns wholly in
 /// front, where every ray in front is valid, need no test; the others go through projectRays.
 /// The constants are kept as scalars and broadcast where they are used, by the loads
-/// themselves: a row is set up once per block of columns, and that took a sixth of its time
-/// with the constants kept in vectors.
+/// themselves: a row is set up once per block of columns, and its set-up stays short.
 class PerspectiveRowF
 {
 public:
@@ -1101,7 +1100,7 @@ void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, con
 // horizontal pairs first, t_l (32 - fx) + t_r fx, then the vertical pair with (32 - fy, fy).
 
 /// Asks for the two source rows of a table entry ahead of their use: the gathers wait on every
-/// first touch of a source line otherwise (measured: 10 to 25 % of a frame here).
+/// first touch of a source line otherwise.
 inline void prefetchNeighbourhood(const uint8_t* src, int step, int offset)
 {
     const char* p = reinterpret_cast<const char*>(src) + std::max(offset, 0);
@@ -1230,12 +1229,12 @@ void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceL
                     float* x, float* y, int* offsets, uint32_t* weights)
 {
 #if CV_AVX512_SKX
-    if (g.view == 1 && !g.distorted)
+    if (g.view == kPerspective && !g.distorted)
     {
         entriesRowAvx512<PerspectiveRowF>(g, row, u0, n, src, x, y, offsets, weights);
         return;
     }
-    if (g.view == 2 && panoramaAboutTheAxis(g))
+    if (g.view == kCylindrical && panoramaAboutTheAxis(g))
     {
         entriesRowAvx512<PanoramaRowF>(g, row, u0, n, src, x, y, offsets, weights);
         return;
@@ -1249,7 +1248,7 @@ void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceL
 void projectViewRow64to32(const ViewGeometry& g, int row, int u0, int n, float* x, float* y)
 {
 #if CV_AVX512_SKX
-    if (g.view == 1 && !g.distorted)
+    if (g.view == kPerspective && !g.distorted)
     {
         perspectiveMapRowAvx512(g, row, u0, n, x, y);
         return;

@@ -7,12 +7,19 @@
 
 #include "unwarp_view.hpp"
 
+#include "intrinsics.hpp"
 #include "unwarp_kernels.simd.hpp"
 #include "unwarp_kernels.simd_declarations.hpp"
 
 namespace cv {
 namespace omnipara {
 namespace detail {
+
+static_assert(int(kPerspective) == int(VIEW_PERSPECTIVE) &&
+                      int(kCylindrical) == int(VIEW_CYLINDRICAL) &&
+                      int(kLongLat) == int(VIEW_LONGLAT) &&
+                      int(kStereographic) == int(VIEW_STEREOGRAPHIC),
+              "ViewKind must be UnwarpViews");
 
 namespace {
 
@@ -85,7 +92,7 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
     ViewGeometry& g = geometry_;
     sceneFrame_ = (view & VIEW_CAMERA_FRAME) == 0;
     view &= ~VIEW_CAMERA_FRAME;
-    if (view < 1 || view > 4)
+    if (view != kPerspective && view != kCylindrical && view != kLongLat && view != kStereographic)
         CV_Error(Error::StsBadArg, cv::format("%s: unknown view %d (VIEW_PERSPECTIVE, "
                                               "VIEW_CYLINDRICAL, VIEW_LONGLAT or "
                                               "VIEW_STEREOGRAPHIC, optionally with "
@@ -94,31 +101,11 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
     checkViewSize(size, caller, "the view's size");
     g.width = size.width;
 
-    const Matx33d k = readMatrix3x3(K, caller, "camera matrix K");
-    if (k(1, 0) != 0 || k(2, 0) != 0 || k(2, 1) != 0 || k(2, 2) != 1 || k(0, 0) == 0 ||
-        k(1, 1) == 0)
-        CV_Error(Error::StsBadArg, cv::format("%s: camera matrix K must be upper triangular "
-                                              "with nonzero K(0,0), K(1,1) and K(2,2) = 1",
-                                              caller));
+    const CameraArrays camera = CameraArrays::read(K, D, xi, caller);
+    const Matx33d& k = camera.K;
     g.fx = k(0, 0), g.s = k(0, 1), g.cx = k(0, 2), g.fy = k(1, 1), g.cy = k(1, 2);
-
-    const Mat d = D.getMat();
-    if (!d.empty())
-    {
-        if (d.total() * d.channels() != 4 || (d.depth() != CV_32F && d.depth() != CV_64F))
-            CV_Error(Error::StsBadArg, cv::format("%s: distortion D must hold 4 values "
-                                                  "(k1, k2, p1, p2), CV_32F or CV_64F, or be "
-                                                  "empty; got %d values",
-                                                  caller, static_cast<int>(d.total() * d.channels())));
-        const Vec4d coeffs(valuesAsColumn(d, 4));
-        if (!cv::checkRange(coeffs, true))
-            CV_Error(Error::StsBadArg, cv::format("%s: distortion D contains NaN or Inf", caller));
-        g.k1 = coeffs[0], g.k2 = coeffs[1], g.p1 = coeffs[2], g.p2 = coeffs[3];
-        g.distorted = coeffs != Vec4d::all(0);
-    }
-    if (!(xi >= 0) || !std::isfinite(xi))
-        CV_Error(Error::StsOutOfRange, cv::format("%s: xi must be finite and >= 0, got %g",
-                                                  caller, xi));
+    g.k1 = camera.D[0], g.k2 = camera.D[1], g.p1 = camera.D[2], g.p2 = camera.D[3];
+    g.distorted = camera.D != Vec4d::all(0);
     g.xi = xi;
     if (!(fieldOfView > 0 && fieldOfView <= 360))
         CV_Error(Error::StsOutOfRange, cv::format("%s: fieldOfView must be in (0, 360] "
@@ -130,7 +117,7 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
         distortionMonotonicRadius(Vec4d(g.k1, g.k2, g.p1, g.p2)), xi));
 
     const Matx33d nk = readMatrix3x3(newK, caller, "newK");
-    if (view != 1 && (nk(2, 0) != 0 || nk(2, 1) != 0 || nk(2, 2) != 1))
+    if (view != kPerspective && (nk(2, 0) != 0 || nk(2, 1) != 0 || nk(2, 2) != 1))
         CV_Error(Error::StsBadArg, cv::format("%s: newK of a cylindrical, longlat or "
                                               "stereographic view must have last row (0, 0, 1)",
                                               caller));
@@ -144,7 +131,7 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
 
     setRotation(Matx33d::eye());
 
-    if (view == 2 || view == 3)
+    if (view == kCylindrical || view == kLongLat)
     {
         // cos and sin of the column terms a u of p and q (newK^-1's first column).
         const int n = paddedLength(size.width);

@@ -1,9 +1,10 @@
 // This file is part of the omnipara module. It is subject to the license terms in the
 // LICENSE file found in the top-level directory of this distribution.
-#ifndef OPENCV_OMNIPARA_LINE_IMAGE_DETAIL_HPP
-#define OPENCV_OMNIPARA_LINE_IMAGE_DETAIL_HPP
+#ifndef OPENCV_OMNIPARA_LINE_IMAGE_FIT_HPP
+#define OPENCV_OMNIPARA_LINE_IMAGE_FIT_HPP
 
 #include "input_arrays.hpp"
+#include "intrinsics.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -31,4 +32,4 @@ double lineImageSumOfSquares(const std::vector<Points2d>& sets, const Intrinsics
 }  // namespace omnipara
 }  // namespace cv
 
-#endif  // OPENCV_OMNIPARA_LINE_IMAGE_DETAIL_HPP
+#endif  // OPENCV_OMNIPARA_LINE_IMAGE_FIT_HPP
