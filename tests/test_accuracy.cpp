@@ -29,12 +29,12 @@
 // over the six seed offsets: 0.93 to 1.16 at 5 lines, 0.90 to 1.11 at 20; with 200 trials the
 // RMS of standard normals has a spread of 0.035, and deviations 25 % off move it by 0.2 or more).
 //
-// What the closed form's statistics catch, measured by making the changes (see the report of
-// issue 10): without the spheres' variance weights, the 20-line f and center are 1.54 to 2.37
-// times their references; with unit weights in the aspect step, the 20-line closed form with
-// the aspect ratio estimated is 1.85 to 2.89 times; without the second start of the invariant
-// pass, the 5-line closed form with the skew is 1.34 to 1.56 times and fails on 18 of the 400
-// scenes. The refinement hides all three: its statistics do not move.
+// What the closed form's statistics catch (each change made and the tests run): without the
+// spheres' variance weights, the 20-line f and center are 1.54 to 2.37 times their references;
+// with unit weights in the aspect step, the 20-line closed form with the aspect ratio estimated
+// is 1.85 to 2.89 times; without the second start of the invariant pass, the 5-line closed form
+// with the skew is 1.34 to 1.56 times and fails on 18 of the 400 scenes. The refinement hides
+// all three: its statistics do not move.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -44,7 +44,11 @@
 #include <gtest/gtest.h>
 #include <opencv2/omnipara.hpp>
 
+#include "measured.hpp"
+
 namespace {
+
+using omnipara_test::measured;
 
 namespace op = cv::omnipara;
 
@@ -175,9 +179,9 @@ void checkCase(const Case& c)
         const double closed = againstBound[CLOSED].value(p);
         const double refined = againstBound[REFINED].value(p);
         const double honest = honesty.value(p);
-        std::printf("%-5s closed %.3f (reference %.3f)  refined %.3f (reference %.3f)  "
-                    "against reported sd %.3f\n",
-                    kParameterNames[p], closed, c.closed[p], refined, c.refined[p], honest);
+        measured("%-5s closed %.3f (reference %.3f)  refined %.3f (reference %.3f)  "
+                 "against reported sd %.3f",
+                 kParameterNames[p], closed, c.closed[p], refined, c.refined[p], honest);
         EXPECT_LE(closed, kMargin * c.closed[p])
                 << "the closed form's " << kParameterNames[p] << " is " << closed / c.closed[p]
                 << " times less accurate than its reference (capped RMS " << closed

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -15,7 +14,11 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "measured.hpp"
+
 namespace {
+
+using omnipara_test::measured;
 
 namespace op = cv::omnipara;
 
@@ -162,12 +165,12 @@ TEST_P(DetectOnRender, FindsTrueLineImagesThatCalibrate)
         EXPECT_LE(edgeRms[edgeRms.size() / 2], e.maxEdgeRms);
 
         const Calibration c = calibrateRobust(sets);
-        std::cout << e.image << (pass == 0 ? " without K: " : " with K: ") << sets.size()
-                  << " sets, " << bad << " off the true camera, points "
-                  << std::sqrt(sumSquares / points) << " px RMS, median "
-                  << edgeRms[edgeRms.size() / 2] << " px to the true edges; " << c.inliers
-                  << " kept, f " << c.f << " (" << 100 * (c.f - trueF) / trueF << " %), center "
-                  << c.center << " (" << cv::norm(c.center - trueCenter) << " px)\n";
+        measured("%s %s: %zu sets, %d off the true camera, points %.4f px RMS, median %.4f px "
+                 "to the true edges; %d kept, f %.3f (%.3f %%), center (%.3f, %.3f) (%.3f px)",
+                 e.image, pass == 0 ? "without K" : "with K", sets.size(), bad,
+                 std::sqrt(sumSquares / points), edgeRms[edgeRms.size() / 2], c.inliers, c.f,
+                 100 * (c.f - trueF) / trueF, c.center.x, c.center.y,
+                 cv::norm(c.center - trueCenter));
         EXPECT_NEAR(c.f, trueF, e.focalTolerance * trueF);
         EXPECT_LE(cv::norm(c.center - trueCenter), e.centerTolerance) << c.center;
         roughK = cameraMatrix(c);
@@ -269,9 +272,9 @@ TEST_P(DetectOnRealPicture, CalibratesPlausiblyAndStably)
 
     int found = 0;
     const Calibration c = calibrateFromPicture(image, mask, op::LineImageDetectorParams(), &found);
-    std::cout << r.image << ": " << found << " sets, " << c.inliers << " kept, f " << c.f
-              << ", center " << c.center << "; disc " << discCenter << " radius " << discRadius
-              << "\n";
+    measured("%s: %d sets, %d kept, f %.3f, center (%.3f, %.3f); disc (%.2f, %.2f) radius %.2f",
+             r.image, found, c.inliers, c.f, c.center.x, c.center.y, discCenter.x, discCenter.y,
+             discRadius);
     EXPECT_GE(found, 30);
     EXPECT_GE(c.inliers, 15);
     EXPECT_LE(cv::norm(c.center - cv::Point2d(discCenter)), 10) << c.center << " disc " << discCenter;
@@ -292,7 +295,7 @@ TEST_P(DetectOnRealPicture, CalibratesPlausiblyAndStably)
     for (size_t v = 0; v < variants.size(); ++v)
     {
         const Calibration cv_ = calibrateFromPicture(image, mask, variants[v]);
-        std::cout << "  variant " << v << ": f " << cv_.f << ", center " << cv_.center << "\n";
+        measured("variant %zu: f %.3f, center (%.3f, %.3f)", v, cv_.f, cv_.center.x, cv_.center.y);
         EXPECT_NEAR(cv_.f, c.f, 0.02 * c.f) << "variant " << v;
         EXPECT_LE(cv::norm(cv_.center - c.center), 6.0) << "variant " << v << ": " << cv_.center;
     }
@@ -402,19 +405,38 @@ TEST(DetectLineImages, DropsTheRimAndTheLensDisc)
         const cv::Vec3d g = C * q;
         return std::abs(q.dot(g)) / (2 * std::hypot(g[0], g[1]));
     };
-    std::vector<cv::Mat> sets;
-    op::detectLineImages(scene.image, cv::noArray(), sets);
-    for (const cv::Mat& set : sets)
-    {
-        int nearRim = 0, nearLens = 0;
-        for (int j = 0; j < set.rows; ++j)
+    // How many sets lie on the rim and on the lens disc (four points in five within 2 px).
+    auto onRimAndLens = [&](const std::vector<cv::Mat>& sets) {
+        std::pair<int, int> count(0, 0);
+        for (const cv::Mat& set : sets)
         {
-            nearRim += distance(rim, set.at<cv::Vec2d>(j)) < 2;
-            nearLens += distance(lens, set.at<cv::Vec2d>(j)) < 2;
+            int nearRim = 0, nearLens = 0;
+            for (int j = 0; j < set.rows; ++j)
+            {
+                nearRim += distance(rim, set.at<cv::Vec2d>(j)) < 2;
+                nearLens += distance(lens, set.at<cv::Vec2d>(j)) < 2;
+            }
+            count.first += 5 * nearRim >= 4 * set.rows;
+            count.second += 5 * nearLens >= 4 * set.rows;
         }
-        EXPECT_LT(nearRim, set.rows / 2);
-        EXPECT_LT(nearLens, set.rows / 2);
-    }
+        return count;
+    };
+    // Every set, so that the cap on their number hides none.
+    op::LineImageDetectorParams all;
+    all.maxLineImages = 0;
+    std::vector<cv::Mat> sets;
+    op::detectLineImages(scene.image, cv::noArray(), sets, cv::noArray(), all);
+    ASSERT_GE(sets.size(), 50u) << "the room's line images must be found for the test to mean anything";
+    EXPECT_EQ(onRimAndLens(sets), std::make_pair(0, 0));
+
+    // Without the dark-side test and the radius filter both show: the scene does test them.
+    op::LineImageDetectorParams unfiltered = all;
+    unfiltered.darkLevel = -1;
+    unfiltered.minRadius = 1;
+    op::detectLineImages(scene.image, cv::noArray(), sets, cv::noArray(), unfiltered);
+    const std::pair<int, int> shown = onRimAndLens(sets);
+    EXPECT_GE(shown.first, 1);
+    EXPECT_GE(shown.second, 1);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -569,8 +591,8 @@ TEST_P(StripeCorrection, PutsTheEdgesOfThinBarsOnTheirTrueEdges)
     size_t nCorrected = 0, nUncorrected = 0;
     const double with = medianEdgeOffset(e.image, e.truth, corrected, &nCorrected);
     const double without = medianEdgeOffset(e.image, e.truth, uncorrected, &nUncorrected);
-    std::cout << e.image << ": median offset of a set " << with << " px (" << nCorrected
-              << " sets), without the correction " << without << " px (" << nUncorrected << ")\n";
+    measured("%s: median offset of a set %.4f px (%zu sets), without the correction %.4f px (%zu)",
+             e.image, with, nCorrected, without, nUncorrected);
     EXPECT_GE(nCorrected, 20u);
     EXPECT_LE(with, e.maxCorrected);
     EXPECT_GE(without, e.minGain * with);
@@ -602,8 +624,8 @@ TEST(StripeCorrection, UsesTheGivenBlurOfThePicture)
     const double e = medianEdgeOffset("table1/grid_noisy_2.jpg", "table1/grid_noisy_2.yml.gz", estimated, &n);
     const double s = medianEdgeOffset("table1/grid_noisy_2.jpg", "table1/grid_noisy_2.yml.gz", sharp, &n);
     const double b = medianEdgeOffset("table1/grid_noisy_2.jpg", "table1/grid_noisy_2.yml.gz", blurred, &n);
-    std::cout << "median offset of a set: blur estimated " << e << " px, taken as 0 " << s
-              << " px, as 1.5 " << b << " px\n";
+    measured("median offset of a set: blur estimated %.4f px, taken as 0 %.4f px, as 1.5 %.4f px",
+             e, s, b);
     EXPECT_LT(e, s);
     EXPECT_LT(e, b);
 }

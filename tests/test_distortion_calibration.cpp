@@ -1,4 +1,4 @@
-// calibrateParacatadioptric with xi and lens distortion (issue 12): noise-free recovery,
+// calibrateParacatadioptric with xi and lens distortion: noise-free recovery,
 // the refusals, the simulator's new fields, and the Cramer-Rao bound of the unified model.
 #include <algorithm>
 #include <cmath>
@@ -11,8 +11,11 @@
 #include <opencv2/omnipara.hpp>
 
 #include "../samples/annulus_scene.hpp"
+#include "measured.hpp"
 
 namespace {
+
+using omnipara_test::measured;
 
 namespace op = cv::omnipara;
 using omnipara_samples::AnnulusParams;
@@ -344,8 +347,8 @@ void expectEfficient(const Efficiency& e, int flags)
         free.insert(free.end(), {8, 9});
     for (int k : free)
     {
-        std::printf("%-3s RMS of error / bound %.3f, / reported deviation %.3f\n", names[k],
-                    e.bound[k], e.reported[k]);
+        measured("%-3s RMS of error / bound %.3f, / reported deviation %.3f", names[k],
+                 e.bound[k], e.reported[k]);
         EXPECT_GT(e.bound[k], kLow) << names[k] << " beats the bound";
         EXPECT_LT(e.bound[k], kHigh) << names[k] << " is less accurate than the bound";
         EXPECT_GT(e.reported[k], kLow) << names[k] << "'s reported deviation is too large";

@@ -14,10 +14,13 @@
 #include <opencv2/ccalib/omnidir.hpp>
 #include <opencv2/omnipara.hpp>
 
+#include "measured.hpp"
 #include "sample_run.hpp"
 
 
 namespace {
+
+using omnipara_test::measured;
 
 namespace op = cv::omnipara;
 
@@ -212,17 +215,17 @@ TEST(DistortedRender, FromTheTrueEdgesTheDistortionModelRecoversTheCameraAndTheI
     EXPECT_GT(std::abs(fIdeal - fTrue), 0.02 * fTrue) << fIdeal;
     EXPECT_GT(straightnessRms(r, Kideal, cv::Mat(), 1.0), 10 * straightnessRms(r, K, D, xi));
     const cv::Vec4d d(D.reshape(1, 4));
-    std::printf("true edges: distortion model f %.4f (true %.4f), D (%.5f, %.5f, %.6f, %.6f), "
-                "straightness %.4f px; ideal model f %.4f, straightness %.4f px\n", f, fTrue,
-                d[0], d[1], d[2], d[3], straightnessRms(r, K, D, xi), fIdeal,
-                straightnessRms(r, Kideal, cv::Mat(), 1.0));
+    measured("true edges: distortion model f %.4f (true %.4f), D (%.5f, %.5f, %.6f, %.6f), "
+             "straightness %.4f px; ideal model f %.4f, straightness %.4f px", f, fTrue,
+             d[0], d[1], d[2], d[3], straightnessRms(r, K, D, xi), fIdeal,
+             straightnessRms(r, Kideal, cv::Mat(), 1.0));
 }
 
 TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
 {
     // omnipara_calibrate --image --distortion=radial on the render (truth f = 180, k1 = -0.06);
-    // the ideal model gives f 172.5. f and k1 are strongly correlated from line images (README,
-    // "Calibrating real devices").
+    // the ideal model gives f 172.5. f and k1 are strongly correlated from line images
+    // (docs/calibrating_real_devices.md, "What line images determine").
     const DistortedRender& r = distortedRender();
     double fTrue, aspect, skew;
     cv::Point2d cTrue;
@@ -278,16 +281,17 @@ TEST(DistortedRender, ThePipelineEstimatesTheDistortionWithinItsDeviations)
     const double idealStraightness = straightnessRms(r, cv::Matx33d(Ki), cv::Mat(), 1.0);
     EXPECT_LT(straightness, 0.085);
     EXPECT_LT(straightness, 0.5 * idealStraightness);
-    std::printf("[ info     ] radial from the detected edges: f %.2f +- %.2f (ideal model %.2f), k1 "
-                "%.4f +- %.4f, center %.2f px off; unwarped true edges straight to %.4f px RMS "
-                "(radial), %.4f px (ideal)\n", f, sd.at<double>(0), fi, D.at<double>(0),
-                sd.at<double>(6), cv::norm(c - cTrue), straightness, idealStraightness);
+    measured("radial from the detected edges: f %.2f +- %.2f (ideal model %.2f), k1 "
+             "%.4f +- %.4f, center %.2f px off; unwarped true edges straight to %.4f px RMS "
+             "(radial), %.4f px (ideal)", f, sd.at<double>(0), fi, D.at<double>(0),
+             sd.at<double>(6), cv::norm(c - cTrue), straightness, idealStraightness);
 }
 
 TEST(RealPicture, TheFullDistortionCameraFileIsUsedByOmnidirAsIs)
 {
-    // The promise: omnipara_calibrate --image=img_para_002.png --distortion=full writes
-    // a camera that cv::omnidir reads with cv::FileStorage and uses unchanged.
+    // What a user of cv::omnidir relies on: omnipara_calibrate --image=img_para_002.png
+    // --distortion=full writes a camera that cv::omnidir reads with cv::FileStorage and uses
+    // unchanged.
     const std::string picture = kReal + "/img_para_002.png";
     if (cv::imread(picture, cv::IMREAD_GRAYSCALE).empty())
         GTEST_SKIP() << picture << " is not there";

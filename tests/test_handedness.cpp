@@ -17,7 +17,11 @@
 #include <omnipara/renderer.hpp>
 #endif
 
+#include "measured.hpp"
+
 namespace {
+
+using omnipara_test::measured;
 
 namespace op = cv::omnipara;
 
@@ -246,8 +250,8 @@ TEST(HandednessOnARealPicture, AViewOfTheStrapHoldsThePicturesTextFlipped)
         cv::flip(text, flipped, 1);
         const double asIs = bestMatchAtAnyAngle(view, text, scale);
         const double mirrored = bestMatchAtAnyAngle(view, flipped, scale);
-        std::printf("[ measured ] %s: the text matches %.3f as it is, %.3f flipped\n",
-                    cameraFrame ? "VIEW_CAMERA_FRAME" : "scene frame", asIs, mirrored);
+        measured("%s: the text matches %.3f as it is, %.3f flipped",
+                 cameraFrame ? "VIEW_CAMERA_FRAME" : "scene frame", asIs, mirrored);
         const double reads = cameraFrame ? asIs : mirrored, doesNot = cameraFrame ? mirrored : asIs;
         EXPECT_GT(reads, 0.8);
         EXPECT_LT(doesNot, reads - 0.2);

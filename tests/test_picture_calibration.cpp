@@ -225,13 +225,12 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     const auto error = [&](const op::PictureCalibration& c) {
         return rayDistance(c.K, c.D, c.xi, cv::Matx33d(Kr), Dr.reshape(1, 1), xir);
     };
-    // Each picture alone and both pooled, with the radial model that the README recommends
-    // for this camera: the rays land 3.40 and 4.13 px from the chessboard's from one picture
-    // each, 2.20 px pooled, the centers 2.60, 2.55 and 2.06 px off; with the full model 3.67
-    // and 4.01 px, centers 2.98 and 2.47 px. These bounds are not the targets (3 px
-    // alone, 2.5 pooled, which the pipeline does not reach yet): they catch the collapse
-    // along the valley of f and k1 (19.6 and 23.9 px before the staged refinement) and a
-    // center inherited from a wrong ideal camera (img_para_005 alone: 8.9 px before the rim).
+    // Each picture alone and both pooled, with the radial model (which
+    // docs/calibrating_real_devices.md recommends) and the full one. Measured: radial, the rays
+    // 3.40 and 4.13 px from the chessboard's from one picture each and 2.20 px pooled, the
+    // centers 2.60, 2.55 and 2.06 px off; full, 3.67 and 4.01 px, centers 2.98 and 2.47 px.
+    // The bounds catch a collapse along the valley of f and k1 (rays 20 px off and more) and a
+    // center inherited from a wrong ideal camera (img_para_005 alone: 8.9 px off).
     op::PictureCalibrationParams radial;
     radial.flags |= op::CALIB_RADIAL_DISTORTION;
     const cv::Point2d reference(Kr.at<double>(0, 2), Kr.at<double>(1, 2));

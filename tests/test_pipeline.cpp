@@ -291,18 +291,19 @@ void expectTable1SetNearTruth(const std::string& set, const std::string& extensi
     expectNearTruth(r.K, truth, centerTolerance, relativeFTolerance, set);
 }
 
-// The targets are 0.5 px and 0.3 % on the clean renders, 1 px and 0.5 % on the noisy
-// ones (noise, blur and JPEG). Measured (scripts/table1.sh, column (b)): clean 0.031 px and
-// -0.022 %, noisy 0.020 px and -0.009 % (0.56 px and 1.12 px without the correction of thin
-// stripes, column (b0)). The bounds fail a result 1.5 times worse.
+// Table 1 (b) on renders: the camera within 0.5 px and 0.3 % of the truth from the clean
+// renders, 1 px and 0.5 % from the noisy ones (noise, blur and JPEG). These are what six
+// pictures of a scene can be asked for, not 1.5 times what they happen to give
+// (scripts/table1.sh prints the measurement): without the correction of thin stripes, column
+// (b0) of that table, both fail them.
 TEST(Pipeline, CalibratesTheSixGridRendersOfTable1)
 {
-    expectTable1SetNearTruth("grid_clean", ".png", 0.047, 0.00033);
+    expectTable1SetNearTruth("grid_clean", ".png", 0.5, 0.003);
 }
 
 TEST(Pipeline, CalibratesTheSixNoisyGridRendersOfTable1)
 {
-    expectTable1SetNearTruth("grid_noisy", ".jpg", 0.03, 0.00014);
+    expectTable1SetNearTruth("grid_noisy", ".jpg", 1.0, 0.005);
 }
 
 /// The cells of the row of omnipara_table1's first table whose label starts with `label`.
@@ -371,7 +372,7 @@ TEST(Pipeline, CalibratesARealPictureStablyUnderSmallChangesOfTheDetector)
     EXPECT_LT(cv::norm(center - cv::Point2d(520, 393)), 30) << center;
     ASSERT_EQ(base.sd.total(), 5u);
     // Small changes of the detector move the estimate, by more than its deviations say (the
-    // thresholds 18/55 move f by 1 %, 25 of its deviations; README, "Real pictures"): these
+    // thresholds 18/55 move f by 1 %, 25 of its deviations): these
     // bounds say how stable it is today.
     std::vector<op::LineImageDetectorParams> variants(3);
     variants[0].blurSigma = 0.3;

@@ -152,17 +152,25 @@ TEST(Calibration, EscapesAFalseBasinOfTheFirstAspectEstimate)
     }
 }
 
-TEST(Refinement, NeverFitsWorseThanTheClosedForm)
+TEST(Refinement, ReachesTheMinimumThatTheTruthLeadsTo)
 {
+    // Started from the closed form, the refinement must end where the same refinement started
+    // from the true camera ends: the maximum-likelihood camera, not merely a better fit than its
+    // start (a loop that stops early, a damping that stalls, a step that ignores a parameter or
+    // a line's angles all fail this).
     for (int seed = 0; seed < 20; ++seed)
     {
         const Scene s = simulate(seed);
-        cv::Matx33d closed, refined;
-        const double closedRms = op::calibrateParacatadioptric(s.noisy, closed,
-                                                               kKnownAspect | op::CALIB_CLOSED_FORM);
-        const double refinedRms = op::calibrateParacatadioptric(s.noisy, refined, kKnownAspect);
-        // The refinement minimises what the RMS measures; 1e-9 allows for rounding.
-        EXPECT_LE(refinedRms, closedRms + 1e-9);
+        cv::Matx33d fromClosedForm, fromTruth = s.K;
+        const double rms = op::calibrateParacatadioptric(s.noisy, fromClosedForm, kKnownAspect,
+                                                         kCriteria);
+        const double rmsFromTruth = op::calibrateParacatadioptric(
+                s.noisy, fromTruth, kKnownAspect | op::CALIB_USE_INTRINSIC_GUESS, kCriteria);
+        EXPECT_NEAR(rms, rmsFromTruth, 1e-9) << "seed " << seed;
+        const cv::Vec<double, 5> a = intrinsics(fromClosedForm), b = intrinsics(fromTruth);
+        EXPECT_NEAR(a[0], b[0], 1e-5 * b[0]) << "seed " << seed;
+        EXPECT_NEAR(a[1], b[1], 1e-4) << "seed " << seed;
+        EXPECT_NEAR(a[2], b[2], 1e-4) << "seed " << seed;
     }
 }
 

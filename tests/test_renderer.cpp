@@ -15,9 +15,12 @@
 #include <opencv2/videoio.hpp>
 #include <omnipara/renderer.hpp>
 
+#include "measured.hpp"
 #include "temp_dir.hpp"
 
 namespace {
+
+using omnipara_test::measured;
 
 namespace op = cv::omnipara;
 namespace r = cv::omnipara::render;
@@ -419,8 +422,8 @@ TEST(RenderGeometry, BarEdgesLieOnTheirLineImages)
     ASSERT_GT(fit.located, 150);
     EXPECT_GT(fit.located, fit.probed / 3);
     EXPECT_LT(fit.rms, 0.1) << fit.located << " edge points";
-    std::printf("[ measured ] bar edges: %d points, RMS %.4f px from their line images\n",
-                fit.located, fit.rms);
+    measured("bar edges: %d points, RMS %.4f px from their line images",
+             fit.located, fit.rms);
 }
 
 TEST(RenderGeometry, DistortedBarEdgesFollowTheDistortedModel)
@@ -432,8 +435,8 @@ TEST(RenderGeometry, DistortedBarEdgesFollowTheDistortedModel)
     ASSERT_GT(fit.located, 150);
     EXPECT_LT(fit.rms, 0.1);
     EXPECT_GT(fit.rmsIdeal, 0.5);  // the distortion is there
-    std::printf("[ measured ] distorted bar edges: %d points, RMS %.4f px from cv::omnidir's "
-                "projection (%.2f px from the undistorted one)\n", fit.located, fit.rms, fit.rmsIdeal);
+    measured("distorted bar edges: %d points, RMS %.4f px from cv::omnidir's "
+             "projection (%.2f px from the undistorted one)", fit.located, fit.rms, fit.rmsIdeal);
 }
 
 TEST(RenderGeometry, NonCentralDevicesImageEdgesWhereTheGroundTruthSays)
@@ -450,8 +453,8 @@ TEST(RenderGeometry, NonCentralDevicesImageEdgesWhereTheGroundTruthSays)
     ASSERT_GT(fit.located, 100);
     EXPECT_LT(fit.rms, 0.1);
     EXPECT_GT(fit.rmsIdeal, 0.5);  // not the central device's image
-    std::printf("[ measured ] non-central device: %d points, RMS %.4f px from the ground truth's "
-                "projection (%.2f px from the central device's)\n", fit.located, fit.rms, fit.rmsIdeal);
+    measured("non-central device: %d points, RMS %.4f px from the ground truth's "
+             "projection (%.2f px from the central device's)", fit.located, fit.rms, fit.rmsIdeal);
 }
 
 TEST(RenderGeometry, RimIsThePredictedCircle)
@@ -477,8 +480,8 @@ TEST(RenderGeometry, RimIsThePredictedCircle)
     }
     ASSERT_GT(count, 100);
     EXPECT_LT(std::sqrt(sum / count), 0.5);
-    std::printf("[ measured ] rim: %d radial profiles, RMS %.4f px from the predicted circle\n",
-                count, std::sqrt(sum / count));
+    measured("rim: %d radial profiles, RMS %.4f px from the predicted circle",
+             count, std::sqrt(sum / count));
 }
 
 TEST(RenderGeometry, CheckerboardCornersAreWhereTheGroundTruthSays)
