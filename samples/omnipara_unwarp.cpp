@@ -9,7 +9,7 @@
 //         longlat:elev=-90..90,size=2048x1024,yaw=0,yaw_rate=0
 //
 // Angles are in degrees, with the conventions of viewRotation, panoramaViewMatrix (unwarp.hpp)
-// and README.md. A view with yaw_rate turns about the mirror axis by that many degrees per
+// and docs/unwarping.md. A view with yaw_rate turns about the mirror axis by that many degrees per
 // second of the input: its Unwarper is made by Unwarper::createView and re-aimed with
 // setRotation before every frame. A view that does not turn remaps through a table made once
 // from initUnwarpMaps' maps (Unwarper::create), the same maps that --save-maps writes.
@@ -214,7 +214,7 @@ std::vector<ViewSpec> viewSpecs()
 }
 
 // ---------------------------------------------------------------------------------------------
-// The geometry of the views (README.md, "omnipara_unwarp")
+// The geometry of the views (docs/unwarping.md, "Views")
 
 struct ViewGeometry
 {
@@ -222,27 +222,6 @@ struct ViewGeometry
     cv::Matx33d newK;
     cv::Matx33d R;
 };
-
-/// VIEW_LONGLAT's ray (-cos p, -sin p cos q, sin p sin q) has its pole on the view's x axis.
-/// With the view's axes x, y, z on the camera's +z, -x, -y (the columns of R^T) it becomes
-/// (sin p cos q, -sin p sin q, -cos p): p = 90 - elevation and q = -azimuth, in the conventions
-/// of panoramaViewMatrix (elevation positive away from +z, azimuth from +x towards +y).
-const cv::Matx33d kLongLatR(0, 0, 1,
-                            -1, 0, 0,
-                            0, -1, 0);
-
-/// newK of the longlat view: row v is the elevation maxElevation - v (max - min) / (h - 1),
-/// column u the azimuth (u - w/2) 2 pi / w as in panoramaViewMatrix. newK^-1 (u, v, 1) = (p, q, 1)
-/// with p = pi/2 - elevation(v), q = -azimuth(u): the axes are swapped.
-cv::Matx33d longLatViewMatrix(cv::Size size, double minElevation, double maxElevation)
-{
-    const double w = size.width, h = size.height;
-    const double radPerRow = (maxElevation - minElevation) * CV_PI / 180 / (h - 1);
-    const double p0 = CV_PI / 2 - maxElevation * CV_PI / 180;  // p of the top row
-    return cv::Matx33d(0, -w / (2 * CV_PI), w / 2,
-                       1 / radPerRow, 0, -p0 / radPerRow,
-                       0, 0, 1);
-}
 
 ViewGeometry viewGeometry(const ViewSpec& spec, double yaw)
 {
@@ -256,9 +235,9 @@ ViewGeometry viewGeometry(const ViewSpec& spec, double yaw)
                 op::panoramaViewMatrix(spec.size, spec.minElevation, spec.maxElevation),
                 op::viewRotation(yaw, 0, 0)};
     case Kind::LongLat:
-        // R^T = R_z(yaw) kLongLatR^T: the longlat view, then turned about the mirror axis.
-        return {op::VIEW_LONGLAT, longLatViewMatrix(spec.size, spec.minElevation, spec.maxElevation),
-                kLongLatR * op::viewRotation(yaw, 0, 0)};
+        return {op::VIEW_LONGLAT,
+                op::longLatViewMatrix(spec.size, spec.minElevation, spec.maxElevation),
+                op::longLatViewRotation(yaw)};
     }
     CV_Error(cv::Error::StsInternal, "unknown view kind");
 }

@@ -21,7 +21,11 @@
 #include <opencv2/omnipara/camera.hpp>
 #include <opencv2/omnipara/unwarp.hpp>
 
+#include "measured.hpp"
+
 namespace {
+
+using omnipara_test::measured;
 
 namespace op = cv::omnipara;
 
@@ -373,9 +377,9 @@ void expectMapsMatchOmnidir(int view, bool highResolution = false, bool cameraFr
         worstError = std::max(worstError, c.worstError);
         worstInside4096 = std::max(worstInside4096, c.worstErrorInside4096);
     }
-    std::printf("[          ] %s%s: worst map error against omnidir %.3g px (%.3g px where "
-                "|u|, |v| < 4096)\n", viewName(view).c_str(),
-                highResolution ? " (high resolution)" : "", worstError, worstInside4096);
+    measured("%s%s: worst map error against omnidir %.3g px (%.3g px where "
+             "|u|, |v| < 4096)", viewName(view).c_str(),
+             highResolution ? " (high resolution)" : "", worstError, worstInside4096);
     // Guards against a vacuous pass (a map that is (-1, -1) nearly everywhere); which pixels
     // must be valid is checked exactly by MarksExactlyTheRaysOutsideTheFieldOfView.
     EXPECT_GE(compared, total / 4) << "only " << compared << " of " << total << " pixels compared";
@@ -931,6 +935,69 @@ TEST(InitUnwarpMaps, PanoramaMiddleColumnIsRightOfMirrorCenter)
     }
 }
 
+TEST(InitUnwarpMaps, LongLatRowsAreThePanoramaRowsOfTheSameElevation)
+{
+    // longLatViewMatrix and longLatViewRotation: a row of the longlat view shows the rays of
+    // the panorama's row of the same elevation, at the same azimuths, turned alike by yaw.
+    const cv::Point2d c(300, 200);
+    const cv::Size size(360, 101);  // a degree a column, a degree a row
+    auto maps = [&](int view, cv::Size viewSize, const cv::Matx33d& newK, const cv::Matx33d& R,
+                    cv::Mat& x, cv::Mat& y) {
+        ViewCase s;
+        s.cameraFrame = false;
+        s.K = op::composeCameraMatrix(100, c);
+        s.view = view;
+        s.size = viewSize;
+        s.newK = newK;
+        s.R = R;
+        ourMaps(s, CV_32FC1, x, y);
+    };
+    cv::Mat panoX, panoY, llX, llY;
+    for (double yaw : {0.0, 30.0})
+    {
+        SCOPED_TRACE(yaw);
+        maps(op::VIEW_CYLINDRICAL, size, op::panoramaViewMatrix(size, -50, 50),
+             op::viewRotation(yaw, 0, 0), panoX, panoY);
+        maps(op::VIEW_LONGLAT, size, op::longLatViewMatrix(size, -50, 50),
+             op::longLatViewRotation(yaw), llX, llY);
+        // The rows of both views at +50, 0 and -50 degrees (between them the panorama spaces
+        // its rows by the tangent of the elevation, the longlat view by the elevation).
+        for (int row : {0, 50, 100})
+        {
+            EXPECT_LT(cv::norm(llX.row(row), panoX.row(row), cv::NORM_INF), 1e-2) << row;
+            EXPECT_LT(cv::norm(llY.row(row), panoY.row(row), cv::NORM_INF), 1e-2) << row;
+        }
+    }
+    // yaw = 30 puts the azimuth 30, 30 columns right of the middle of the unturned view, at
+    // the middle column.
+    cv::Mat x0, y0;
+    maps(op::VIEW_LONGLAT, size, op::longLatViewMatrix(size, -50, 50), op::longLatViewRotation(0),
+         x0, y0);
+    EXPECT_LT(cv::norm(llX.col(180), x0.col(210), cv::NORM_INF), 1e-2);
+    EXPECT_LT(cv::norm(llY.col(180), y0.col(210), cv::NORM_INF), 1e-2);
+    // The rows reach the poles: elevation -90 (+z) images at the mirror center.
+    const cv::Size poles(360, 181);
+    maps(op::VIEW_LONGLAT, poles, op::longLatViewMatrix(poles, -90, 90), op::longLatViewRotation(0),
+         llX, llY);
+    for (int u = 0; u < 360; u += 7)
+    {
+        EXPECT_NEAR(llX.at<float>(180, u), c.x, 1e-3) << u;
+        EXPECT_NEAR(llY.at<float>(180, u), c.y, 1e-3) << u;
+    }
+}
+
+TEST(InitUnwarpMaps, LongLatViewMatrixRefusesWhatIsNoView)
+{
+    EXPECT_THROW(op::longLatViewMatrix(cv::Size(360, 1), -50, 50), cv::Exception);
+    EXPECT_THROW(op::longLatViewMatrix(cv::Size(0, 100), -50, 50), cv::Exception);
+    EXPECT_THROW(op::longLatViewMatrix(cv::Size(360, 100), -91, 50), cv::Exception);
+    EXPECT_THROW(op::longLatViewMatrix(cv::Size(360, 100), 10, 10), cv::Exception);
+    EXPECT_THROW(op::longLatViewMatrix(cv::Size(360, 100), -10, 90.5), cv::Exception);
+    EXPECT_THROW(op::longLatViewMatrix(cv::Size(360, 100), std::nan(""), 10), cv::Exception);
+    EXPECT_THROW(op::longLatViewRotation(std::nan("")), cv::Exception);
+    EXPECT_NO_THROW(op::longLatViewMatrix(cv::Size(360, 2), -90, 90));
+}
+
 // R in every form that the header allows gives the same maps: 3x3, the Rodrigues vector as
 // 3x1, 1x3 or one 3-channel element, CV_32F or CV_64F; empty is the identity.
 TEST(InitUnwarpMaps, TakesRotationInEveryForm)
@@ -1055,8 +1122,8 @@ TEST(InitUnwarpMaps, FixedPointMapEqualsConvertMapsOfFloatMaps)
             allCompared += compared;
             allOneStep += oneStep;
         }
-    std::printf("[          ] CV_16SC2 maps against convertMaps: %lld of %lld pixels one 1/32 "
-                "step apart, none more\n", allOneStep, allCompared);
+    measured("CV_16SC2 maps against convertMaps: %lld of %lld pixels one 1/32 "
+             "step apart, none more", allOneStep, allCompared);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1604,8 +1671,8 @@ TEST(UnwarperView, MatchesRemapOfInitUnwarpMaps)
             }
     // Guards against a vacuous pass on views that see nothing.
     EXPECT_GT(validSum / views, 0.4) << "the test views see too little";
-    std::printf("[          ] createView vs remap on noise: worst fraction of pixels off by > 1: "
-                "%.5f %%, worst difference %g levels\n", 100 * worstFraction, worstMax);
+    measured("createView vs remap on noise: worst fraction of pixels off by > 1: "
+             "%.5f %%, worst difference %g levels", 100 * worstFraction, worstMax);
 }
 
 // Smooth source, 360-degree camera: where the reference samples well inside the source, a

@@ -91,8 +91,7 @@ inline int entryOffset(int x0, int y0, const detail::SourceLayout& L)
 /// them: the tiles of kTileRows rows one after the other, in each its column blocks of
 /// kTileColumns, in each block its rows (kTileColumns entries each, the last block's padded).
 /// Read row by row instead, each tile's block would read kTileRows short runs of the table far
-/// apart, which the hardware prefetchers do not follow (measured: a quarter of a panorama's
-/// frame waited on the table).
+/// apart, which the hardware prefetchers do not follow.
 class TableUnwarper CV_FINAL : public Unwarper
 {
 public:
@@ -250,8 +249,6 @@ public:
         // Tiles, as TableUnwarper's, each row of a tile projected, encoded and interpolated.
         // The entries of the tile's next column block are computed one block ahead, so that
         // its source is prefetched while this one is interpolated (as TableUnwarper does).
-        // (Computing them step by step between the interpolation's steps was slower: measured
-        // 1.7 to 1.9 times the table's frame against 1.4 to 1.8 in alternating runs.)
         const int tiles = (size.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             const int n = paddedLength(kTileColumns);
@@ -388,6 +385,35 @@ Matx33d panoramaViewMatrix(Size size, double minElevation, double maxElevation)
     // Row v looks at q = (v - cy) / fy = -tan(elevation): elevation is positive towards -z.
     const double fy = (size.height - 1) / (tanMax - tanMin);
     return Matx33d(size.width / (2 * CV_PI), 0, 0.5 * size.width, 0, fy, fy * tanMax, 0, 0, 1);
+}
+
+Matx33d longLatViewMatrix(Size size, double minElevation, double maxElevation)
+{
+    detail::checkViewSize(size, "longLatViewMatrix", "the size");
+    if (size.height < 2)
+        CV_Error(Error::StsBadSize, cv::format("longLatViewMatrix: the size must be at least 1x2, "
+                                               "got %dx%d", size.width, size.height));
+    if (!(minElevation >= -90 && maxElevation <= 90 && minElevation < maxElevation))
+        CV_Error(Error::StsOutOfRange,
+                 cv::format("longLatViewMatrix: need -90 <= minElevation < maxElevation <= 90 "
+                            "degrees, got %g and %g", minElevation, maxElevation));
+    // newK^-1 (u, v, 1) = (p, q, 1): p = pi/2 - elevation(v) down the rows, q = -azimuth(u)
+    // along the columns (the view's axes are swapped against the panorama's).
+    const double w = size.width;
+    const double radPerRow = (maxElevation - minElevation) * CV_PI / 180 / (size.height - 1);
+    const double p0 = CV_PI / 2 - maxElevation * CV_PI / 180;  // p of the top row
+    return Matx33d(0, -w / (2 * CV_PI), w / 2, 1 / radPerRow, 0, -p0 / radPerRow, 0, 0, 1);
+}
+
+Matx33d longLatViewRotation(double yaw)
+{
+    if (!std::isfinite(yaw))
+        CV_Error(Error::StsOutOfRange, "longLatViewRotation: yaw must be finite");
+    // The view's x, y, z axes on the scene frame's +z, -x, -y: VIEW_LONGLAT's ray
+    // (-cos p, -sin p cos q, sin p sin q) becomes (sin p cos q, -sin p sin q, -cos p), the
+    // direction of elevation pi/2 - p and azimuth -q.
+    const Matx33d poleOnTheAxis(0, 0, 1, -1, 0, 0, 0, -1, 0);
+    return poleOnTheAxis * viewRotation(yaw, 0, 0);
 }
 
 Matx33d viewRotation(double yaw, double pitch, double roll)

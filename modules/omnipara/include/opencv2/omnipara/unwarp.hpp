@@ -66,7 +66,8 @@ over (\f$r \ge\f$ distortionMonotonicRadius(D), where a source pixel would be se
 map holds (-1, -1), which cv::remap and Unwarper treat as outside the source.
 
 @param K Camera matrix of the source image, 3x3 CV_32F or CV_64F, upper triangular with
-K(2,2) = 1 (see composeCameraMatrix; any `cv::omnidir` camera matrix qualifies).
+positive K(0,0) and K(1,1) and K(2,2) = 1 (see composeCameraMatrix; any `cv::omnidir` camera
+matrix qualifies).
 @param D Distortion \f$(k_1, k_2, p_1, p_2)\f$ of `cv::omnidir`, 4 values CV_32F or CV_64F,
 or empty for none.
 @param xi The mirror parameter \f$\xi\f$ of the unified model (>= 0): 1 for a parabolic
@@ -75,7 +76,8 @@ mirror seen through an orthographic lens.
 3x3 or a 3-vector (Rodrigues), CV_32F or CV_64F; empty for the identity. See viewRotation. A
 3x3 matrix that is not a rotation (orthonormal within 1e-6, determinant +1) throws.
 @param newK Intrinsics of the view, 3x3 CV_32F or CV_64F, invertible, with last row (0, 0, 1)
-for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix and panoramaViewMatrix.
+for the views other than VIEW_PERSPECTIVE. See perspectiveViewMatrix, panoramaViewMatrix and
+longLatViewMatrix.
 @param size Size of the view, each side in [1, 32767] (the range of CV_16SC2 maps), and at
 most \f$2^{27}\f$ pixels (1 GiB of CV_32FC1 maps): a larger size throws before any allocation.
 @param m1type CV_32FC1 (map1 holds \f$u_s\f$, map2 \f$v_s\f$), CV_32FC2 (map1 holds both,
@@ -121,6 +123,36 @@ mirror above the lens) the panorama is upright and shows the scene as it is, not
 \f$f_y = (h - 1) / (\tan e_{max} - \tan e_{min})\f$.
  */
 CV_EXPORTS_W Matx33d panoramaViewMatrix(Size size, double minElevation, double maxElevation);
+
+/** @brief The intrinsics of a full 360-degree longitude-latitude view around the mirror axis
+between two elevations, for VIEW_LONGLAT with R = longLatViewRotation.
+
+The rows are equally spaced in elevation, from maxElevation at the top row to minElevation at
+the bottom row, and may reach the poles: elevation -90 is the direction \f$+z\f$ that images
+at the mirror center. Elevations and azimuths are those of panoramaViewMatrix (the middle
+column looks along the scene frame's \f$+x\f$, azimuths increase to the right), so that a
+row of the two views of the same elevation shows the same rays.
+
+@param size Size of the view: at least 1x2, each side at most 32767.
+@param minElevation Elevation of the bottom row in degrees, in [-90, 90).
+@param maxElevation Elevation of the top row in degrees, in (minElevation, 90].
+@return \f$[[0, -w / 2\pi, w/2], [1/\rho, 0, -p_0/\rho], [0, 0, 1]]\f$ with
+\f$\rho = (e_{max} - e_{min}) / (h - 1)\f$ and \f$p_0 = \pi/2 - e_{max}\f$ (radians): VIEW_LONGLAT
+looks along \f$(-\cos p, -\sin p \cos q, \sin p \sin q)\f$ with \f$(p, q, 1) = newK^{-1}(u, v, 1)\f$,
+so p, the angle from the view's \f$-x\f$ axis, follows the rows.
+ */
+CV_EXPORTS_W Matx33d longLatViewMatrix(Size size, double minElevation, double maxElevation);
+
+/** @brief The rotation R (scene frame to view frame) of a longitude-latitude view
+(longLatViewMatrix) with its poles on the mirror axis, turned about the axis by yaw.
+
+VIEW_LONGLAT has its poles on the view's \f$x\f$ axis: R puts the view's \f$x\f$, \f$y\f$
+and \f$z\f$ axes on the scene frame's \f$+z\f$, \f$-x\f$ and \f$-y\f$, then turns the view as
+viewRotation(yaw, 0, 0) turns a panorama: yaw = A puts the azimuth A at the middle column.
+
+@param yaw Degrees about the mirror axis.
+ */
+CV_EXPORTS_W Matx33d longLatViewRotation(double yaw = 0);
 
 /** @brief The rotation R (scene frame to view frame) of a view aimed by yaw, pitch and roll.
 

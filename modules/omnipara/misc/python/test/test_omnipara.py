@@ -132,7 +132,8 @@ class ModuleTest(unittest.TestCase):
                      "fitLineImage", "lineImageConic", "lineImageNormal", "lineImageDistances",
                      "calibrateParacatadioptric", "computeCramerRaoBound",
                      "simulateLineImages", "initUnwarpMaps", "perspectiveViewMatrix",
-                     "panoramaViewMatrix", "viewRotation", "detectMirrorBoundary",
+                     "panoramaViewMatrix", "longLatViewMatrix", "longLatViewRotation",
+                     "viewRotation", "detectMirrorBoundary",
                      "calibrateFromMirrorBoundary", "detectLineImages",
                      "groupParallelLineImages", "estimatePlaneOrientation",
                      "planeViewRotation", "initRectifyMaps"]:
@@ -423,6 +424,14 @@ class UnwarpTest(unittest.TestCase):
         np.testing.assert_allclose(pano, [[720 / (2 * np.pi), 0, 360],
                                           [0, fy, fy * np.tan(np.radians(10))], [0, 0, 1]],
                                    rtol=1e-12)
+        longlat = np.asarray(op.longLatViewMatrix((360, 181), -90.0, 90.0))
+        np.testing.assert_allclose(longlat, [[0, -360 / (2 * np.pi), 180],
+                                             [180 / np.pi, 0, 0], [0, 0, 1]], atol=1e-12)
+        np.testing.assert_allclose(op.longLatViewRotation(0), [[0, 0, 1], [-1, 0, 0], [0, -1, 0]],
+                                   atol=1e-15)
+        np.testing.assert_allclose(op.longLatViewRotation(30),
+                                   np.asarray(op.longLatViewRotation()) @ op.viewRotation(30, 0, 0),
+                                   atol=1e-15)
         np.testing.assert_allclose(op.viewRotation(0, 0, 0), np.eye(3), atol=1e-15)
         R = np.asarray(op.viewRotation(30, 40, 10))
         np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
@@ -1166,7 +1175,7 @@ class DistortionApiTest(unittest.TestCase):
 
 
 class DistortionCalibrationTest(unittest.TestCase):
-    """calibration.hpp and simulation.hpp with xi and lens distortion (issue 12)."""
+    """calibration.hpp and simulation.hpp with xi and lens distortion."""
 
     DISTORTION = (-0.06, 0.005, 0.001, -0.0007)
     FULL = op.CALIB_RADIAL_DISTORTION | op.CALIB_TANGENTIAL_DISTORTION
