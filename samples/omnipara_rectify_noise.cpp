@@ -79,9 +79,13 @@ Trial simulate(cv::RNG& rng, int linesPerSet, int points, double focal, double s
     return t;
 }
 
-double angle(const cv::Mat& n, const cv::Vec3d& truth)
+/// The angle in degrees between a normal that estimatePlaneOrientation gives (in the scene
+/// frame) and the true one of the simulation (in the camera frame, where the lines were
+/// projected): the scene frame is the camera frame with y reversed.
+double angle(const cv::Mat& n, const cv::Vec3d& cameraTruth)
 {
     const cv::Vec3d v(n.reshape(1, 3));
+    const cv::Vec3d truth(cameraTruth[0], -cameraTruth[1], cameraTruth[2]);
     return std::acos(std::max(-1.0, std::min(1.0, v.dot(truth)))) * 180 / CV_PI;
 }
 

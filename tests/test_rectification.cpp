@@ -22,10 +22,13 @@
 #ifdef OMNIPARA_HAVE_RENDERER
 #include <omnipara/renderer.hpp>
 
+#include "measured.hpp"
 #include "sample_run.hpp"
 #endif
 
 namespace {
+
+using omnipara_test::measured;
 
 namespace op = cv::omnipara;
 
@@ -376,9 +379,9 @@ TEST(EstimatePlaneOrientation, DeviationsAreHonestUnderNoise)
     EXPECT_GT(rmsErr / rmsPred, 0.8) << rmsErr << " vs predicted " << rmsPred;
     EXPECT_LT(rmsErr / rmsPred, 1.25) << rmsErr << " vs predicted " << rmsPred;
     EXPECT_LE(rmsErr, 1.05 * std::sqrt(sumClosed2 / trials));
-    std::printf("[ info     ] sigma %.2f px, %d trials: RMS normal error %.5f deg (closed form "
-                "%.5f deg), predicted %.5f deg\n", sigma, trials, rmsErr * 180 / CV_PI,
-                std::sqrt(sumClosed2 / trials) * 180 / CV_PI, rmsPred * 180 / CV_PI);
+    measured("sigma %.2f px, %d trials: RMS normal error %.5f deg (closed form "
+             "%.5f deg), predicted %.5f deg", sigma, trials, rmsErr * 180 / CV_PI,
+             std::sqrt(sumClosed2 / trials) * 180 / CV_PI, rmsPred * 180 / CV_PI);
 }
 
 TEST(EstimatePlaneOrientation, MoreThanTwoSetsShareOneHorizon)
@@ -521,9 +524,9 @@ TEST(RectifyDistorted, NoisyNormalAsGoodAsWithoutDistortionAndBetterThanIgnoring
     const double rmsIdeal = std::sqrt(sumIdeal / trials), rmsWith = std::sqrt(sumWith / trials),
                  rmsIgnoring = std::sqrt(sumIgnoring / trials),
                  predicted = std::sqrt(sumPredicted / trials);
-    std::printf("normal RMS error (deg): ideal camera %.4f, distorted with D and xi %.4f "
-                "(predicted %.4f), ignoring them %.4f\n", rmsIdeal, rmsWith, predicted,
-                rmsIgnoring);
+    measured("normal RMS error (deg): ideal camera %.4f, distorted with D and xi %.4f "
+             "(predicted %.4f), ignoring them %.4f", rmsIdeal, rmsWith, predicted,
+             rmsIgnoring);
     EXPECT_LT(rmsWith, 1.5 * rmsIdeal);
     EXPECT_GT(rmsWith, rmsIdeal / 1.5);
     EXPECT_NEAR(predicted, rmsWith, 0.3 * rmsWith);
@@ -564,8 +567,8 @@ TEST(RectifyDistorted, GroupsTheFamiliesThroughDistortionAndXi)
         }
         return worst;
     };
-    std::printf("worst set direction error (deg): with D and xi %.4f, ignoring them %.4f\n",
-                worstError(directions), worstError(ignoringDirections));
+    measured("worst set direction error (deg): with D and xi %.4f, ignoring them %.4f",
+             worstError(directions), worstError(ignoringDirections));
     EXPECT_GT(worstError(ignoringDirections), 3 * worstError(directions));
     // Bad D and xi are refused.
     EXPECT_THROW(op::groupParallelLineImages(s.lines, s.K, cv::Mat::zeros(1, 3, CV_64F), 1.0,
@@ -871,11 +874,11 @@ void checkCeiling(const CeilingLines& c, const std::string& what)
                         cv::Point2d(), 360, newK, R);
     const double autoAngle = rectifiedAngle(lines, g, 0, 1, c.K, cv::Matx33d(R), cv::Matx33d(newK));
     EXPECT_NEAR(autoAngle, 90, 0.5);
-    std::printf("[ info     ] %s: %zu line images; labelled: normal error %.4f deg (predicted "
-                "std %.4f deg), families at %.4f deg; grouped automatically into %d sets: normal "
-                "error %.4f deg, families at %.4f deg\n", what.c_str(), lines.size(),
-                angleDeg(toVec(normal), c.N), cv::norm(stdDev) * 180 / CV_PI, angle, count,
-                angleDeg(toVec(autoNormal), c.N), autoAngle);
+    measured("%s: %zu line images; labelled: normal error %.4f deg (predicted "
+             "std %.4f deg), families at %.4f deg; grouped automatically into %d sets: normal "
+             "error %.4f deg, families at %.4f deg", what.c_str(), lines.size(),
+             angleDeg(toVec(normal), c.N), cv::norm(stdDev) * 180 / CV_PI, angle, count,
+             angleDeg(toVec(autoNormal), c.N), autoAngle);
 }
 
 TEST(RectifyCeiling, BundledRenderFacingTheCeiling)
@@ -966,8 +969,8 @@ TEST(RectifyCeiling, RenderedPicturesRectifyToRightAngles)
         {
             EXPECT_GT(std::abs(wrongAngle - 90), 1.0);
         }
-        std::printf("[ info     ] %s.png rectified: edge families at %.3f deg (with the normal "
-                    "3 deg off: %.3f deg)\n", name.c_str(), angle, wrongAngle);
+        measured("%s.png rectified: edge families at %.3f deg (with the normal "
+                 "3 deg off: %.3f deg)", name.c_str(), angle, wrongAngle);
     }
 }
 
@@ -1121,9 +1124,9 @@ TEST(RectifyCeiling, DetectedLineImagesOfTheTiltedRender)
     std::vector<int> g(groups.begin<int>(), groups.end<int>());
     const double angle = rectifiedAngle(lines, g, 0, 1, truth.K, cv::Matx33d(R), cv::Matx33d(newK));
     EXPECT_NEAR(angle, 90, 0.5);
-    std::printf("[ info     ] ceiling_tilted.png, %zu detected line images: normal error %.4f deg "
-                "(predicted std %.4f deg), families at %.4f deg\n", lines.size(), error,
-                cv::norm(stdDev) * 180 / CV_PI, angle);
+    measured("ceiling_tilted.png, %zu detected line images: normal error %.4f deg "
+             "(predicted std %.4f deg), families at %.4f deg", lines.size(), error,
+             cv::norm(stdDev) * 180 / CV_PI, angle);
 }
 
 TEST(RectifyRealPictures, CorridorFloorTilesMeetAtRightAngles)
@@ -1180,10 +1183,10 @@ TEST(RectifyRealPictures, CorridorFloorTilesMeetAtRightAngles)
         const double viewAngle = rectifiedAngle(lines, g, chosen[0], chosen[1], K,
                                                 cv::Matx33d(R), cv::Matx33d(newK), nullptr, view);
         EXPECT_NEAR(viewAngle, 90, 0.5);
-        std::printf("[ info     ] %s: normal %.3f deg from the mirror axis (std %.3f deg), tile "
-                    "joints at %.3f deg (vanishing points), %.3f deg (rectified points)\n",
-                    name.c_str(), std::acos(std::abs(normal.at<double>(2))) * 180 / CV_PI,
-                    cv::norm(stdDev) * 180 / CV_PI, std::min(angle, 180 - angle), viewAngle);
+        measured("%s: normal %.3f deg from the mirror axis (std %.3f deg), tile "
+                 "joints at %.3f deg (vanishing points), %.3f deg (rectified points)",
+                 name.c_str(), std::acos(std::abs(normal.at<double>(2))) * 180 / CV_PI,
+                 cv::norm(stdDev) * 180 / CV_PI, std::min(angle, 180 - angle), viewAngle);
     }
 }
 
@@ -1215,6 +1218,31 @@ TEST(OmniparaRectify, OnARealPictureAsksForThePlanesSetsAndRectifiesTheOnesItSug
                           &normal[1], &normal[2]), 3);
     EXPECT_LT(std::acos(std::abs(normal[2])) * 180 / CV_PI, 3.0) << normal;
     EXPECT_FALSE(cv::imread(output).empty());
+}
+
+TEST(OmniparaRectifyNoise, TheRefinementsErrorIsWhatItPredicts)
+{
+    // The noise study's table, a row per noise level: the ML's RMS error against its predicted
+    // RMS. A truth compared in the wrong frame gives errors of tens of degrees at any noise.
+    const SampleRun run = runSample("omnipara_rectify_noise", "--trials=40");
+    ASSERT_EQ(run.status, 0) << run.err;
+    std::istringstream table(run.out);
+    std::string line;
+    int rows = 0;
+    while (std::getline(table, line))
+    {
+        double noise, closed, ml, predicted, ratio;
+        if (std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf", &noise, &closed, &ml, &predicted,
+                        &ratio) != 5)
+            continue;
+        ++rows;
+        SCOPED_TRACE(line);
+        EXPECT_LT(ml, 1.0);  // degrees: 6 lines of 30 points a set, up to 4 px of noise
+        EXPECT_GT(ratio, 0.7);
+        EXPECT_LT(ratio, 1.5);
+        EXPECT_LE(ml, 1.1 * closed);
+    }
+    EXPECT_EQ(rows, 6) << run.out;
 }
 
 }  // namespace
