@@ -1,4 +1,4 @@
-// omnipara_accuracy --distortion: the calibration of a real device (issue 12), with xi and lens
+// omnipara_accuracy --distortion: the calibration of a real device, with xi and lens
 // distortion, on simulated scenes of long line images in the annulus a real picture shows
 // (annulus_scene.hpp) and on the paper's protocol with distortion added:
 //   1. identifiability: the Cramer-Rao bound of every combination of free parameters and the

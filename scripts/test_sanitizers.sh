@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds the library, the samples, the tests and the libFuzzer harnesses with clang,
 # AddressSanitizer and UndefinedBehaviorSanitizer in build-sanitize/ (one build serves this
-# run and scripts/test_fuzz.sh), and runs the whole C++ suite there: any sanitizer report
-# fails it. The system's OpenCV, Embree, TBB and OpenImageIO are not instrumented: their own
-# errors are not seen, only ours, including what we do with their memory.
+# run and scripts/test_fuzz.sh), and runs the C++ suite there, less the tests excluded below
+# (too slow under the sanitizers): any sanitizer report fails it. The system's OpenCV, Embree,
+# TBB and OpenImageIO are not instrumented: their own errors are not seen, only ours,
+# including what we do with their memory.
 #
 #   bash scripts/test_sanitizers.sh [BUILD_DIR]     (default build-sanitize)
 set -euo pipefail

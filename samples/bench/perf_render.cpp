@@ -1,4 +1,4 @@
-// omnipara_perf_render: Google Benchmark of the renderer. The reference case of issue 6 is a
+// omnipara_perf_render: Google Benchmark of the renderer. The reference case is a
 // 1024 x 1024 image at 16 samples a pixel (the room scene, 180 degrees, the mirror filling the
 // image); the counter rays_per_second counts the primary samples (one scene ray each) per
 // second of wall time. "CPU" is the process's CPU time, all threads: on a shared machine the

@@ -147,26 +147,20 @@ every point along its 3D line, although the line images of a distorted camera ar
 CALIB_ROBUST runs RANSAC with the ideal closed form, then the robust refinement with the free
 xi and distortion, its tests measured after the estimated distortion is undone.
 
-What line images determine. Cramer-Rao bounds, median over 50 scenes of 20 line images of 40
-points, 25 to 98 degrees off the axis, f = 200 px, k1 = -0.06, sigma = 0.3 px (omnipara_accuracy
---distortion; the README has the tables):
-- the radial distortion with f and the center: yes, at a price in f. Its bound grows from 0.24 px
-  (distortion known) to 2.3 px, with correlations -0.986 between f and k1 and -0.99 between k1
-  and k2: k1 is told from f only by how the line images bend towards the rim, so the line
-  images must reach it. At sigma = 1 px the estimates of f, k1 and k2 are 1.2 to 1.3 times their
-  bound (the problem is not yet linear there; at 0.3 to 0.5 px they are at it) and the reported
-  deviations stay honest.
-- the tangential distortion with the center: yes; the center's bound grows by 15 to 18 % and
-  the largest correlation of (p1, p2) with (cx, cy) is about 0.55.
-- xi with f (no radial distortion): yes, with a correlation of 0.98: at xi = 1, xi to 0.006 and
-  f to 1.4 px.
+What line images determine (their Cramer-Rao bounds: computeCramerRaoBound; omnipara_accuracy
+--distortion tabulates them over simulated scenes):
+- the radial distortion with f and the center: yes, at a price in f, which k1 and k2 are
+  strongly correlated with: k1 is told from f only by how the line images bend towards the
+  rim, so the line images must reach it.
+- the tangential distortion with the center: yes, at a small price in the center, with which
+  (p1, p2) are moderately correlated.
+- xi with f (no radial distortion): yes, strongly correlated with f.
 - xi with the radial distortion: no. At xi = 1 and D = 0 a change of xi is, to first order,
   exactly one of f and k1 (\f$\partial \log r / \partial \xi = -(1 + r^2)/2\f$ with r the
-  normalised radius), so the Fisher information is singular; elsewhere it is nearly so (at
-  xi = 0.9 the bound on xi is 0.15, on f 19 px). The function refuses
-  CALIB_ESTIMATE_XI | CALIB_RADIAL_DISTORTION: fix xi (at 1, or at a value known from
-  elsewhere with CALIB_USE_INTRINSIC_GUESS) and estimate the distortion, cv::omnidir's usual
-  choice for a paraboloid.
+  normalised radius), so the Fisher information is singular, and elsewhere nearly so. The
+  function refuses CALIB_ESTIMATE_XI | CALIB_RADIAL_DISTORTION: fix xi (at 1, or at a value
+  known from elsewhere with CALIB_USE_INTRINSIC_GUESS) and estimate the distortion,
+  cv::omnidir's usual choice for a paraboloid.
 Beyond these combinations: when at the solution the Fisher information of the free parameters,
 scaled to unit diagonal, has a reciprocal condition number below 1e-12, the function throws a
 cv::Exception that names the parameters of the unresolved combination rather than return

@@ -213,7 +213,7 @@ CV_EXPORTS_W void readCameraFile(const String& filename, OutputArray K, CV_OUT S
 
 Reads the camera of the unified model: K, the lens distortion and xi. A file without
 `distortion_coefficients` (or `D`) has no distortion and one without `xi` has xi = 1 (the
-ideal camera, as written before these keys). A distortion that is not a matrix or a sequence
+ideal camera). A distortion that is not a matrix or a sequence
 of 4 finite numbers (5 is a pinhole camera's), or an `xi` that is not a finite number >= 0 or
 a 1x1 matrix of one, throws, naming the file and the key; everything else as above.
 

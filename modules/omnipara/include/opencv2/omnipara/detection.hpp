@@ -39,8 +39,7 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
 
     /** @brief Standard deviation in pixels of the Gaussian smoothing before the gradient;
     0 (the default) smooths nothing but the 3x3 Sobel kernel does. Smoothing moves the edges of
-    thin bars and grout lines apart (on renders it biased f by 0.3 % at 1 px), so raise it only
-    for noisy pictures. */
+    thin bars and grout lines apart, which biases f, so raise it only for noisy pictures. */
     CV_PROP_RW double blurSigma;
     /** @brief Hysteresis thresholds of the edges (cv::Canny with the L2 norm of the 3x3
     Sobel gradient of the smoothed 8-bit grey image): pixels above highThreshold start an
@@ -73,9 +72,9 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     image) exceeds this, in pixels, are dropped as wiggly texture or curves of another family.
     > 0. */
     CV_PROP_RW double maxArcRms;
-    /** @brief Two arcs are merged into one line image when the RMS distance of their joint
-    points to their joint fit (a circle, or with K a line image, eq. 9) stays below this, in
-    pixels. > 0. */
+    /** @brief An arc joins a line image when the RMS distance of its points to the line
+    image's curve (a circle, or with K a line image, eq. 9) stays below this, in pixels, and the
+    joint fit of all their points stays within maxArcRms. > 0. */
     CV_PROP_RW double mergeThreshold;
     /** @brief Circles of a smaller radius in pixels are dropped (small round objects, the
     camera's lens disc): every line image has radius at least 2f. 0 picks a tenth of the

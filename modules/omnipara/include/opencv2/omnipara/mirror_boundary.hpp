@@ -16,18 +16,23 @@ the paper compares with (section 4.2 and Table 1 of @cite Geyer2002).
 
 The rim is where the bright disc of the mirror ends and the dark mount around it begins. The
 search has two stages:
-1. A first circle from the disc: the image (reduced to at most 512 pixels a side) is
-   thresholded with Otsu's method (and with the mask when one is given), the largest bright
-   region kept with its holes filled (the camera's own lens, a dark disc near the center, is
-   such a hole), and a circle fitted to the points of its outline that lie on its convex hull
-   and away from the image border (the rim may leave the image).
-2. Subpixel refinement: along 720 rays from the current center, the strongest bright-to-dark
-   step of the smoothed image within a window around the current radius, located to a
-   fraction of a pixel by a parabola through the derivative; a circle fitted to these points
-   by RANSAC and then by geometric least squares on the inliers. The window narrows from a
-   tenth of the radius to 3 pixels over four passes. The dark ring outside the rim ends with a
-   dark-to-bright step and the lens disc lies far inside the window, so neither is taken.
-   Rays whose window leaves the image are skipped.
+1. A first circle from the disc, on the image reduced to at most 512 pixels a side and
+   smoothed. The disc is neither the brightest nor the darkest part of every picture, so three
+   thresholds are tried (Otsu's level, and Otsu's level within each of its two classes; within
+   the mask when one is given). For each, the largest bright region is kept (its holes, such
+   as the camera's own lens near the center, do not matter), and a circle is fitted robustly to
+   the points of its outline that lie on its convex hull and away from the image border (the
+   rim may leave the image). The roundest, fullest of the three wins: the share of its outline
+   on its circle times the share of its circle's disc that the region fills.
+2. Subpixel refinement: along 720 rays from the current center, within a window around the
+   current radius, the outermost bright-to-dark step of the smoothed image whose slope reaches
+   a third of the steepest one along the ray (beyond the rim lies the dark mount, so a stronger
+   edge of the scene inside the rim is not taken), located to a fraction of a pixel by a
+   parabola through the derivative; a circle fitted to these points by RANSAC and then by
+   geometric least squares on the inliers. The window narrows from a tenth of the radius to 3
+   pixels over four passes. The dark ring outside the rim ends with a dark-to-bright step and
+   the lens disc lies far inside the window, so neither is taken. Rays whose window leaves the
+   image are skipped.
 
 @param image 8-bit, 16-bit or 32-bit float image, 1, 3 or 4 channels (converted to grey).
 @param mask Optional 8-bit single-channel mask of the image's size, nonzero where the image
