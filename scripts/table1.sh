@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's Table 1 on renders (README, "Table 1 on renders"): the bundled clean and noisy
+# The paper's Table 1 on renders (docs/accuracy.md, "Table 1 on renders"): the bundled clean and noisy
 # sets, then sets of devices that break the ideal model, rendered into build/table1/: a tilted
 # mirror, a shifted mirror, a perspective lens at a finite distance (all three non-central)
 # and radial distortion. Build first (build/bin/omnipara_render, build/bin/omnipara_table1).

@@ -1,7 +1,7 @@
 // omnipara renderer: a ray tracer of the physical paracatadioptric device (a paraboloid mirror
 // seen by an orthographic or perspective lens), for images with exactly known intrinsics.
 //
-// Frames and conventions are the module's (README, "Conventions"; camera.hpp, "The camera
+// Frames and conventions are the module's (docs/conventions.md; camera.hpp, "The camera
 // frame and the scene frame"). The device frame, in which the device is built and traced, is
 // the module's scene frame: right-handed, the viewpoint (the mirror's focus) at the origin, z
 // along the mirror axis towards the lens, x along the image's columns and y against its rows,

@@ -35,7 +35,7 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibrationParams
     CALIB_ESTIMATE_XI (not xi with the radial distortion, which line images cannot tell apart;
     see calibrateParacatadioptric). CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION, all
     four coefficients of cv::omnidir's model, or CALIB_RADIAL_DISTORTION alone suit real
-    devices (README, "Calibrating from pictures", compares them). Other flags throw. */
+    devices (docs/calibrating_real_devices.md, "When you need them"). Other flags throw. */
     CV_PROP_RW int flags;
     /** @brief Detection passes of the ideal camera: 1 (without a camera only) or 2 (the
     default: again with the rough camera). A model with distortion or xi adds three with the
@@ -110,7 +110,7 @@ The stages:
 The deviations are those of a covariance that treats each line image as one measurement (see
 PictureCalibration::stdDeviations). They do not include what the start and the detection do to
 the estimate, and on real pictures they are several times smaller than its distance from a
-chessboard calibration (README, "Calibrating from pictures").
+chessboard calibration (docs/calibrating_real_devices.md, "Real pictures").
 
 With checkPlausibility, a camera that is not believable throws cv::Exception
 (Error::StsNoConv) with one line that says why, rather than being returned: a mirror center
