@@ -7,6 +7,7 @@
 // Images: the bundled 1024x1024 renders data/render/detect_room.png and detect_corridor.png
 // (scripts/make_render_data.sh), K their true camera matrix.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <map>
@@ -77,6 +78,10 @@ void BM_Detect(benchmark::State& state, const Scene& s, bool withK, bool stripeC
 class RecordingReporter : public benchmark::ConsoleReporter
 {
 public:
+    /// In colour on a terminal only, as Google Benchmark's own console reporter (a reporter
+    /// passed to RunSpecifiedBenchmarks does not see --benchmark_color).
+    RecordingReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_ColorTabular : OO_Tabular) {}
+
     void ReportRuns(const std::vector<Run>& runs) override
     {
         for (const Run& r : runs)

@@ -9,6 +9,7 @@
 // 2048x2048 random source. Views: 1920x1080 perspective of 90 degrees, tilted 45 degrees off
 // the mirror axis; a 360-degree 4096x1024 panorama from -70 to 5 degrees of elevation.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -242,6 +243,10 @@ void BM_Frame_memcpy(benchmark::State& state, const Camera&, const View& v, int 
 class RecordingReporter : public benchmark::ConsoleReporter
 {
 public:
+    /// In colour on a terminal only, as Google Benchmark's own console reporter (a reporter
+    /// passed to RunSpecifiedBenchmarks does not see --benchmark_color).
+    RecordingReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_ColorTabular : OO_Tabular) {}
+
     void ReportRuns(const std::vector<Run>& reports) override
     {
         for (const Run& run : reports)
