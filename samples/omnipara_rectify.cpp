@@ -283,30 +283,23 @@ cv::Point2d lineImageCenter(const cv::Vec3d& n, const cv::Matx33d& K)
     return cv::Point2d(q[0], q[1]);
 }
 
-int run(const cv::CommandLineParser& parser)
+/// The source camera: K, the lens distortion and xi (ideal without them).
+struct SourceCamera
 {
-    const std::string imagePath = parser.get<std::string>("image");
-    const std::string cameraPath = parser.get<std::string>("camera");
-    const std::string outputPath = parser.get<std::string>("output");
-    const std::string steps = parser.get<std::string>("steps");
-    const std::string pointsPath = parser.get<std::string>("points");
-    if (imagePath.empty() || cameraPath.empty() || outputPath.empty())
-        throw std::runtime_error("--image, --camera and --output are required (see --help)");
-    const cv::Size size = parseSize(parser.get<std::string>("size"));
-    const double fov = parser.get<double>("fov");
-    const double angle = parser.get<double>("angle");
-    const double tolerance = parser.get<double>("tolerance");
-    const cv::Point2d offset = parsePair(parser.get<std::string>("offset"), "--offset");
-    if (!(fov > 0 && fov < 180))
-        throw std::runtime_error("--fov must be in (0, 180) degrees");
-    if (!std::isfinite(angle))
-        throw std::runtime_error("--angle must be a number");
-
-    const cv::Mat picture = cv::imread(imagePath, cv::IMREAD_COLOR);
-    if (picture.empty())
-        throw std::runtime_error(imagePath + ": cannot read the image");
-    cv::Mat Kmat, D;
+    cv::Matx33d K;
+    cv::Mat D;
     double xi = 1;
+
+    bool ideal() const { return xi == 1 && cv::countNonZero(D) == 0; }
+};
+
+/// The camera of --camera, calibrated first from the picture and written there with
+/// --calibrate; refused when it is for pictures of another size.
+SourceCamera pictureCamera(const cv::CommandLineParser& parser, const cv::Mat& picture,
+                           const std::string& imagePath, const std::string& cameraPath)
+{
+    SourceCamera camera;
+    cv::Mat Kmat;
     cv::Size cameraSize;
     if (parser.has("calibrate"))
     {
@@ -331,95 +324,78 @@ int run(const cv::CommandLineParser& parser)
                     center.y, c.rms, cameraPath.c_str());
         op::writeCameraFile(cameraPath, c.K, picture.size(), c.rms, c.stdDeviations.rowRange(0, 5));
     }
-    // The camera of the unified model: K, the lens distortion and xi (ideal without them).
-    op::readCameraFile(cameraPath, Kmat, D, xi, cameraSize);
-    const cv::Matx33d K(Kmat);
-    const bool idealCamera = xi == 1 && cv::countNonZero(D) == 0;
+    op::readCameraFile(cameraPath, Kmat, camera.D, camera.xi, cameraSize);
+    camera.K = cv::Matx33d(Kmat);
     if (!cameraSize.empty() && cameraSize != picture.size())
         throw std::runtime_error(cv::format("%s is %dx%d but the camera is for %dx%d images",
                                             imagePath.c_str(), picture.cols, picture.rows,
                                             cameraSize.width, cameraSize.height));
+    return camera;
+}
 
-    std::vector<cv::Mat> lines;
-    std::vector<int> labels;
-    if (!pointsPath.empty())
-        readPoints(pointsPath, lines, labels);
-    else
-    {
-        cv::Mat gray;
-        cv::cvtColor(picture, gray, cv::COLOR_BGR2GRAY);
-        op::detectLineImages(gray, cv::noArray(), lines, K);
-        std::printf("%zu line images detected\n", lines.size());
-    }
-    if (lines.empty())
-        throw std::runtime_error("no line images to work with");
-
+/// The set of each line image, -1 for none: the labels of --points, or the sets of parallel
+/// line images found, of which --sets keeps some. Refused when fewer than two sets are found,
+/// and without --sets when more than two are (more than one plane's).
+cv::Mat planeGroups(const cv::CommandLineParser& parser, const std::vector<cv::Mat>& lines,
+                    const std::vector<int>& labels, const SourceCamera& camera)
+{
+    if (!labels.empty())
+        return cv::Mat(labels, true);
     cv::Mat groups;
-    if (labels.empty())
+    op::LineGroupingParams params;
+    params.angleTolerance = parser.get<double>("tolerance");
+    cv::Mat directions;
+    const int count = op::groupParallelLineImages(lines, camera.K, camera.D, camera.xi, groups,
+                                                  directions, params);
+    std::printf("%zu line images, %d sets of parallel lines found\n", lines.size(), count);
+    for (int s = 0; s < count; ++s)
     {
-        op::LineGroupingParams params;
-        params.angleTolerance = tolerance;
-        cv::Mat directions;
-        const int count = op::groupParallelLineImages(lines, K, D, xi, groups, directions, params);
-        std::printf("%zu line images, %d sets of parallel lines found\n", lines.size(), count);
-        for (int s = 0; s < count; ++s)
+        const cv::Vec3d u = directions.at<cv::Vec3d>(s);
+        std::printf("  set %d: %d line images, direction (%.4f, %.4f, %.4f)\n", s,
+                    cv::countNonZero(groups == s), u[0], u[1], u[2]);
+    }
+    if (count < 2)
+        throw std::runtime_error(cv::format("found %d set(s) of parallel line images; two "
+                                            "are needed", count));
+    const std::string sets = parser.get<std::string>("sets");
+    if (sets.empty() && count > 2)
+        throw std::runtime_error(cv::format("found %d sets of parallel line images, more than "
+                                            "one plane's: name the plane's two with --sets%s",
+                                            count, suggestedSets(groups, directions).c_str()));
+    if (!sets.empty())
+    {
+        std::vector<int> keep;
+        std::stringstream list(sets);
+        std::string item;
+        while (std::getline(list, item, ','))
         {
-            const cv::Vec3d u = directions.at<cv::Vec3d>(s);
-            std::printf("  set %d: %d line images, direction (%.4f, %.4f, %.4f)\n", s,
-                        cv::countNonZero(groups == s), u[0], u[1], u[2]);
+            char* end = nullptr;
+            const long v = std::strtol(item.c_str(), &end, 10);
+            if (item.empty() || *end != 0 || v < 0 || v >= count)
+                throw std::runtime_error(cv::format("--sets must list set numbers from 0 to "
+                                                    "%d, got '%s'", count - 1, sets.c_str()));
+            keep.push_back(static_cast<int>(v));
         }
-        if (count < 2)
-            throw std::runtime_error(cv::format("found %d set(s) of parallel line images; two "
-                                                "are needed", count));
-        const std::string sets = parser.get<std::string>("sets");
-        if (sets.empty() && count > 2)
-            throw std::runtime_error(cv::format("found %d sets of parallel line images, more than "
-                                                "one plane's: name the plane's two with --sets%s",
-                                                count, suggestedSets(groups, directions).c_str()));
-        if (!sets.empty())
+        for (int j = 0; j < static_cast<int>(groups.total()); ++j)
         {
-            std::vector<int> keep;
-            std::stringstream list(sets);
-            std::string item;
-            while (std::getline(list, item, ','))
-            {
-                char* end = nullptr;
-                const long v = std::strtol(item.c_str(), &end, 10);
-                if (item.empty() || *end != 0 || v < 0 || v >= count)
-                    throw std::runtime_error(cv::format("--sets must list set numbers from 0 to "
-                                                        "%d, got '%s'", count - 1, sets.c_str()));
-                keep.push_back(static_cast<int>(v));
-            }
-            for (int j = 0; j < static_cast<int>(groups.total()); ++j)
-            {
-                int& label = groups.at<int>(j);
-                if (std::find(keep.begin(), keep.end(), label) == keep.end())
-                    label = -1;
-            }
+            int& label = groups.at<int>(j);
+            if (std::find(keep.begin(), keep.end(), label) == keep.end())
+                label = -1;
         }
     }
-    else
-        groups = cv::Mat(labels, true);
+    return groups;
+}
 
-    const int flags = parser.has("closed-form") ? op::PLANE_CLOSED_FORM : 0;
-    cv::Mat normal, stdDev, vps, horizon;
-    const double rms = op::estimatePlaneOrientation(lines, groups, K, D, xi, normal, stdDev, vps,
-                                                    horizon, flags);
-    const cv::Vec3d N(normal.reshape(1, 3));
-    const double tilt = std::acos(std::min(1.0, std::abs(N[2]))) * 180 / CV_PI;
-    const double azimuth = std::atan2(N[1], N[0]) * 180 / CV_PI;
-    std::printf("plane normal (%.6f, %.6f, %.6f): %.3f deg from the mirror axis, azimuth %.3f deg\n",
-                N[0], N[1], N[2], tilt, azimuth);
-    if (!stdDev.empty())
-        std::printf("standard deviation of the normal: %.4f deg\n",
-                    cv::norm(stdDev) * 180 / CV_PI);
-    std::printf("rms distance of the points to their line images: %.4f px\n", rms);
-    if (!(rms <= kMaxPlaneRms))
-        throw std::runtime_error(cv::format("the line images do not fit one plane's two directions "
-                                            "(rms %.1f px): choose the plane's sets with --sets",
-                                            rms));
-
-    // The sets on the plane, measured in it: their directions from the vanishing points, the
+/// Prints the plane's sets measured in it: the angles between their directions (from the
+/// vanishing points) and each line's offset across its direction.
+void printSetsOnThePlane(const std::vector<cv::Mat>& lines, const cv::Mat& groups,
+                         const cv::Mat& vps, const cv::Vec3d& N, const SourceCamera& camera)
+{
+    const cv::Matx33d& K = camera.K;
+    const cv::Mat& D = camera.D;
+    const double xi = camera.xi;
+    // The sets' directions from the vanishing points, the angles between them, and each line's
+    // offset across its direction their directions from the vanishing points, the
     // angles between them, and each line's offset across its direction (in units of the
     // plane's distance, from the foot of the perpendicular): a line in the plane with
     // direction u at offset s along w = N x u has n ~ w + s N, so s = (n . N) / (n . w).
@@ -462,20 +438,18 @@ int run(const cv::CommandLineParser& parser)
         std::printf("set %d offsets across its direction (plane distances):%s\n", labelOrder[s],
                     list.c_str());
     }
+}
 
-    const double scale = (size.width / 2.0) / std::tan(fov / 2 * CV_PI / 180);
-    cv::Mat map1, map2, newK, R;
-    op::initRectifyMaps(K, D, xi, normal, size, scale, CV_16SC2, map1, map2, angle, offset, 360,
-                        newK, R);
-    cv::Mat rectified;
-    op::Unwarper::create(map1, map2, picture.size(), picture.type())->apply(picture, rectified);
-    write(outputPath, rectified);
-    std::printf("rectified image written to %s\n", outputPath.c_str());
-
-    if (steps.empty())
-        return 0;
-
-    // The steps of Fig. 5.
+/// Writes the steps of Fig. 5 to PREFIX_{b_circles,c_line_images,d_vanishing_points,
+/// e_horizon,f_rectified}.png.
+void writeSteps(const std::string& steps, const cv::Mat& picture, const std::vector<cv::Mat>& lines,
+                const cv::Mat& groups, const cv::Mat& vps, const cv::Vec3d& N, double tilt,
+                double azimuth, const cv::Mat& rectified, const SourceCamera& camera)
+{
+    const cv::Matx33d& K = camera.K;
+    const cv::Mat& D = camera.D;
+    const double xi = camera.xi;
+    const bool idealCamera = camera.ideal();
     std::vector<int> g(groups.begin<int>(), groups.end<int>());
     std::vector<int> setIds;  // labels in increasing order, the order of the vanishing points
     for (int label : g)
@@ -563,6 +537,78 @@ int run(const cv::CommandLineParser& parser)
     write(steps + "_f_rectified.png", rectified);
     std::printf("steps written to %s_{b_circles,c_line_images,d_vanishing_points,e_horizon,"
                 "f_rectified}.png\n", steps.c_str());
+}
+
+int run(const cv::CommandLineParser& parser)
+{
+    const std::string imagePath = parser.get<std::string>("image");
+    const std::string cameraPath = parser.get<std::string>("camera");
+    const std::string outputPath = parser.get<std::string>("output");
+    const std::string steps = parser.get<std::string>("steps");
+    const std::string pointsPath = parser.get<std::string>("points");
+    if (imagePath.empty() || cameraPath.empty() || outputPath.empty())
+        throw std::runtime_error("--image, --camera and --output are required (see --help)");
+    const cv::Size size = parseSize(parser.get<std::string>("size"));
+    const double fov = parser.get<double>("fov");
+    const double angle = parser.get<double>("angle");
+    const cv::Point2d offset = parsePair(parser.get<std::string>("offset"), "--offset");
+    if (!(fov > 0 && fov < 180))
+        throw std::runtime_error("--fov must be in (0, 180) degrees");
+    if (!std::isfinite(angle))
+        throw std::runtime_error("--angle must be a number");
+
+    const cv::Mat picture = cv::imread(imagePath, cv::IMREAD_COLOR);
+    if (picture.empty())
+        throw std::runtime_error(imagePath + ": cannot read the image");
+    const SourceCamera camera = pictureCamera(parser, picture, imagePath, cameraPath);
+
+    std::vector<cv::Mat> lines;
+    std::vector<int> labels;
+    if (!pointsPath.empty())
+        readPoints(pointsPath, lines, labels);
+    else
+    {
+        cv::Mat gray;
+        cv::cvtColor(picture, gray, cv::COLOR_BGR2GRAY);
+        op::detectLineImages(gray, cv::noArray(), lines, camera.K);
+        std::printf("%zu line images detected\n", lines.size());
+    }
+    if (lines.empty())
+        throw std::runtime_error("no line images to work with");
+
+    const cv::Mat groups = planeGroups(parser, lines, labels, camera);
+
+    const int flags = parser.has("closed-form") ? op::PLANE_CLOSED_FORM : 0;
+    cv::Mat normal, stdDev, vps, horizon;
+    const double rms = op::estimatePlaneOrientation(lines, groups, camera.K, camera.D, camera.xi,
+                                                    normal, stdDev, vps, horizon, flags);
+    const cv::Vec3d N(normal.reshape(1, 3));
+    const double tilt = std::acos(std::min(1.0, std::abs(N[2]))) * 180 / CV_PI;
+    const double azimuth = std::atan2(N[1], N[0]) * 180 / CV_PI;
+    std::printf("plane normal (%.6f, %.6f, %.6f): %.3f deg from the mirror axis, azimuth %.3f deg\n",
+                N[0], N[1], N[2], tilt, azimuth);
+    if (!stdDev.empty())
+        std::printf("standard deviation of the normal: %.4f deg\n",
+                    cv::norm(stdDev) * 180 / CV_PI);
+    std::printf("rms distance of the points to their line images: %.4f px\n", rms);
+    if (!(rms <= kMaxPlaneRms))
+        throw std::runtime_error(cv::format("the line images do not fit one plane's two directions "
+                                            "(rms %.1f px): choose the plane's sets with --sets",
+                                            rms));
+
+    printSetsOnThePlane(lines, groups, vps, N, camera);
+
+    const double scale = (size.width / 2.0) / std::tan(fov / 2 * CV_PI / 180);
+    cv::Mat map1, map2, newK, R;
+    op::initRectifyMaps(camera.K, camera.D, camera.xi, normal, size, scale, CV_16SC2, map1, map2,
+                        angle, offset, 360, newK, R);
+    cv::Mat rectified;
+    op::Unwarper::create(map1, map2, picture.size(), picture.type())->apply(picture, rectified);
+    write(outputPath, rectified);
+    std::printf("rectified image written to %s\n", outputPath.c_str());
+
+    if (!steps.empty())
+        writeSteps(steps, picture, lines, groups, vps, N, tilt, azimuth, rectified, camera);
     return 0;
 }
 
