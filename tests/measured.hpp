@@ -1,6 +1,7 @@
 // What a test measured, for the reader of a failure: kept while the test runs and printed
 // only when it fails, so that a passing suite stays quiet. The same lines go to the XML
-// report (--gtest_output=xml) as the test's property "measured", failed or not.
+// report (--gtest_output=xml) as the test's properties measured_1, measured_2, ..., failed
+// or not.
 #ifndef OMNIPARA_TESTS_MEASURED_HPP
 #define OMNIPARA_TESTS_MEASURED_HPP
 
@@ -53,7 +54,9 @@ inline void measured(const char* format, ...)
     std::vsnprintf(&line[0], line.size() + 1, format, args);
     va_end(args);
     measured_detail::lines().push_back(line);
-    ::testing::Test::RecordProperty("measured", line);
+    // One key a line: a property given twice keeps only its last value.
+    ::testing::Test::RecordProperty("measured_" + std::to_string(measured_detail::lines().size()),
+                                    line);
 }
 
 }  // namespace omnipara_test
