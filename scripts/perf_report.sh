@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs the benchmarks and writes docs/performance.md: the machine, the date, the commit, and
-# each benchmark program's output (Google Benchmark's table of the repetitions and the ratios
+# Runs the benchmarks and writes docs/performance.md: the machine, the commit, and each
+# benchmark program's output (Google Benchmark's table of the repetitions and the ratios
 # that the program computes from their medians). The unwarping runs with one thread and with
 # all of them. Build first, in Release (build/bin/omnipara_perf*); the run takes minutes.
 #
@@ -32,7 +32,10 @@ section() {
     echo "\`$command\`"
     echo
     echo '```'
-    $command --benchmark_color=false 2>&1
+    # The run's own time stamp and load average go: the commit says when, and the ratios, not
+    # the load of one moment, are what the report is for.
+    $command --benchmark_color=false 2>&1 |
+        grep -v -E '^[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:]+|^Load Average:'
     echo '```'
     echo
   } >> "$tmp/body.md"
@@ -60,7 +63,6 @@ memory=$(awk '/MemTotal/ {printf "%.1f GiB", $2 / 1048576}' /proc/meminfo)
   echo "with the load and the ratios of one run much less."
   echo
   echo "- Machine: $cpu, $threads hardware threads, $memory"
-  echo "- Date: $(date -u '+%Y-%m-%d %H:%M UTC')"
   echo "- Commit: $commit"
   echo "- OpenCV $(pkg-config --modversion opencv4 2>/dev/null || echo '(version unknown)')," \
        "$(g++ --version | head -n 1)"
