@@ -32,10 +32,9 @@ section() {
     echo "\`$command\`"
     echo
     echo '```'
-    # The run's own time stamp and load average go: the commit says when, and the ratios, not
-    # the load of one moment, are what the report is for.
-    $command --benchmark_color=false 2>&1 |
-        grep -v -E '^[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:]+|^Load Average:'
+    # Google Benchmark's lines of when it ran and how loaded the machine was then go: the
+    # commit says when, and the ratios, not one moment's load, are what the report is for.
+    $command --benchmark_color=false 2>&1 | grep -v -E '^[0-9]{4}-[0-9]{2}-[0-9]{2}T|^Load '
     echo '```'
     echo
   } >> "$tmp/body.md"
