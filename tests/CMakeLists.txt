@@ -32,3 +32,7 @@ set_tests_properties(UnwarpKernels.AVX2 PROPERTIES ENVIRONMENT "OPENCV_CPU_DISAB
 add_test(NAME UnwarpKernels.Baseline COMMAND omnipara_tests --gtest_filter=${omnipara_unwarp_tests})
 set_tests_properties(UnwarpKernels.Baseline PROPERTIES
                      ENVIRONMENT "OPENCV_CPU_DISABLE=AVX512-SKX,AVX2")
+# And once with the universal-intrinsics kernels in the widest instruction set: where it is
+# AVX-512, these replace the raw-intrinsics ones (unwarp_kernels_avx512.hpp).
+add_test(NAME UnwarpKernels.Universal COMMAND omnipara_tests --gtest_filter=${omnipara_unwarp_tests})
+set_tests_properties(UnwarpKernels.Universal PROPERTIES ENVIRONMENT "OMNIPARA_UNIVERSAL_INTRINSICS=1")

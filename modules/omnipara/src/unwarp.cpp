@@ -44,9 +44,10 @@ void checkSource(Size srcSize, int srcType, const char* caller)
                                                caller, srcSize.width, srcSize.height));
 }
 
-detail::SourceLayout layoutOf(Size size, int type, size_t step)
+detail::SourceLayout layoutOf(Size size, int type, size_t step, bool rawIntrinsics)
 {
     detail::SourceLayout L;
+    L.rawIntrinsics = rawIntrinsics;
     L.width = size.width;
     L.height = size.height;
     L.channels = CV_MAT_CN(type);
@@ -123,7 +124,8 @@ public:
                                        "a CV_16UC1 one of the same size");
 
         // Offsets for continuous sources; apply() copies the others.
-        const detail::SourceLayout L = layoutOf(srcSize, srcType, srcSize.width * CV_MAT_CN(srcType));
+        const detail::SourceLayout L =
+                layoutOf(srcSize, srcType, srcSize.width * CV_MAT_CN(srcType), rawIntrinsics_);
         blocks_ = (dstSize_.width + kTileColumns - 1) / kTileColumns;
         const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
         offsets_.assign(static_cast<size_t>(tiles) * blocks_ * kTileRows * kTileColumns,
@@ -176,7 +178,7 @@ public:
         Mat s = readSource(src, srcSize_, srcType_, dst, dstSize_, d);
         if (!s.isContinuous())
             s = s.clone();
-        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
+        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0], rawIntrinsics_);
         const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             for (int tile = range.start; tile < range.end; ++tile)
@@ -221,6 +223,7 @@ private:
 
     Size dstSize_, srcSize_;
     int srcType_;
+    bool rawIntrinsics_ = detail::useRawIntrinsics();
     int blocks_ = 0;  ///< column blocks of a row
     std::vector<int> offsets_;
     std::vector<uint32_t> weights_;
@@ -244,8 +247,8 @@ public:
         const Size size = camera_.size();
         Mat d;
         const Mat s = readSource(src, srcSize_, srcType_, dst, size, d);
-        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0]);
         const detail::ViewGeometry& g = camera_.geometry();
+        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0], g.rawIntrinsics);
         // Tiles, as TableUnwarper's, each row of a tile projected, encoded and interpolated.
         // The entries of the tile's next column block are computed one block ahead, so that
         // its source is prefetched while this one is interpolated (as TableUnwarper does).

@@ -27,6 +27,9 @@ struct ViewGeometry
 {
     int view = kPerspective;  ///< a ViewKind
     int width = 0;            ///< of the view
+    /// The kernels in raw AVX2 or AVX-512 intrinsics may run where the CPU has them; false,
+    /// only those in universal intrinsics (see useRawIntrinsics).
+    bool rawIntrinsics = true;
 
     // The camera: K, the distortion (k1, k2, p1, p2) and xi of the unified model.
     double fx = 1, fy = 1, s = 0, cx = 0, cy = 0;
@@ -59,6 +62,7 @@ struct ViewGeometry
 struct SourceLayout
 {
     int width = 0, height = 0, channels = 1;
+    bool rawIntrinsics = true;  ///< as ViewGeometry::rawIntrinsics
     int step = 0;  ///< bytes from one row to the next
     /// The last column x0 whose neighbourhood the kernels load whole: they read 4 bytes
     /// (1 channel: two past the right neighbour) or 8 bytes (3 or 4: two bytes past the right

@@ -3,7 +3,9 @@
 #include "precomp.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "unwarp_view.hpp"
 
@@ -98,6 +100,7 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
                                               "VIEW_STEREOGRAPHIC, optionally with "
                                               "VIEW_CAMERA_FRAME)", caller, view));
     g.view = view;
+    g.rawIntrinsics = useRawIntrinsics();
     checkViewSize(size, caller, "the view's size");
     g.width = size.width;
 
@@ -159,6 +162,12 @@ ViewCamera::ViewCamera(InputArray K, InputArray D, double xi, InputArray newK, S
         }
         g.cosPv = &rowTables_[0], g.sinPv = &rowTables_[size.height];
     }
+}
+
+bool useRawIntrinsics()
+{
+    const char* universal = std::getenv("OMNIPARA_UNIVERSAL_INTRINSICS");
+    return !(universal && std::string(universal) == "1");
 }
 
 void checkViewSize(Size size, const char* caller, const char* what, double maxPixels)

@@ -54,6 +54,12 @@ const double kMaxMapPixels = 134217728;  // 2^27
 void checkViewSize(Size size, const char* caller, const char* what,
                    double maxPixels = static_cast<double>(kMaxViewSide) * kMaxViewSide);
 
+/// Whether the kernels in raw AVX2 and AVX-512 intrinsics may run (where the CPU has them):
+/// true unless the environment variable OMNIPARA_UNIVERSAL_INTRINSICS is 1, which leaves the
+/// universal-intrinsics kernels only, for their tests and for the benchmark that compares the
+/// two. Read by each initUnwarpMaps and at the creation of each Unwarper.
+bool useRawIntrinsics();
+
 /// Reads R as initUnwarpMaps takes it: 3x3 or a Rodrigues 3-vector, CV_32F or CV_64F, or empty
 /// for the identity. Throws unless it is a rotation (orthonormal to 1e-6, determinant +1).
 Matx33d readRotation(InputArray R, const char* caller);
