@@ -3,7 +3,8 @@
 // cv::omnidir::initUndistortRectifyMap, and writing the maps' bytes as the floor), and one
 // frame (Unwarper::apply from CV_32FC1 maps, cv::remap with CV_32FC1 and with CV_16SC2 maps,
 // the createView Unwarper re-aimed before every frame and not, and a memcpy of the output's
-// bytes as the floor).
+// bytes as the floor). The maps and the frame are also timed with the universal-intrinsics
+// kernels only, the reference of those in raw intrinsics.
 //
 // Camera: f = 500, mirror center (1023.5, 1023.5), xi = 1, no distortion, 220 degrees, a
 // 2048x2048 random source. Views: 1920x1080 perspective of 90 degrees, tilted 45 degrees off
@@ -96,6 +97,16 @@ void setBytes(benchmark::State& state, const cv::Mat& out)
     state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(out.total() * out.elemSize()));
 }
 
+/// While alive, the unwarping builds its maps and Unwarpers with the universal-intrinsics
+/// kernels only (OMNIPARA_UNIVERSAL_INTRINSICS=1): the reference of the kernels written in raw
+/// intrinsics, on a CPU that runs those (AVX-512); elsewhere the two are the same kernels.
+class UniversalIntrinsicsOnly
+{
+public:
+    UniversalIntrinsicsOnly() { setenv("OMNIPARA_UNIVERSAL_INTRINSICS", "1", 1); }
+    ~UniversalIntrinsicsOnly() { unsetenv("OMNIPARA_UNIVERSAL_INTRINSICS"); }
+};
+
 // ---- map building
 
 void BM_Maps_omnipara(benchmark::State& state, const Camera& cam, const View& v)
@@ -108,6 +119,12 @@ void BM_Maps_omnipara(benchmark::State& state, const Camera& cam, const View& v)
         benchmark::ClobberMemory();
     }
     state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(v.size.area()) * 8);
+}
+
+void BM_Maps_universal(benchmark::State& state, const Camera& cam, const View& v)
+{
+    const UniversalIntrinsicsOnly universal;
+    BM_Maps_omnipara(state, cam, v);
 }
 
 void BM_Maps_omnidir(benchmark::State& state, const Camera& cam, const View& v)
@@ -154,6 +171,12 @@ void BM_Frame_omnipara(benchmark::State& state, const Camera& cam, const View& v
         benchmark::ClobberMemory();
     }
     setBytes(state, dst);
+}
+
+void BM_Frame_universal(benchmark::State& state, const Camera& cam, const View& v, int type)
+{
+    const UniversalIntrinsicsOnly universal;
+    BM_Frame_omnipara(state, cam, v, type);
 }
 
 void BM_Frame_remap32F(benchmark::State& state, const Camera& cam, const View& v, int type)
@@ -277,21 +300,36 @@ private:
     }
 };
 
+/// The bytes a frame must move, over those of its output: the output written, the source
+/// read once and, from a table, its entries read (8 bytes a pixel: offset and weights).
+double trafficPerOutputByte(const View& v, int type, bool table)
+{
+    const double output = double(v.size.area()) * CV_MAT_CN(type);
+    const double source = double(kSourceSize.area()) * CV_MAT_CN(type);
+    const double entries = table ? 8. * v.size.area() : 0.;
+    return (output + source + entries) / output;
+}
+
 void printRatios(const RecordingReporter& reporter)
 {
     std::map<std::string, double> t = reporter.realMs, c = reporter.cpuMs;
-    auto ratio = [&](const std::string& a, const std::string& b, const char* label) {
+    auto ratio = [&](const std::string& a, const std::string& b, const char* label,
+                     double scale = 1) {
         if (t.count(a) && t.count(b) && t[b] > 0 && c.count(a) && c.count(b) && c[b] > 0)
-            std::printf("  %-44s %-36s %7.2f %7.2f\n", a.c_str(), label, t[a] / t[b], c[a] / c[b]);
+            std::printf("  %-44s %-36s %7.2f %7.2f\n", a.c_str(), label, t[a] / (scale * t[b]),
+                        c[a] / (scale * c[b]));
     };
     std::printf("\nRatios from the runs above (< 1: the first is faster), of the median real time "
                 "and of the least CPU time\n(the second is the work per frame with "
-                "--threads=1; with threads it counts the calling thread only):\n"
+                "--threads=1; with threads it counts the calling thread only). A frame's\n"
+                "memory-traffic limit is the time its bytes (output, source once, 8-byte table "
+                "entries if any) take\nat the copy rate of the memcpy of its output:\n"
                 "  %-44s %-36s %7s %7s\n", "", "", "real", "cpu");
     for (const View& v : views())
     {
         ratio("BM_Maps/omnipara/" + v.name, "BM_Maps/omnidir/" + v.name, "/ omnidir maps");
         ratio("BM_Maps/omnipara/" + v.name, "BM_Maps/write/" + v.name, "/ writing the maps' bytes");
+        ratio("BM_Maps/omnipara/" + v.name, "BM_Maps/universal/" + v.name, "/ universal intrinsics only");
         for (int type : {CV_8UC1, CV_8UC3, CV_8UC4})
         {
             const std::string tail = "/" + typeName(type) + "/" + v.name;
@@ -299,12 +337,17 @@ void printRatios(const RecordingReporter& reporter)
                 continue;
             ratio("BM_Frame/omnipara" + tail, "BM_Frame/remap_32F" + tail, "/ remap 32F maps");
             ratio("BM_Frame/omnipara" + tail, "BM_Frame/remap_16S" + tail, "/ remap 16S maps");
+            ratio("BM_Frame/omnipara" + tail, "BM_Frame/universal" + tail, "/ universal intrinsics only");
             ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/remap_32F" + tail, "/ remap 32F maps");
             ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/view_fixed" + tail,
                   "/ same view not re-aimed");
             ratio("BM_Frame/view_reaimed" + tail, "BM_Frame/omnipara" + tail, "/ Unwarper from maps");
             ratio("BM_Frame/view_fixed" + tail, "BM_Frame/omnipara" + tail, "/ Unwarper from maps");
             ratio("BM_Frame/omnipara" + tail, "BM_Frame/memcpy" + tail, "/ memcpy of the output");
+            ratio("BM_Frame/omnipara" + tail, "BM_Frame/memcpy" + tail,
+                  "/ its memory-traffic limit", trafficPerOutputByte(v, type, true));
+            ratio("BM_Frame/view_fixed" + tail, "BM_Frame/memcpy" + tail,
+                  "/ its memory-traffic limit", trafficPerOutputByte(v, type, false));
         }
     }
 }
@@ -345,6 +388,10 @@ int main(int argc, char** argv)
                                      v)
                 ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
+        benchmark::RegisterBenchmark(("BM_Maps/universal/" + v.name).c_str(), BM_Maps_universal,
+                                     cam, v)
+                ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
+                ->ReportAggregatesOnly(true);
         benchmark::RegisterBenchmark(("BM_Maps/write/" + v.name).c_str(), BM_Maps_write, cam, v)
                 ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(repetitions)->ComputeStatistics("min", minimum)
                 ->ReportAggregatesOnly(true);
@@ -360,6 +407,7 @@ int main(int argc, char** argv)
             using Frame = void (*)(benchmark::State&, const Camera&, const View&, int);
             const std::pair<const char*, Frame> frames[] = {
                     {"BM_Frame/omnipara", BM_Frame_omnipara},
+                    {"BM_Frame/universal", BM_Frame_universal},
                     {"BM_Frame/remap_32F", BM_Frame_remap32F},
                     {"BM_Frame/remap_16S", BM_Frame_remap16S},
                     {"BM_Frame/view_reaimed", BM_Frame_viewReaimed},
