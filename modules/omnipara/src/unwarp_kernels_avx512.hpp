@@ -12,151 +12,91 @@
 // when it is compiled for AVX512_SKX, after the universal kernels that these fall back on; no
 // include guard, as that file has none.
 
-/// VIEW_PERSPECTIVE without distortion, AVX-512, stored as float (the CV_32F maps): the
-/// projection of projectRays with its constants folded into the row. Along a row the ray
-/// (X, Y, Z) is affine in u, and so are X' = fx X + s Y and Y' = fy Y, and |ray|^2 is a
-/// quadratic in u: per pixel x = X' / (Z + xi rho) + cx, y = Y' / (Z + xi rho) + cy, with
-/// rho = sqrt(q) and the division from the 14-bit estimates and one Newton step each (as
-/// inverseSqrt and reciprocal), masks in mask registers, and no select where every lane is
-/// valid. All in double precision; the estimates after their Newton step (below 2^-27
+/// A row of a VIEW_PERSPECTIVE view without distortion in double precision, AVX-512, stored
+/// as float (the CV_32F maps): the projection of projectRays with its constants folded into
+/// the row. Along a row the ray (X, Y, Z) is affine in u, and so are X' = fx X + s Y and
+/// Y' = fy Y, and |ray|^2 is a quadratic in u: per pixel x = X' / (Z + xi rho) + cx,
+/// y = Y' / (Z + xi rho) + cy, with rho = sqrt(q) and the division from the 14-bit estimates
+/// and one Newton step each (as inverseSqrt and reciprocal), masks in mask registers, and no
+/// select where every lane is valid. The estimates after their Newton step (below 2^-27
 /// relative each, and xi rho <= Z + xi rho in front of the mirror) move a coordinate by less
-/// than 1.5e-8 |x - cx|, 3e-5 px where |x - cx| < 2000. A vector with a ray behind the mirror's horizon (z < 0) or an
-/// invalid one goes through projectRays. Writes exactly n values of x and y.
-void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
-                             float* yOut)
+/// than 1.5e-8 |x - cx|, 3e-5 px where |x - cx| < 2000. A vector with a ray behind the
+/// mirror's horizon (z < 0) or an invalid one goes through projectRays.
+class PerspectiveMapRow
 {
-    double at0[3], perU[3];
-    perspectiveRowRay(g, row, at0, perU);
-    const CameraConstants<double> camera(g);
-    const __m512d x0 = _mm512_set1_pd(at0[0]), xu = _mm512_set1_pd(perU[0]);
-    const __m512d y0 = _mm512_set1_pd(at0[1]), yu = _mm512_set1_pd(perU[1]);
-    const __m512d z0 = _mm512_set1_pd(at0[2]), zu = _mm512_set1_pd(perU[2]);
-    const __m512d a0 = _mm512_set1_pd(g.fx * at0[0] + g.s * at0[1]);
-    const __m512d au = _mm512_set1_pd(g.fx * perU[0] + g.s * perU[1]);
-    const __m512d b0 = _mm512_set1_pd(g.fy * at0[1]), bu = _mm512_set1_pd(g.fy * perU[1]);
-    const __m512d cx = _mm512_set1_pd(g.cx), cy = _mm512_set1_pd(g.cy), xi = _mm512_set1_pd(g.xi);
-    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.);
-    const __m512d minusHalf = _mm512_set1_pd(-0.5), threeHalves = _mm512_set1_pd(1.5);
-    const __m512d cosHalfFov = _mm512_set1_pd(g.cosHalfFov), tiny = _mm512_set1_pd(1e-12);
-    // In front (z >= 0) a ray is valid when it projects (rho > 0) if the field of view is at
-    // least a hemisphere and xi > 0: then z >= rho cosHalfFov and z + xi rho > tiny rho hold.
-    const bool frontValid = g.cosHalfFov <= 0 && g.xi > 1e-12;
-    const __m512d lanes = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
-    // 32 pixels a step, stage by stage over four vectors: the chain of a vector is long (two
-    // estimates and their Newton steps), and four of them side by side keep both vector ports
-    // busy where one after the other would wait on it.
-    constexpr int H = 4;
-    auto store = [&](int k, const __m256* xs, const __m256* ys) {
-        for (int j = 0; j < H / 2 && k + 16 * j < n; ++j)
-        {
-            const int at = k + 16 * j;
-            if (at + 16 <= n)  // two 256-bit stores each: no shuffle to join them
-            {
-                _mm256_storeu_ps(xOut + at, xs[2 * j]);
-                _mm256_storeu_ps(xOut + at + 8, xs[2 * j + 1]);
-                _mm256_storeu_ps(yOut + at, ys[2 * j]);
-                _mm256_storeu_ps(yOut + at + 8, ys[2 * j + 1]);
-            }
-            else
-            {
-                const __m512 xv = _mm512_insertf32x8(_mm512_castps256_ps512(xs[2 * j]), xs[2 * j + 1], 1);
-                const __m512 yv = _mm512_insertf32x8(_mm512_castps256_ps512(ys[2 * j]), ys[2 * j + 1], 1);
-                const __mmask16 m = static_cast<__mmask16>((1u << (n - at)) - 1);
-                _mm512_mask_storeu_ps(xOut + at, m, xv);
-                _mm512_mask_storeu_ps(yOut + at, m, yv);
-            }
-        }
-    };
-    // The first stage of a vector: u, z, the denominator z + xi rho, and whether every lane
-    // is in front and valid.
-    // q > 0 along the whole row unless its least value, qc - qb^2 / (4 qa) at u = -qb / (2 qa),
-    // is not clearly above the rounding of the quadratic's terms (1e-15 of their sizes): then
-    // rho > 0 needs no test per vector.
-    const double qA = perU[0] * perU[0] + perU[1] * perU[1] + perU[2] * perU[2];
-    const double qB = 2 * (at0[0] * perU[0] + at0[1] * perU[1] + at0[2] * perU[2]);
-    const double qC = at0[0] * at0[0] + at0[1] * at0[1] + at0[2] * at0[2];
-    const double uMax = std::max(std::abs(double(u0)), std::abs(double(u0) + n + 32));
-    const bool positive = qA > 0 && qC - qB * qB / (4 * qA) > 1e-8 * (qA * uMax * uMax + std::abs(qB) * uMax + qC);
-    const __m512d qa = _mm512_set1_pd(qA), qb = _mm512_set1_pd(qB), qc = _mm512_set1_pd(qC);
-    // rho = q / sqrt(q) and the denominator z + xi rho: t = q y0 and
-    // y0 (1.5 - 0.5 q y0^2) = y0 (1.5 - 0.5 t y0).
-    auto denominator = [&](const __m512d& vu, const __m512d& Z, __m512d& q, __m512d& rho) {
-        q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa, qb), vu, qc);
-        const __m512d y = _mm512_rsqrt14_pd(q);
-        const __m512d t = _mm512_mul_pd(q, y);
-        rho = _mm512_mul_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), minusHalf, threeHalves));
-        return _mm512_fmadd_pd(xi, rho, Z);
-    };
-    // The same for xi = 1 (the paracatadioptric camera): z + t (1.5 - 0.5 t y0), one product less.
-    auto unitDenominator = [&](const __m512d& vu, const __m512d& Z) {
-        const __m512d q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa, qb), vu, qc);
-        const __m512d y = _mm512_rsqrt14_pd(q);
-        const __m512d t = _mm512_mul_pd(q, y);
-        return _mm512_fmadd_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), minusHalf, threeHalves), Z);
-    };
-    const bool unitXi = g.xi == 1;
-    auto front = [&](const __m512d& vu, __m512d& Z, __m512d& num) {
-        Z = _mm512_fmadd_pd(vu, zu, z0);
-        __m512d q, rho;
-        num = denominator(vu, Z, q, rho);
-        // q > 0: rho > 0 (and not NaN).
-        (void)rho;
-        __mmask8 ok = _mm512_cmp_pd_mask(Z, zero, _CMP_GE_OQ);
-        if (!positive)
-            ok &= _mm512_cmp_pd_mask(q, zero, _CMP_GT_OQ);
-        if (!frontValid)
-            ok &= _mm512_cmp_pd_mask(Z, _mm512_mul_pd(rho, cosHalfFov), _CMP_GE_OQ) &
-                  _mm512_cmp_pd_mask(num, _mm512_mul_pd(rho, tiny), _CMP_GT_OQ);
-        return ok;
-    };
-    auto finish = [&](const __m512d& vu, const __m512d& num, __m256& xs, __m256& ys) {
-        const __m512d r = _mm512_rcp14_pd(num);
-        const __m512d inv = _mm512_fmadd_pd(r, _mm512_fnmadd_pd(num, r, one), r);
-        xs = _mm512_cvtpd_ps(_mm512_fmadd_pd(_mm512_fmadd_pd(vu, au, a0), inv, cx));
-        ys = _mm512_cvtpd_ps(_mm512_fmadd_pd(_mm512_fmadd_pd(vu, bu, b0), inv, cy));
-    };
-    // The columns u of the step's first vector, and what the others add (integers: exact).
-    __m512d vu0 = _mm512_add_pd(lanes, _mm512_set1_pd(u0));
-    const __m512d eight = _mm512_set1_pd(8), sixteen = _mm512_set1_pd(16);
-    const __m512d twentyFour = _mm512_set1_pd(24), thirtyTwo = _mm512_set1_pd(32);
-    for (int k = 0; k < n; k += 8 * H, vu0 = _mm512_add_pd(vu0, thirtyTwo))
+public:
+    /// 32 pixels a step, stage by stage over four vectors: the chain of a vector is long (two
+    /// estimates and their Newton steps), and four of them side by side keep both vector ports
+    /// busy where one after the other would wait on it.
+    static constexpr int H = 4;
+
+    PerspectiveMapRow(const ViewGeometry& g, int row, int u0, int n, float* xOut, float* yOut)
+        : camera_(g), u0_(u0), n_(n), xOut_(xOut), yOut_(yOut)
     {
-        const __m512d vu1 = _mm512_add_pd(vu0, eight), vu2 = _mm512_add_pd(vu0, sixteen);
-        const __m512d vu3 = _mm512_add_pd(vu0, twentyFour);
-        // z is affine in u and its rounding monotonic: z >= 0 at the step's first and last
-        // columns is z >= 0 in all its lanes. Then if every ray in front is valid there is
-        // nothing to test.
-        if (frontValid && positive && std::fma(double(u0 + k), perU[2], at0[2]) >= 0 &&
-            std::fma(double(u0 + k + 8 * H - 1), perU[2], at0[2]) >= 0)
+        perspectiveRowRay(g, row, at0_, perU_);
+        x0_ = _mm512_set1_pd(at0_[0]), xu_ = _mm512_set1_pd(perU_[0]);
+        y0_ = _mm512_set1_pd(at0_[1]), yu_ = _mm512_set1_pd(perU_[1]);
+        z0_ = _mm512_set1_pd(at0_[2]), zu_ = _mm512_set1_pd(perU_[2]);
+        a0_ = _mm512_set1_pd(g.fx * at0_[0] + g.s * at0_[1]);
+        au_ = _mm512_set1_pd(g.fx * perU_[0] + g.s * perU_[1]);
+        b0_ = _mm512_set1_pd(g.fy * at0_[1]), bu_ = _mm512_set1_pd(g.fy * perU_[1]);
+        cx_ = _mm512_set1_pd(g.cx), cy_ = _mm512_set1_pd(g.cy), xi_ = _mm512_set1_pd(g.xi);
+        cosHalfFov_ = _mm512_set1_pd(g.cosHalfFov);
+        // In front (z >= 0) a ray is valid when it projects (rho > 0) if the field of view is
+        // at least a hemisphere and xi > 0: then z >= rho cosHalfFov and z + xi rho > tiny rho
+        // hold.
+        frontValid_ = g.cosHalfFov <= 0 && g.xi > 1e-12;
+        unitXi_ = g.xi == 1;
+        // q > 0 along the whole row unless its least value, qc - qb^2 / (4 qa) at
+        // u = -qb / (2 qa), is not clearly above the rounding of the quadratic's terms (1e-15
+        // of their sizes): then rho > 0 needs no test per vector.
+        const double qA = perU_[0] * perU_[0] + perU_[1] * perU_[1] + perU_[2] * perU_[2];
+        const double qB = 2 * (at0_[0] * perU_[0] + at0_[1] * perU_[1] + at0_[2] * perU_[2]);
+        const double qC = at0_[0] * at0_[0] + at0_[1] * at0_[1] + at0_[2] * at0_[2];
+        const double uMax = std::max(std::abs(double(u0)), std::abs(double(u0) + n + 32));
+        positive_ = qA > 0 &&
+                    qC - qB * qB / (4 * qA) > 1e-8 * (qA * uMax * uMax + std::abs(qB) * uMax + qC);
+        qa_ = _mm512_set1_pd(qA), qb_ = _mm512_set1_pd(qB), qc_ = _mm512_set1_pd(qC);
+    }
+
+    /// The coordinates of the columns u0 + k to u0 + min(k + 32, n), k a multiple of 32.
+    void step(int k) const
+    {
+        // The columns u of the step's vectors (integers: exact).
+        const __m512d vu0 = _mm512_add_pd(_mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7),
+                                          _mm512_set1_pd(u0_ + k));
+        const __m512d vu1 = _mm512_add_pd(vu0, _mm512_set1_pd(8));
+        const __m512d vu2 = _mm512_add_pd(vu0, _mm512_set1_pd(16));
+        const __m512d vu3 = _mm512_add_pd(vu0, _mm512_set1_pd(24));
+        __m256 xs[H], ys[H];
+        if (wholeStepInFront(k))
         {
             __m512d n0, n1, n2, n3;
-            if (unitXi)
+            if (unitXi_)
             {
-                n0 = unitDenominator(vu0, _mm512_fmadd_pd(vu0, zu, z0));
-                n1 = unitDenominator(vu1, _mm512_fmadd_pd(vu1, zu, z0));
-                n2 = unitDenominator(vu2, _mm512_fmadd_pd(vu2, zu, z0));
-                n3 = unitDenominator(vu3, _mm512_fmadd_pd(vu3, zu, z0));
+                n0 = unitDenominator(vu0, _mm512_fmadd_pd(vu0, zu_, z0_));
+                n1 = unitDenominator(vu1, _mm512_fmadd_pd(vu1, zu_, z0_));
+                n2 = unitDenominator(vu2, _mm512_fmadd_pd(vu2, zu_, z0_));
+                n3 = unitDenominator(vu3, _mm512_fmadd_pd(vu3, zu_, z0_));
             }
             else
             {
                 __m512d q, rho;
-                n0 = denominator(vu0, _mm512_fmadd_pd(vu0, zu, z0), q, rho);
-                n1 = denominator(vu1, _mm512_fmadd_pd(vu1, zu, z0), q, rho);
-                n2 = denominator(vu2, _mm512_fmadd_pd(vu2, zu, z0), q, rho);
-                n3 = denominator(vu3, _mm512_fmadd_pd(vu3, zu, z0), q, rho);
+                n0 = denominator(vu0, _mm512_fmadd_pd(vu0, zu_, z0_), q, rho);
+                n1 = denominator(vu1, _mm512_fmadd_pd(vu1, zu_, z0_), q, rho);
+                n2 = denominator(vu2, _mm512_fmadd_pd(vu2, zu_, z0_), q, rho);
+                n3 = denominator(vu3, _mm512_fmadd_pd(vu3, zu_, z0_), q, rho);
             }
-            __m256 xs[H], ys[H];
             finish(vu0, n0, xs[0], ys[0]);
             finish(vu1, n1, xs[1], ys[1]);
             finish(vu2, n2, xs[2], ys[2]);
             finish(vu3, n3, xs[3], ys[3]);
             store(k, xs, ys);
-            continue;
+            return;
         }
         __m512d Z0, Z1, Z2, Z3, num0, num1, num2, num3;
         const __mmask8 ok0 = front(vu0, Z0, num0), ok1 = front(vu1, Z1, num1);
         const __mmask8 ok2 = front(vu2, Z2, num2), ok3 = front(vu3, Z3, num3);
-        __m256 xs[H], ys[H];
         if ((ok0 & ok1 & ok2 & ok3) == 0xff)  // the common case
         {
             finish(vu0, num0, xs[0], ys[0]);
@@ -164,7 +104,7 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
             finish(vu2, num2, xs[2], ys[2]);
             finish(vu3, num3, xs[3], ys[3]);
             store(k, xs, ys);
-            continue;
+            return;
         }
         // A ray behind the horizon or an invalid one: those vectors through projectRays.
         for (int h = 0; h < H; ++h)
@@ -177,13 +117,119 @@ void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, floa
                 continue;
             }
             alignas(32) float bx[8], by[8];
-            const v_float64 X(_mm512_fmadd_pd(vu, xu, x0)), Y(_mm512_fmadd_pd(vu, yu, y0));
+            const v_float64 X(_mm512_fmadd_pd(vu, xu_, x0_)), Y(_mm512_fmadd_pd(vu, yu_, y0_));
             const v_float64 Zv(Z);
-            projectRays<1>(camera, &X, &Y, &Zv, bx, by);
+            projectRays<1>(camera_, &X, &Y, &Zv, bx, by);
             xs[h] = _mm256_load_ps(bx), ys[h] = _mm256_load_ps(by);
         }
         store(k, xs, ys);
     }
+
+private:
+    /// Whether every ray of the step's 32 columns is in front and valid, so that there is
+    /// nothing to test: z is affine in u and its rounding monotonic, so z >= 0 at the step's
+    /// first and last columns is z >= 0 in all its lanes.
+    bool wholeStepInFront(int k) const
+    {
+        return frontValid_ && positive_ && std::fma(double(u0_ + k), perU_[2], at0_[2]) >= 0 &&
+               std::fma(double(u0_ + k + 8 * H - 1), perU_[2], at0_[2]) >= 0;
+    }
+
+    /// The denominator z + xi rho of the columns vu, and q and rho = q / sqrt(q):
+    /// t = q y0 and y0 (1.5 - 0.5 q y0^2) = y0 (1.5 - 0.5 t y0).
+    CV_ALWAYS_INLINE __m512d denominator(const __m512d& vu, const __m512d& Z, __m512d& q,
+                                         __m512d& rho) const
+    {
+        q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa_, qb_), vu, qc_);
+        const __m512d y = _mm512_rsqrt14_pd(q);
+        const __m512d t = _mm512_mul_pd(q, y);
+        rho = _mm512_mul_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), _mm512_set1_pd(-0.5),
+                                               _mm512_set1_pd(1.5)));
+        return _mm512_fmadd_pd(xi_, rho, Z);
+    }
+
+    /// The same for xi = 1 (the paracatadioptric camera): z + t (1.5 - 0.5 t y0), one product
+    /// less.
+    CV_ALWAYS_INLINE __m512d unitDenominator(const __m512d& vu, const __m512d& Z) const
+    {
+        const __m512d q = _mm512_fmadd_pd(_mm512_fmadd_pd(vu, qa_, qb_), vu, qc_);
+        const __m512d y = _mm512_rsqrt14_pd(q);
+        const __m512d t = _mm512_mul_pd(q, y);
+        return _mm512_fmadd_pd(t, _mm512_fmadd_pd(_mm512_mul_pd(t, y), _mm512_set1_pd(-0.5),
+                                                  _mm512_set1_pd(1.5)),
+                               Z);
+    }
+
+    /// The first stage of a vector: z, the denominator z + xi rho, and the lanes in front and
+    /// valid.
+    CV_ALWAYS_INLINE __mmask8 front(const __m512d& vu, __m512d& Z, __m512d& num) const
+    {
+        Z = _mm512_fmadd_pd(vu, zu_, z0_);
+        __m512d q, rho;
+        num = denominator(vu, Z, q, rho);
+        const __m512d zero = _mm512_setzero_pd();
+        __mmask8 ok = _mm512_cmp_pd_mask(Z, zero, _CMP_GE_OQ);
+        if (!positive_)  // q > 0: rho > 0 (and not NaN)
+            ok &= _mm512_cmp_pd_mask(q, zero, _CMP_GT_OQ);
+        if (!frontValid_)
+            ok &= _mm512_cmp_pd_mask(Z, _mm512_mul_pd(rho, cosHalfFov_), _CMP_GE_OQ) &
+                  _mm512_cmp_pd_mask(num, _mm512_mul_pd(rho, _mm512_set1_pd(1e-12)), _CMP_GT_OQ);
+        return ok;
+    }
+
+    /// The coordinates of the columns vu from their denominator, as floats.
+    CV_ALWAYS_INLINE void finish(const __m512d& vu, const __m512d& num, __m256& xs,
+                                 __m256& ys) const
+    {
+        const __m512d r = _mm512_rcp14_pd(num);
+        const __m512d inv = _mm512_fmadd_pd(r, _mm512_fnmadd_pd(num, r, _mm512_set1_pd(1.)), r);
+        xs = _mm512_cvtpd_ps(_mm512_fmadd_pd(_mm512_fmadd_pd(vu, au_, a0_), inv, cx_));
+        ys = _mm512_cvtpd_ps(_mm512_fmadd_pd(_mm512_fmadd_pd(vu, bu_, b0_), inv, cy_));
+    }
+
+    /// Stores the step's coordinates, exactly those of columns below n.
+    CV_ALWAYS_INLINE void store(int k, const __m256* xs, const __m256* ys) const
+    {
+        for (int j = 0; j < H / 2 && k + 16 * j < n_; ++j)
+        {
+            const int at = k + 16 * j;
+            if (at + 16 <= n_)  // two 256-bit stores each: no shuffle to join them
+            {
+                _mm256_storeu_ps(xOut_ + at, xs[2 * j]);
+                _mm256_storeu_ps(xOut_ + at + 8, xs[2 * j + 1]);
+                _mm256_storeu_ps(yOut_ + at, ys[2 * j]);
+                _mm256_storeu_ps(yOut_ + at + 8, ys[2 * j + 1]);
+            }
+            else
+            {
+                const __m512 xv = _mm512_insertf32x8(_mm512_castps256_ps512(xs[2 * j]), xs[2 * j + 1], 1);
+                const __m512 yv = _mm512_insertf32x8(_mm512_castps256_ps512(ys[2 * j]), ys[2 * j + 1], 1);
+                const __mmask16 m = static_cast<__mmask16>((1u << (n_ - at)) - 1);
+                _mm512_mask_storeu_ps(xOut_ + at, m, xv);
+                _mm512_mask_storeu_ps(yOut_ + at, m, yv);
+            }
+        }
+    }
+
+    const CameraConstants<double> camera_;
+    int u0_, n_;
+    float *xOut_, *yOut_;
+    double at0_[3], perU_[3];  ///< the ray at0 + u perU of column u
+    __m512d x0_, xu_, y0_, yu_, z0_, zu_;  ///< its components, broadcast
+    __m512d a0_, au_, b0_, bu_;            ///< a0 + u au is fx X + s Y, b0 + u bu fy Y
+    __m512d cx_, cy_, xi_, cosHalfFov_;
+    __m512d qa_, qb_, qc_;  ///< |ray|^2 = (qa u + qb) u + qc
+    bool frontValid_, unitXi_, positive_;
+};
+
+/// VIEW_PERSPECTIVE without distortion, AVX-512, stored as float (the CV_32F maps), as
+/// PerspectiveMapRow computes it. Writes exactly n values of x and y.
+void perspectiveMapRowAvx512(const ViewGeometry& g, int row, int u0, int n, float* xOut,
+                             float* yOut)
+{
+    const PerspectiveMapRow rays(g, row, u0, n, xOut, yOut);
+    for (int k = 0; k < n; k += 8 * PerspectiveMapRow::H)
+        rays.step(k);
 }
 
 /// The rows of a VIEW_PERSPECTIVE view without distortion in single precision, AVX-512, for
