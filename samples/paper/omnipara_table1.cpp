@@ -39,8 +39,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
 
-#include "calibrate_image.hpp"
-#include "sample_utils.hpp"
+#include "../calibrate_image.hpp"
+#include "../sample_utils.hpp"
 
 namespace {
 

@@ -27,7 +27,7 @@
 #include <opencv2/omnipara.hpp>
 
 #include "accuracy_distortion.hpp"
-#include "sample_utils.hpp"
+#include "../sample_utils.hpp"
 
 namespace {
 

@@ -20,7 +20,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/omnipara.hpp>
 
-#include "annulus_scene.hpp"
+#include "../annulus_scene.hpp"
 
 namespace omnipara_samples {
 namespace distortion_study {

@@ -23,7 +23,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
 
-#include "sample_utils.hpp"
+#include "../sample_utils.hpp"
 
 namespace {
 

@@ -17,7 +17,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/omnipara.hpp>
 
-#include "sample_utils.hpp"
+#include "../sample_utils.hpp"
 
 namespace {
 
