@@ -1,9 +1,11 @@
-// libFuzzer harness: the points-file reader of omnipara_calibrate (samples/points_file.hpp) on
-// arbitrary bytes. Its failures are std::runtime_error with one line (what the sample prints);
-// no other exception, no crash, and what it returns is what calibrateParacatadioptric takes.
+// libFuzzer harness: the points-file reader of omnipara_calibrate
+// (opencv2/omnipara/detail/points_file.hpp) on arbitrary bytes. Its failures are
+// std::runtime_error with one line (what the sample prints); no other exception, no crash, and
+// what it returns is what calibrateParacatadioptric takes.
 #include <stdexcept>
 
-#include "../samples/points_file.hpp"
+#include <opencv2/omnipara/detail/points_file.hpp>
+
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
@@ -15,9 +17,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     cv::Mat truth;
     try
     {
-        const cv::FileStorage fs = omnipara_samples::openStorage(path, "points file");
-        lines = omnipara_samples::readLines(fs, path);
-        truth = omnipara_samples::readTrueCameraMatrix(fs, path);
+        const cv::FileStorage fs = cv::omnipara::detail::openStorage(path, "points file");
+        lines = cv::omnipara::detail::readLines(fs, path);
+        truth = cv::omnipara::detail::readTrueCameraMatrix(fs, path);
     }
     catch (const std::runtime_error& e)
     {

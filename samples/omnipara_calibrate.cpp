@@ -11,9 +11,9 @@
 //                      [--overlay-width=PX]
 //
 // FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
-// matrices, one per line image, of any depth (points_file.hpp reads it). When it also holds
-// `true_camera_matrix` (as the files of omnipara_simulate do), the estimate is printed beside
-// the truth. With --image, cv::omnipara::calibrateFromPictures detects the line images in the
+// matrices, one per line image, of any depth (opencv2/omnipara/detail/points_file.hpp reads
+// it). When it also holds `true_camera_matrix` (as the files of omnipara_simulate do), the
+// estimate is printed beside the truth. With --image, cv::omnipara::calibrateFromPictures detects the line images in the
 // pictures and calibrates (calibrate_image.cpp); it prints its progress on stderr when that is
 // a terminal, and a camera it finds implausible is refused (exit 1, one line, nothing written).
 #include <cstdio>
@@ -24,9 +24,9 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/omnipara.hpp>
+#include <opencv2/omnipara/detail/points_file.hpp>
 
 #include "calibrate_image.hpp"
-#include "points_file.hpp"
 #include "sample_utils.hpp"
 
 namespace {
@@ -156,9 +156,9 @@ int run(const cv::CommandLineParser& parser)
     if (method != "ml" && method != "closed-form")
         throw std::runtime_error("unknown --method '" + method + "' (known: ml, closed-form)");
 
-    const cv::FileStorage fs = omnipara_samples::openStorage(pointsPath, "points file");
-    const std::vector<cv::Mat> lines = omnipara_samples::readLines(fs, pointsPath);
-    const cv::Mat truth = omnipara_samples::readTrueCameraMatrix(fs, pointsPath);
+    const cv::FileStorage fs = cv::omnipara::detail::openStorage(pointsPath, "points file");
+    const std::vector<cv::Mat> lines = cv::omnipara::detail::readLines(fs, pointsPath);
+    const cv::Mat truth = cv::omnipara::detail::readTrueCameraMatrix(fs, pointsPath);
 
     int flags = modelFlags(parser);
     if (parser.has("paper-weights"))

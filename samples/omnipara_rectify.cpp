@@ -27,8 +27,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
+#include <opencv2/omnipara/detail/points_file.hpp>
 
-#include "points_file.hpp"
 #include "sample_utils.hpp"
 
 namespace {
@@ -100,7 +100,7 @@ cv::Point2d parsePair(const std::string& s, const char* what)
 /// The line images of --points, and their labels when the file has them.
 void readPoints(const std::string& path, std::vector<cv::Mat>& lines, std::vector<int>& groups)
 {
-    const cv::FileStorage fs = omnipara_samples::openStorage(path, "points file");
+    const cv::FileStorage fs = op::detail::openStorage(path, "points file");
     const cv::FileNode lineNode = fs["lines"], edges = fs["edges"];
     if (lineNode.isSeq())
     {

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/omnipara.hpp>
+#include <opencv2/omnipara/detail/annulus_scene.hpp>
 
-#include "../samples/annulus_scene.hpp"
 #include "measured.hpp"
 
 namespace {
@@ -18,10 +18,10 @@ namespace {
 using omnipara_test::measured;
 
 namespace op = cv::omnipara;
-using omnipara_samples::AnnulusParams;
-using omnipara_samples::AnnulusScene;
-using omnipara_samples::annulusScene;
-using omnipara_samples::parametersOf;
+using op::detail::AnnulusParams;
+using op::detail::AnnulusScene;
+using op::detail::annulusScene;
+using op::detail::parametersOf;
 
 const int kKnownAspect = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW;
 const int kFull = op::CALIB_RADIAL_DISTORTION | op::CALIB_TANGENTIAL_DISTORTION;

@@ -1,6 +1,6 @@
 // The file readers' messages: readCameraFile and the points file of omnipara_calibrate
-// (samples/points_file.hpp) name the file, the entry and what was expected, and refuse absurd
-// sizes before allocating them.
+// (opencv2/omnipara/detail/points_file.hpp) name the file, the entry and what was expected, and
+// refuse absurd sizes before allocating them.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -12,8 +12,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/omnipara.hpp>
-
-#include "../samples/points_file.hpp"
+#include <opencv2/omnipara/detail/points_file.hpp>
 
 namespace {
 
@@ -63,9 +62,9 @@ std::string pointsFileError(const std::string& path)
 {
     try
     {
-        const cv::FileStorage fs = omnipara_samples::openStorage(path, "points file");
-        omnipara_samples::readLines(fs, path);
-        omnipara_samples::readTrueCameraMatrix(fs, path);
+        const cv::FileStorage fs = op::detail::openStorage(path, "points file");
+        op::detail::readLines(fs, path);
+        op::detail::readTrueCameraMatrix(fs, path);
     }
     catch (const std::runtime_error& e)
     {
@@ -289,8 +288,8 @@ TEST(PointsFileMessages, IntegerAndTwoChannelMatricesAreReadAsDouble)
     writeText(file.path, "%YAML:1.0\n---\nlines:\n" +
                                  lineYaml(3, 2, "i", "1, 2, 3, 4, 5, 6") +
                                  lineYaml(3, 1, "\"2f\"", "1, 2, 3, 4, 5, 6"));
-    const cv::FileStorage fs = omnipara_samples::openStorage(file.path, "points file");
-    const std::vector<cv::Mat> lines = omnipara_samples::readLines(fs, file.path);
+    const cv::FileStorage fs = op::detail::openStorage(file.path, "points file");
+    const std::vector<cv::Mat> lines = op::detail::readLines(fs, file.path);
     ASSERT_EQ(lines.size(), 2u);
     EXPECT_EQ(lines[0].type(), CV_64FC1);
     EXPECT_EQ(lines[1].type(), CV_64FC2);

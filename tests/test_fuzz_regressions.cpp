@@ -11,8 +11,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/omnipara.hpp>
 #include <opencv2/omnipara/detail/file_storage.hpp>
-
-#include "../samples/points_file.hpp"
+#include <opencv2/omnipara/detail/points_file.hpp>
 
 namespace {
 
@@ -72,7 +71,7 @@ std::string pointsFileRefusal(const std::string& path)
 {
     try
     {
-        omnipara_samples::openStorage(path, "points file");
+        op::detail::openStorage(path, "points file");
     }
     catch (const std::runtime_error& e)
     {
@@ -144,7 +143,7 @@ TEST(FuzzRegressions, XmlThatClosesItsTagsIsNotTakenForOneEndingInsideATag)
         EXPECT_EQ(op::detail::fileStorageHazard(file.path), "");
     }
     const BytesFile valid(complete[0]);
-    EXPECT_NO_THROW(omnipara_samples::openStorage(valid.path, "points file"));
+    EXPECT_NO_THROW(op::detail::openStorage(valid.path, "points file"));
 }
 
 TEST(FuzzRegressions, NulBytesAreRefusedByBothReadersInsteadOfCrashingOpenCV)

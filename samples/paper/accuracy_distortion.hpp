@@ -1,6 +1,7 @@
 // omnipara_accuracy --distortion: the calibration of a real device, with xi and lens
 // distortion, on simulated scenes of long line images in the annulus a real picture shows
-// (annulus_scene.hpp) and on the paper's protocol with distortion added:
+// (opencv2/omnipara/detail/annulus_scene.hpp) and on the paper's protocol with distortion
+// added:
 //   1. identifiability: the Cramer-Rao bound of every combination of free parameters and the
 //      correlations that decide whether line images separate them;
 //   2. Monte Carlo at sigma = 1 px: the RMS error of every estimated parameter against its
@@ -19,13 +20,16 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/omnipara.hpp>
-
-#include "../annulus_scene.hpp"
+#include <opencv2/omnipara/detail/annulus_scene.hpp>
 
 namespace omnipara_samples {
 namespace distortion_study {
 
 namespace op = cv::omnipara;
+using op::detail::AnnulusParams;
+using op::detail::AnnulusScene;
+using op::detail::annulusScene;
+using op::detail::parametersOf;
 
 const int kKnown = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW;
 const char* const kNames[10] = {"f", "cx", "cy", "a", "beta", "xi", "k1", "k2", "p1", "p2"};

@@ -1,13 +1,19 @@
-// The line-image points file of omnipara_calibrate: a cv::FileStorage file (YAML, JSON or XML)
-// whose key `lines` is a sequence of Nx2 matrices, one per line image, and optionally
-// `true_camera_matrix`, `image_width` and `image_height`. Header-only, so that the fuzzing
-// harness of the reader (fuzz/fuzz_points_file.cpp) runs the sample's own code.
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+//
+// The reader of line-image points files: a cv::FileStorage file (YAML, JSON or XML) whose key
+// `lines` is a sequence of Nx2 matrices, one per line image, and optionally
+// `true_camera_matrix`, `image_width` and `image_height`. Used by omnipara_calibrate --points
+// (samples/; omnipara_rectify --points opens its file with openStorage), by
+// tests/test_file_readers.cpp and tests/test_fuzz_regressions.cpp, and by the fuzzing harness
+// fuzz/fuzz_points_file.cpp, which all run this one header-only code. A detail of the module, not its API: opencv2/omnipara.hpp
+// does not include it, and it needs C++17 (<filesystem>).
 //
 // Every failure throws std::runtime_error with one line that names the file, the entry and
 // what was expected. Integer matrices (dt u, c, w, s, i) are accepted and converted: pixel
 // coordinates from an edge detector are often integers.
-#ifndef OMNIPARA_SAMPLES_POINTS_FILE_HPP
-#define OMNIPARA_SAMPLES_POINTS_FILE_HPP
+#ifndef OPENCV_OMNIPARA_DETAIL_POINTS_FILE_HPP
+#define OPENCV_OMNIPARA_DETAIL_POINTS_FILE_HPP
 
 #include <cctype>
 #include <filesystem>
@@ -19,7 +25,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/omnipara/detail/file_storage.hpp>
 
-namespace omnipara_samples {
+namespace cv {
+namespace omnipara {
+namespace detail {
 
 /// What a file node is, for the messages.
 inline std::string describeNode(const cv::FileNode& node)
@@ -50,7 +58,7 @@ inline cv::FileStorage openStorage(const std::string& path, const std::string& w
         std::filesystem::file_size(path, ec) == 0 && !ec)
         throw std::runtime_error(path + ": the file is empty (expected a " + what +
                                  ": YAML, JSON or XML)");
-    const std::string hazard = cv::omnipara::detail::fileStorageHazard(path);
+    const std::string hazard = fileStorageHazard(path);
     if (!hazard.empty())
         throw std::runtime_error(path + ": cannot parse as YAML, JSON or XML (" + hazard + ")");
     cv::FileStorage fs;
@@ -165,6 +173,8 @@ inline cv::Mat readTrueCameraMatrix(const cv::FileStorage& fs, const std::string
     return K;
 }
 
-}  // namespace omnipara_samples
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv
 
-#endif  // OMNIPARA_SAMPLES_POINTS_FILE_HPP
+#endif  // OPENCV_OMNIPARA_DETAIL_POINTS_FILE_HPP

@@ -1,9 +1,14 @@
+// This file is part of the omnipara module. It is subject to the license terms in the
+// LICENSE file found in the top-level directory of this distribution.
+//
 // A scene of a real device for the calibration with distortion and xi: long line images in the
 // annulus that a real paracatadioptric picture shows (its own lens hides the rays near the
 // mirror axis, the mirror's rim those beyond some angle past the horizon). Used by
-// omnipara_accuracy's --distortion mode and by tests/test_distortion_calibration.cpp.
-#ifndef OMNIPARA_SAMPLES_ANNULUS_SCENE_HPP
-#define OMNIPARA_SAMPLES_ANNULUS_SCENE_HPP
+// omnipara_accuracy's --distortion mode (samples/paper/accuracy_distortion.hpp) and by
+// tests/test_distortion_calibration.cpp. Header-only, a detail of the module, not its API:
+// opencv2/omnipara.hpp does not include it.
+#ifndef OPENCV_OMNIPARA_DETAIL_ANNULUS_SCENE_HPP
+#define OPENCV_OMNIPARA_DETAIL_ANNULUS_SCENE_HPP
 
 #include <cmath>
 #include <vector>
@@ -11,7 +16,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/omnipara.hpp>
 
-namespace omnipara_samples {
+namespace cv {
+namespace omnipara {
+namespace detail {
 
 struct AnnulusParams
 {
@@ -107,6 +114,8 @@ inline AnnulusScene annulusScene(const AnnulusParams& p)
     return s;
 }
 
-}  // namespace omnipara_samples
+}  // namespace detail
+}  // namespace omnipara
+}  // namespace cv
 
-#endif  // OMNIPARA_SAMPLES_ANNULUS_SCENE_HPP
+#endif  // OPENCV_OMNIPARA_DETAIL_ANNULUS_SCENE_HPP
