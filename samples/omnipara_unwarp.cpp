@@ -631,125 +631,157 @@ struct View
     cv::Mat frame;
 };
 
-int run(const cv::CommandLineParser& parser)
+/// The command line but the views.
+struct Options
 {
-    std::signal(SIGINT, onInterrupt);
-    const std::string cameraPath = parser.get<std::string>("camera");
-    const std::string inputName = parser.get<std::string>("input");
-    const std::string outputPath = parser.get<std::string>("output");
-    const std::string mapsPath = parser.get<std::string>("save-maps");
-    const std::string ffmpegPrefix = parser.get<std::string>("save-ffmpeg-maps");
-    const double cameraFov = parser.get<double>("fov");
+    std::string cameraPath, inputName, outputPath, mapsPath, ffmpegPrefix;
+    double cameraFov = 360;
+};
+
+/// The options but the views (viewSpecs), checked before anything is read.
+Options readOptions(const cv::CommandLineParser& parser)
+{
+    Options o;
+    o.cameraPath = parser.get<std::string>("camera");
+    o.inputName = parser.get<std::string>("input");
+    o.outputPath = parser.get<std::string>("output");
+    o.mapsPath = parser.get<std::string>("save-maps");
+    o.ffmpegPrefix = parser.get<std::string>("save-ffmpeg-maps");
+    o.cameraFov = parser.get<double>("fov");
     if (!parser.check())
         throw std::runtime_error("malformed option value (see --help)");
-    if (cameraPath.empty())
+    if (o.cameraPath.empty())
         throw std::runtime_error("--camera is required (see --help)");
-    if (outputPath.empty() && mapsPath.empty() && ffmpegPrefix.empty())
+    if (o.outputPath.empty() && o.mapsPath.empty() && o.ffmpegPrefix.empty())
         throw std::runtime_error("--output (or --save-maps, --save-ffmpeg-maps) is required (see --help)");
-    if (!outputPath.empty() && inputName.empty())
+    if (!o.outputPath.empty() && o.inputName.empty())
         throw std::runtime_error("--input is required with --output (see --help)");
-    if (!(cameraFov > 0 && cameraFov <= 360))
+    if (!(o.cameraFov > 0 && o.cameraFov <= 360))
         throw std::runtime_error("--fov must be in (0, 360] degrees");
-    std::vector<View> views;
-    for (const ViewSpec& spec : viewSpecs())
-        views.push_back({spec, "", nullptr, nullptr, cv::Mat()});
+    return o;
+}
 
-    // The camera of the unified model: K, the lens distortion and xi (the ideal camera for a
-    // file without them).
+/// The camera of the unified model: K, the lens distortion and xi (the ideal camera for a file
+/// without them), and the image size of the file (empty when it gives none).
+struct Camera
+{
     cv::Mat K, D;
     double xi = 1;
-    cv::Size cameraSize;
-    op::readCameraFile(cameraPath, K, D, xi, cameraSize);
+    cv::Size size;
+};
 
-    Input input;
-    cv::Size srcSize = cameraSize;
-    if (!inputName.empty())
-    {
-        input = openInput(inputName);
-        if (!cameraSize.empty() && input.first.size() != cameraSize)
-            throw std::runtime_error(inputName + " is " + std::to_string(input.first.cols) + "x" +
-                                     std::to_string(input.first.rows) + " but the camera file is for " +
-                                     std::to_string(cameraSize.width) + "x" +
-                                     std::to_string(cameraSize.height) + " images");
-        srcSize = input.first.size();
-    }
-    if (!ffmpegPrefix.empty() && srcSize.empty())
-        throw std::runtime_error("--save-ffmpeg-maps needs the image size: from --input or the "
-                                 "camera file's image_width and image_height");
+/// Opens --input and checks its size against the camera file's.
+void openInputForCamera(const std::string& name, const Camera& camera, Input& input)
+{
+    input = openInput(name);
+    if (!camera.size.empty() && input.first.size() != camera.size)
+        throw std::runtime_error(name + " is " + std::to_string(input.first.cols) + "x" +
+                                 std::to_string(input.first.rows) + " but the camera file is for " +
+                                 std::to_string(camera.size.width) + "x" +
+                                 std::to_string(camera.size.height) + " images");
+}
 
-    // Check every output before writing any.
+/// Names every view's output and checks that each can be written, before any is written.
+void assignOutputs(std::vector<View>& views, const std::string& outputPath, bool stillInput)
+{
+    const bool imageOutput = !isSequencePattern(outputPath) && cv::haveImageWriter(outputPath);
+    if (stillInput && !imageOutput)
+        throw std::runtime_error("an image input needs an image output (.png, .jpg, ...), not " +
+                                 outputPath);
+    if (!stillInput && imageOutput)
+        throw std::runtime_error("a video input needs a video output (.avi, .mkv, .mp4, .mov) or "
+                                 "an image sequence (frame_%04d.png), not " + outputPath);
+    if (!stillInput && !isSequencePattern(outputPath) && fourccsFor(outputPath).empty())
+        throw std::runtime_error("unsupported video extension of " + outputPath + " (known: "
+                                 ".avi, .mkv, .mp4, .mov, or an image sequence such as "
+                                 "frame_%04d.png)");
     const size_t n = views.size();
-    if (!outputPath.empty())
+    for (size_t i = 0; i < n; ++i)
     {
-        const bool imageOutput = !isSequencePattern(outputPath) && cv::haveImageWriter(outputPath);
-        if (input.still && !imageOutput)
-            throw std::runtime_error("an image input needs an image output (.png, .jpg, ...), not " +
-                                     outputPath);
-        if (!input.still && imageOutput)
-            throw std::runtime_error("a video input needs a video output (.avi, .mkv, .mp4, .mov) or "
-                                     "an image sequence (frame_%04d.png), not " + outputPath);
-        if (!input.still && !isSequencePattern(outputPath) && fourccsFor(outputPath).empty())
-            throw std::runtime_error("unsupported video extension of " + outputPath + " (known: "
-                                     ".avi, .mkv, .mp4, .mov, or an image sequence such as "
-                                     "frame_%04d.png)");
-        for (size_t i = 0; i < n; ++i)
-        {
-            views[i].output = perViewPath(outputPath, i, n, views[i].spec.kindName);
-            checkWritable(views[i].output);
-        }
+        views[i].output = perViewPath(outputPath, i, n, views[i].spec.kindName);
+        checkWritable(views[i].output);
     }
+}
 
-    // Maps at time 0, for --save-* and the views that do not turn.
-    const int srcType = input.first.empty() ? CV_8UC3 : input.first.type();
+/// Each view's maps at time 0: written for --save-maps and --save-ffmpeg-maps, and with
+/// --output the view's Unwarper (a table from these maps for a view that does not turn).
+void prepareViews(std::vector<View>& views, const Options& o, const Camera& camera,
+                  cv::Size srcSize, int srcType)
+{
+    const size_t n = views.size();
     for (size_t i = 0; i < n; ++i)
     {
         View& view = views[i];
         const ViewGeometry g = viewGeometry(view.spec, view.spec.yaw);
         cv::Mat mapX, mapY;
-        op::initUnwarpMaps(K, D, xi, g.R, g.newK, view.spec.size, CV_32FC1, mapX,
-                           mapY, g.view, cameraFov);
-        if (!mapsPath.empty())
+        op::initUnwarpMaps(camera.K, camera.D, camera.xi, g.R, g.newK, view.spec.size, CV_32FC1,
+                           mapX, mapY, g.view, o.cameraFov);
+        if (!o.mapsPath.empty())
         {
-            const std::string path = perViewPath(mapsPath, i, n, view.spec.kindName);
+            const std::string path = perViewPath(o.mapsPath, i, n, view.spec.kindName);
             checkWritable(path);
             saveMaps(path, mapX, mapY);
         }
-        if (!ffmpegPrefix.empty())
-            saveFfmpegMaps(perViewPrefix(ffmpegPrefix, i, n, view.spec.kindName), mapX, mapY, srcSize);
-        if (outputPath.empty())
+        if (!o.ffmpegPrefix.empty())
+            saveFfmpegMaps(perViewPrefix(o.ffmpegPrefix, i, n, view.spec.kindName), mapX, mapY, srcSize);
+        if (o.outputPath.empty())
             continue;
         if (view.spec.yawRate == 0)
             view.unwarper = op::Unwarper::create(mapX, mapY, srcSize, srcType);
         else
-            view.unwarper = op::Unwarper::createView(K, D, xi, g.view, g.newK,
-                                                     view.spec.size, srcSize, srcType, cameraFov);
+            view.unwarper = op::Unwarper::createView(camera.K, camera.D, camera.xi, g.view, g.newK,
+                                                     view.spec.size, srcSize, srcType, o.cameraFov);
     }
-    if (outputPath.empty())
-    {
-        std::printf("maps of %zu view%s written\n", n, n == 1 ? "" : "s");
-        return 0;
-    }
+}
 
-    if (input.still)
-    {
-        for (View& view : views)
-        {
-            view.unwarper->apply(input.first, view.frame);
-            writeImage(view.output, view.frame);
-            std::printf("%s\n", view.output.c_str());
-        }
-        return 0;
-    }
-
-    const bool color = input.first.channels() != 1;
+/// Unwarps an image through every view and writes each view's image.
+int unwarpImage(std::vector<View>& views, const cv::Mat& image)
+{
     for (View& view : views)
-        view.writer = std::make_unique<VideoOutput>(view.output, input.fps, view.spec.size, color);
+    {
+        view.unwarper->apply(image, view.frame);
+        writeImage(view.output, view.frame);
+        std::printf("%s\n", view.output.c_str());
+    }
+    return 0;
+}
 
-    // index: the input frame's position (skipped frames included), which sets its time.
-    int index = 0, written = 0, skipped = 0;
+/// The frames of a video run: written, and skipped because they did not decode.
+struct FrameCounts
+{
+    int written = 0, skipped = 0;
+};
+
+/// Aims the views that turn at time t, then unwarps the frame through every view and writes it.
+void writeFrame(std::vector<View>& views, const cv::Mat& frame, double t)
+{
+    for (View& view : views)
+    {
+        if (view.spec.yawRate != 0)
+            view.unwarper->setRotation(viewGeometry(view.spec, view.spec.yaw + view.spec.yawRate * t).R);
+        view.unwarper->apply(frame, view.frame);
+        view.writer->write(view.frame);
+    }
+}
+
+/// Reads the next frame that decodes and returns how many reads failed before it; -1 at the end
+/// of the input or on an interrupt. A read that fails is a frame that did not decode if a later
+/// one does, else the end.
+int readNextFrame(cv::VideoCapture& capture, cv::Mat& frame)
+{
     const int kMaxRetries = 8;
-    Progress progress(input.frameCount);
-    // A failure half-way closes every video and keeps the frames written so far.
+    int failures = 0;
+    while (!(capture.read(frame) && !frame.empty()))
+        if (++failures > kMaxRetries || gInterrupted)
+            return -1;
+    return failures;
+}
+
+/// Unwarps every frame of the input, from its first, until it ends or the user interrupts. A
+/// failure half-way closes every video and keeps the frames written so far.
+FrameCounts unwarpFrames(std::vector<View>& views, Input& input, cv::Size srcSize, int srcType,
+                         Progress& progress)
+{
     auto abandonAll = [&](const std::string& message) {
         progress.finish();
         std::string kept;
@@ -757,6 +789,9 @@ int run(const cv::CommandLineParser& parser)
             kept += view.writer->abandon();
         return std::runtime_error(message + kept);
     };
+    FrameCounts counts;
+    // index: the input frame's position (skipped frames included), which sets its time.
+    int index = 0;
     try
     {
         cv::Mat frame = input.first;
@@ -764,32 +799,16 @@ int run(const cv::CommandLineParser& parser)
         while (!ended && !gInterrupted)
         {
             if (frame.size() != srcSize || frame.type() != srcType)
-                throw std::runtime_error(inputName + ": frame " + std::to_string(index) +
+                throw std::runtime_error(input.name + ": frame " + std::to_string(index) +
                                          " changes the size or type of the frames");
-            const double t = index / input.fps;
-            for (View& view : views)
-            {
-                if (view.spec.yawRate != 0)
-                    view.unwarper->setRotation(
-                            viewGeometry(view.spec, view.spec.yaw + view.spec.yawRate * t).R);
-                view.unwarper->apply(frame, view.frame);
-                view.writer->write(view.frame);
-            }
-            ++written;
-            progress.update(written);
-
-            // A read that fails is a frame that did not decode if a later one does, else the
-            // end.
-            int failures = 0;
-            while (!(input.capture.read(frame) && !frame.empty()))
-                if (++failures > kMaxRetries || gInterrupted)
-                {
-                    ended = true;
-                    break;
-                }
+            writeFrame(views, frame, index / input.fps);
+            ++counts.written;
+            progress.update(counts.written);
+            const int failures = readNextFrame(input.capture, frame);
+            ended = failures < 0;
             if (!ended)
             {
-                skipped += failures;
+                counts.skipped += failures;
                 index += failures + 1;
             }
         }
@@ -802,9 +821,12 @@ int run(const cv::CommandLineParser& parser)
     {
         throw abandonAll(e.what());
     }
-    // An interrupted run keeps its frames at the outputs: the user chose to stop.
-    // Every video is finished, even after one that fails.
-    progress.finish();
+    return counts;
+}
+
+/// Finishes every video, even after one that fails; throws their failures in one line.
+void finishVideos(std::vector<View>& views)
+{
     std::string failure;
     for (View& view : views)
         try
@@ -817,24 +839,74 @@ int run(const cv::CommandLineParser& parser)
         }
     if (!failure.empty())
         throw std::runtime_error(failure);
+}
 
+/// Prints what a video run wrote (on stderr after an interrupt) and returns the exit status.
+int reportVideos(const std::vector<View>& views, const FrameCounts& counts, int frameCount)
+{
     std::string outputs;
     for (const View& view : views)
         outputs += (outputs.empty() ? "" : ", ") + view.output;
     if (gInterrupted)
     {
-        std::fprintf(stderr, "omnipara_unwarp: interrupted after %d frames; %s closed\n", written,
-                     outputs.c_str());
+        std::fprintf(stderr, "omnipara_unwarp: interrupted after %d frames; %s closed\n",
+                     counts.written, outputs.c_str());
         return 130;
     }
+    const int written = counts.written, skipped = counts.skipped;
     std::printf("%d frames written to %s", written, outputs.c_str());
     if (skipped > 0)
         std::printf("; skipped %d frame%s that failed to decode", skipped, skipped == 1 ? "" : "s");
-    if (input.frameCount > 0 && written + skipped < input.frameCount)
+    if (frameCount > 0 && written + skipped < frameCount)
         std::printf("; the input ended after %d of the %d frames it announces", written + skipped,
-                    input.frameCount);
+                    frameCount);
     std::printf("\n");
     return 0;
+}
+
+/// Unwarps a video, a sequence or a device through every view into the views' videos.
+int unwarpVideo(std::vector<View>& views, Input& input, cv::Size srcSize, int srcType)
+{
+    const bool color = input.first.channels() != 1;
+    for (View& view : views)
+        view.writer = std::make_unique<VideoOutput>(view.output, input.fps, view.spec.size, color);
+    Progress progress(input.frameCount);
+    const FrameCounts counts = unwarpFrames(views, input, srcSize, srcType, progress);
+    // An interrupted run keeps its frames at the outputs: the user chose to stop.
+    progress.finish();
+    finishVideos(views);
+    return reportVideos(views, counts, input.frameCount);
+}
+
+int run(const cv::CommandLineParser& parser)
+{
+    std::signal(SIGINT, onInterrupt);
+    const Options options = readOptions(parser);
+    std::vector<View> views;
+    for (const ViewSpec& spec : viewSpecs())
+        views.push_back({spec, "", nullptr, nullptr, cv::Mat()});
+    Camera camera;
+    op::readCameraFile(options.cameraPath, camera.K, camera.D, camera.xi, camera.size);
+
+    Input input;
+    if (!options.inputName.empty())
+        openInputForCamera(options.inputName, camera, input);
+    const cv::Size srcSize = options.inputName.empty() ? camera.size : input.first.size();
+    if (!options.ffmpegPrefix.empty() && srcSize.empty())
+        throw std::runtime_error("--save-ffmpeg-maps needs the image size: from --input or the "
+                                 "camera file's image_width and image_height");
+    if (!options.outputPath.empty())
+        assignOutputs(views, options.outputPath, input.still);
+    const int srcType = input.first.empty() ? CV_8UC3 : input.first.type();
+    prepareViews(views, options, camera, srcSize, srcType);
+    if (options.outputPath.empty())
+    {
+        std::printf("maps of %zu view%s written\n", views.size(), views.size() == 1 ? "" : "s");
+        return 0;
+    }
+    if (input.still)
+        return unwarpImage(views, input.first);
+    return unwarpVideo(views, input, srcSize, srcType);
 }
 
 }  // namespace
