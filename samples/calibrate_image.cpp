@@ -114,22 +114,8 @@ bool marksTheOutsideOfADisc(const cv::Mat& usable)
            usable.at<uchar>(h, w) && !usable.at<uchar>(h / 2, w / 2);
 }
 
-}  // namespace
-
-cv::Mat readMask(const std::string& path, cv::Size size, bool invert)
-{
-    cv::Mat mask = readImage(path, cv::IMREAD_GRAYSCALE);
-    if (mask.size() != size)
-        throw std::runtime_error(path + ": the mask is " + sizeText(mask.size()) +
-                                 ", the images are " + sizeText(size));
-    cv::Mat usable = invert ? (mask == 0) : (mask != 0);
-    if (cv::countNonZero(usable) == 0)
-        throw std::runtime_error(path + ": the mask marks no pixel as usable" +
-                                 std::string(invert ? "" : " (nonzero = usable; see --invert-mask)"));
-    return usable;
-}
-
-ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
+/// Throws one line for options that --image cannot work with.
+void checkImageOptions(const ImageCalibrationOptions& options)
 {
     if (options.images.empty())
         throw std::runtime_error("no --image given");
@@ -141,71 +127,79 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
         throw std::runtime_error("--method=mirror-boundary needs --fov=DEG, the field of view in (0, 360)");
     if (options.passes < 1 || options.passes > 2)
         throw std::runtime_error("--passes must be 1 or 2");
+}
 
-    ImageCalibrationResult result;
+/// The pictures in grey, all of one size, with an empty PictureResult for each.
+std::vector<cv::Mat> readPictures(const std::vector<std::string>& paths,
+                                  std::vector<PictureResult>& pictures)
+{
     std::vector<cv::Mat> greys;
-    for (const std::string& path : options.images)
+    for (const std::string& path : paths)
     {
         greys.push_back(readImage(path, cv::IMREAD_GRAYSCALE));
         if (greys.size() > 1 && greys.back().size() != greys.front().size())
             throw std::runtime_error(path + " is " + sizeText(greys.back().size()) + ", " +
-                                     options.images.front() + " is " + sizeText(greys.front().size()) +
+                                     paths.front() + " is " + sizeText(greys.front().size()) +
                                      ": the pictures of one camera have one size");
         PictureResult p;
         p.path = path;
-        result.pictures.push_back(p);
+        pictures.push_back(p);
     }
-    result.imageSize = greys.front().size();
-    const cv::Mat mask = options.mask.empty() ? cv::Mat()
-                                              : readMask(options.mask, result.imageSize, options.invertMask);
+    return greys;
+}
 
-    if (boundary)
+/// The mirror-boundary baseline: one rim per picture and the camera it gives with the field of
+/// view; with several pictures, their mean and the spread of the estimates (f, cx, cy).
+void calibrateByMirrorBoundary(const std::vector<cv::Mat>& greys, const cv::Mat& mask,
+                               const ImageCalibrationOptions& options, ImageCalibrationResult& result)
+{
+    std::vector<cv::Vec3d> params;  // f, cx, cy
+    cv::Vec3d sum(0, 0, 0);
+    for (size_t i = 0; i < greys.size(); ++i)
     {
-        // One rim per picture; with several, their mean and the spread of the estimates.
-        std::vector<cv::Vec3d> params;  // f, cx, cy
-        cv::Vec3d sum(0, 0, 0);
-        for (size_t i = 0; i < greys.size(); ++i)
+        cv::Vec3d rim;
+        try
         {
-            cv::Vec3d rim;
-            try
-            {
-                rim = op::detectMirrorBoundary(greys[i], mask);
-            }
-            catch (const cv::Exception& e)
-            {
-                throw std::runtime_error(options.images[i] + ": " + e.err);
-            }
-            result.pictures[i].rim = rim;
-            double f, aspect, skew;
-            cv::Point2d c;
-            op::decomposeCameraMatrix(op::calibrateFromMirrorBoundary(rim, options.fov), f, c, aspect, skew);
-            params.emplace_back(f, c.x, c.y);
-            sum += params.back();
+            rim = op::detectMirrorBoundary(greys[i], mask);
         }
-        const cv::Vec3d mean = sum / static_cast<double>(params.size());
-        result.K = op::composeCameraMatrix(mean[0], cv::Point2d(mean[1], mean[2]));
-        if (params.size() > 1)
+        catch (const cv::Exception& e)
         {
-            result.stdDeviations = cv::Mat::zeros(5, 1, CV_64F);
-            for (const cv::Vec3d& p : params)
-                for (int j = 0; j < 3; ++j)
-                    result.stdDeviations.at<double>(j) += (p[j] - mean[j]) * (p[j] - mean[j]);
-            for (int j = 0; j < 3; ++j)
-                result.stdDeviations.at<double>(j) =
-                        std::sqrt(result.stdDeviations.at<double>(j) / (params.size() - 1));
+            throw std::runtime_error(options.images[i] + ": " + e.err);
         }
-        return result;
+        result.pictures[i].rim = rim;
+        double f, aspect, skew;
+        cv::Point2d c;
+        op::decomposeCameraMatrix(op::calibrateFromMirrorBoundary(rim, options.fov), f, c, aspect, skew);
+        params.emplace_back(f, c.x, c.y);
+        sum += params.back();
     }
+    const cv::Vec3d mean = sum / static_cast<double>(params.size());
+    result.K = op::composeCameraMatrix(mean[0], cv::Point2d(mean[1], mean[2]));
+    if (params.size() > 1)
+    {
+        result.stdDeviations = cv::Mat::zeros(5, 1, CV_64F);
+        for (const cv::Vec3d& p : params)
+            for (int j = 0; j < 3; ++j)
+                result.stdDeviations.at<double>(j) += (p[j] - mean[j]) * (p[j] - mean[j]);
+        for (int j = 0; j < 3; ++j)
+            result.stdDeviations.at<double>(j) =
+                    std::sqrt(result.stdDeviations.at<double>(j) / (params.size() - 1));
+    }
+}
 
+/// calibrateFromPictures on the pictures; its failure in one line, with a hint when the mask
+/// looks inverted.
+op::PictureCalibration calibrateFromLineImages(const std::vector<cv::Mat>& greys, const cv::Mat& mask,
+                                               const ImageCalibrationOptions& options)
+{
     op::PictureCalibrationParams params;
     params.flags = options.flags;
     params.passes = options.passes;
     params.detector = options.detector;
     params.progress = options.progress;
-    op::PictureCalibration calibration;
     try
     {
-        calibration = op::calibrateFromPictures(greys, mask, params);
+        return op::calibrateFromPictures(greys, mask, params);
     }
     catch (const cv::Exception& e)
     {
@@ -215,6 +209,11 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
                    (options.invertMask ? "drop --invert-mask?" : "is it inverted (--invert-mask)?");
         throw std::runtime_error(e.err + hint);
     }
+}
+
+/// Copies the camera and, picture by picture, its line images and what they gave.
+void takeCalibration(const op::PictureCalibration& calibration, ImageCalibrationResult& result)
+{
     result.K = calibration.K;
     result.D = calibration.D;
     result.xi = calibration.xi;
@@ -234,14 +233,15 @@ ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
         result.pictures[i].rayDistance = calibration.pictureRayDistance[i];
         result.pictures[i].rayDeviation = calibration.pictureRayDeviation[i];
     }
-    return result;
 }
 
-cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv::Matx33d& K,
-                    const cv::Mat& D, double xi, bool mirrorBoundary, int width)
+// The overlay's colours (BGR).
+const cv::Scalar kKeptColour(0, 230, 0), kRejectedColour(0, 0, 255), kFitColour(0, 230, 255),
+        kHorizonColour(255, 230, 0), kRimColour(255, 0, 255);
+
+/// The picture in grey, scaled by `scale` and dimmed, in BGR: the drawing stands out on it.
+cv::Mat dimmedCanvas(const cv::Mat& image, double scale)
 {
-    const double scale = width > 0 ? static_cast<double>(width) / image.cols : 1.0;
-    // Grey and dimmed, so that the drawing stands out.
     cv::Mat grey, canvas;
     if (image.channels() == 1)
         grey = image;
@@ -251,12 +251,12 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
     if (scale != 1.0)
         cv::resize(canvas, canvas, cv::Size(), scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
     canvas.convertTo(canvas, -1, 0.6, 0);
-    const int thick = std::max(1, static_cast<int>(std::lround(canvas.cols / 800.0)));
-    const cv::Scalar green(0, 230, 0), red(0, 0, 255), yellow(0, 230, 255), cyan(255, 230, 0),
-            magenta(255, 0, 255);
+    return canvas;
+}
 
-    // The fitted line images, within the disc that the detected points and the horizon span
-    // (whole circles would cross the picture many times over).
+/// The radius around the mirror center that the detected points and the horizon (2f) span.
+double lineImagesReach(const PictureResult& picture, const cv::Matx33d& K)
+{
     double reach = 2 * std::sqrt(K(0, 0) * K(1, 1)) / 2;
     for (const cv::Mat& l : picture.lines)
     {
@@ -265,6 +265,15 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
         for (int k = 0; k < p64.rows; ++k)
             reach = std::max(reach, cv::norm(p64.at<cv::Point2d>(k) - cv::Point2d(K(0, 2), K(1, 2))));
     }
+    return reach;
+}
+
+/// The line images fitted to the kept sets, half transparent, within the disc that the points
+/// and the horizon span (whole circles would cross the picture many times over).
+void drawFits(cv::Mat& canvas, const PictureResult& picture, const cv::Matx33d& K,
+              const cv::Mat& D, double xi, double scale)
+{
+    const double reach = lineImagesReach(picture, K);
     cv::Mat fits = canvas.clone();
     for (size_t i = 0; i < picture.lines.size(); ++i)
         if (picture.inlier.empty() || picture.inlier[i])
@@ -278,9 +287,14 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
             {
                 continue;  // a set that the camera does not back-project has no fit to draw
             }
-            drawRays(fits, greatCircle(normal), K, D, xi, scale, yellow, 1, 1.03 * reach);
+            drawRays(fits, greatCircle(normal), K, D, xi, scale, kFitColour, 1, 1.03 * reach);
         }
-    cv::addWeighted(canvas, 0.45, fits, 0.55, 0, canvas);  // the fits half transparent
+    cv::addWeighted(canvas, 0.45, fits, 0.55, 0, canvas);
+}
+
+/// The detected points: kept green, rejected red.
+void drawDetectedPoints(cv::Mat& canvas, const PictureResult& picture, double scale, int thick)
+{
     for (size_t i = 0; i < picture.lines.size(); ++i)
     {
         const bool kept = picture.inlier.empty() || picture.inlier[i];
@@ -291,25 +305,37 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
         {
             const cv::Point2d p = p64.at<cv::Point2d>(k) * scale;
             cv::circle(canvas, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
-                       thick, kept ? green : red, -1, cv::LINE_8);
+                       thick, kept ? kKeptColour : kRejectedColour, -1, cv::LINE_8);
         }
     }
-    if (mirrorBoundary)
-    {
-        const cv::Vec3d rim = picture.rim;
-        cv::circle(canvas, cv::Point(static_cast<int>(std::lround(rim[0] * scale * 16)),
-                                     static_cast<int>(std::lround(rim[1] * scale * 16))),
-                   static_cast<int>(std::lround(rim[2] * scale * 16)), magenta, thick + 1, cv::LINE_AA, 4);
-    }
-    // The horizon (the plane z = 0, radius 2f) and the mirror center.
-    drawRays(canvas, greatCircle(cv::Vec3d(0, 0, 1)), K, D, xi, scale, cyan, thick + 1);
+}
+
+/// The mirror's rim (cx, cy, r) that the mirror-boundary baseline found.
+void drawRim(cv::Mat& canvas, const cv::Vec3d& rim, double scale, int thick)
+{
+    cv::circle(canvas, cv::Point(static_cast<int>(std::lround(rim[0] * scale * 16)),
+                                 static_cast<int>(std::lround(rim[1] * scale * 16))),
+               static_cast<int>(std::lround(rim[2] * scale * 16)), kRimColour, thick + 1, cv::LINE_AA, 4);
+}
+
+/// The horizon (the plane z = 0, radius 2f) and a cross at the mirror center.
+void drawHorizonAndCenter(cv::Mat& canvas, const cv::Matx33d& K, const cv::Mat& D, double xi,
+                          double scale, int thick)
+{
+    drawRays(canvas, greatCircle(cv::Vec3d(0, 0, 1)), K, D, xi, scale, kHorizonColour, thick + 1);
     const cv::Point2d c(K(0, 2) * scale, K(1, 2) * scale);
     const int arm = 6 * thick + 4;
     cv::line(canvas, cv::Point(static_cast<int>(c.x) - arm, static_cast<int>(c.y)),
-             cv::Point(static_cast<int>(c.x) + arm, static_cast<int>(c.y)), cyan, thick + 1, cv::LINE_AA);
+             cv::Point(static_cast<int>(c.x) + arm, static_cast<int>(c.y)), kHorizonColour, thick + 1,
+             cv::LINE_AA);
     cv::line(canvas, cv::Point(static_cast<int>(c.x), static_cast<int>(c.y) - arm),
-             cv::Point(static_cast<int>(c.x), static_cast<int>(c.y) + arm), cyan, thick + 1, cv::LINE_AA);
+             cv::Point(static_cast<int>(c.x), static_cast<int>(c.y) + arm), kHorizonColour, thick + 1,
+             cv::LINE_AA);
+}
 
+/// The legend in the top-left corner: what each colour shows.
+void drawLegend(cv::Mat& canvas, const PictureResult& picture, bool mirrorBoundary)
+{
     const double fontScale = std::max(0.35, canvas.cols / 1600.0);
     const std::string legend = mirrorBoundary
             ? "rim (magenta), center and 2f horizon (cyan)"
@@ -318,6 +344,50 @@ cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv
                       " (red), fits (yellow), center, 2f (cyan)";
     cv::putText(canvas, legend, cv::Point(8, static_cast<int>(20 * fontScale / 0.5)),
                 cv::FONT_HERSHEY_SIMPLEX, fontScale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+cv::Mat readMask(const std::string& path, cv::Size size, bool invert)
+{
+    cv::Mat mask = readImage(path, cv::IMREAD_GRAYSCALE);
+    if (mask.size() != size)
+        throw std::runtime_error(path + ": the mask is " + sizeText(mask.size()) +
+                                 ", the images are " + sizeText(size));
+    cv::Mat usable = invert ? (mask == 0) : (mask != 0);
+    if (cv::countNonZero(usable) == 0)
+        throw std::runtime_error(path + ": the mask marks no pixel as usable" +
+                                 std::string(invert ? "" : " (nonzero = usable; see --invert-mask)"));
+    return usable;
+}
+
+ImageCalibrationResult calibrateImages(const ImageCalibrationOptions& options)
+{
+    checkImageOptions(options);
+    ImageCalibrationResult result;
+    const std::vector<cv::Mat> greys = readPictures(options.images, result.pictures);
+    result.imageSize = greys.front().size();
+    const cv::Mat mask = options.mask.empty() ? cv::Mat()
+                                              : readMask(options.mask, result.imageSize, options.invertMask);
+    if (options.method == "mirror-boundary")
+        calibrateByMirrorBoundary(greys, mask, options, result);
+    else
+        takeCalibration(calibrateFromLineImages(greys, mask, options), result);
+    return result;
+}
+
+cv::Mat drawOverlay(const cv::Mat& image, const PictureResult& picture, const cv::Matx33d& K,
+                    const cv::Mat& D, double xi, bool mirrorBoundary, int width)
+{
+    const double scale = width > 0 ? static_cast<double>(width) / image.cols : 1.0;
+    cv::Mat canvas = dimmedCanvas(image, scale);
+    const int thick = std::max(1, static_cast<int>(std::lround(canvas.cols / 800.0)));
+    drawFits(canvas, picture, K, D, xi, scale);
+    drawDetectedPoints(canvas, picture, scale, thick);
+    if (mirrorBoundary)
+        drawRim(canvas, picture.rim, scale, thick);
+    drawHorizonAndCenter(canvas, K, D, xi, scale, thick);
+    drawLegend(canvas, picture, mirrorBoundary);
     return canvas;
 }
 
