@@ -12,7 +12,9 @@
 // and docs/unwarping.md. A view with yaw_rate turns about the mirror axis by that many degrees per
 // second of the input: its Unwarper is made by Unwarper::createView and re-aimed with
 // setRotation before every frame. A view that does not turn remaps through a table made once
-// from initUnwarpMaps' maps (Unwarper::create), the same maps that --save-maps writes.
+// from initUnwarpMaps' maps (Unwarper::create), the same maps that --save-maps writes. A video
+// is decoded, unwarped and encoded in three threads at once, a few frames apart
+// (frame_pipeline.hpp).
 //
 // With one view the output is PATH; with several, view i of kind K goes to PATH's stem + "_i_K"
 // + its extension (out.avi: out_0_perspective.avi, out_1_panorama.avi), and so do the files of
@@ -31,6 +33,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -42,6 +45,7 @@
 #include <opencv2/omnipara.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "frame_pipeline.hpp"
 #include "sample_utils.hpp"
 
 namespace {
@@ -752,15 +756,24 @@ struct FrameCounts
     int written = 0, skipped = 0;
 };
 
-/// Aims the views that turn at time t, then unwarps the frame through every view and writes it.
-void writeFrame(std::vector<View>& views, const cv::Mat& frame, double t)
+/// A frame of the input and its position (skipped frames included), which sets its time.
+struct InputFrame
 {
-    for (View& view : views)
+    cv::Mat image;
+    int index = 0;
+};
+
+/// Aims the views that turn at time t, then unwarps the frame through every view, one image
+/// each in `out`.
+void unwarpFrame(std::vector<View>& views, const cv::Mat& frame, double t, std::vector<cv::Mat>& out)
+{
+    out.resize(views.size());
+    for (size_t v = 0; v < views.size(); ++v)
     {
-        if (view.spec.yawRate != 0)
-            view.unwarper->setRotation(viewGeometry(view.spec, view.spec.yaw + view.spec.yawRate * t).R);
-        view.unwarper->apply(frame, view.frame);
-        view.writer->write(view.frame);
+        const ViewSpec& spec = views[v].spec;
+        if (spec.yawRate != 0)
+            views[v].unwarper->setRotation(viewGeometry(spec, spec.yaw + spec.yawRate * t).R);
+        views[v].unwarper->apply(frame, out[v]);
     }
 }
 
@@ -777,8 +790,9 @@ int readNextFrame(cv::VideoCapture& capture, cv::Mat& frame)
     return failures;
 }
 
-/// Unwarps every frame of the input, from its first, until it ends or the user interrupts. A
-/// failure half-way closes every video and keeps the frames written so far.
+/// Unwarps every frame of the input, from its first, until it ends or the user interrupts:
+/// decoding, unwarping and encoding overlap (frame_pipeline.hpp). A failure half-way closes
+/// every video and keeps the frames written so far.
 FrameCounts unwarpFrames(std::vector<View>& views, Input& input, cv::Size srcSize, int srcType,
                          Progress& progress)
 {
@@ -790,28 +804,43 @@ FrameCounts unwarpFrames(std::vector<View>& views, Input& input, cv::Size srcSiz
         return std::runtime_error(message + kept);
     };
     FrameCounts counts;
-    // index: the input frame's position (skipped frames included), which sets its time.
-    int index = 0;
+    bool first = true;
+    int nextIndex = 0;  // of the frame that the next read returns, if it decodes
+    const std::function<bool(InputFrame&)> read = [&](InputFrame& in) {
+        if (gInterrupted)
+            return false;
+        if (first)
+        {
+            first = false;
+            in.image = input.first;
+        }
+        else
+        {
+            const int failures = readNextFrame(input.capture, in.image);
+            if (failures < 0)
+                return false;
+            counts.skipped += failures;
+            nextIndex += failures;
+        }
+        in.index = nextIndex++;
+        return true;
+    };
+    const std::function<void(const InputFrame&, std::vector<cv::Mat>&)> unwarp =
+            [&](const InputFrame& in, std::vector<cv::Mat>& out) {
+                if (in.image.size() != srcSize || in.image.type() != srcType)
+                    throw std::runtime_error(input.name + ": frame " + std::to_string(in.index) +
+                                             " changes the size or type of the frames");
+                unwarpFrame(views, in.image, in.index / input.fps, out);
+            };
+    const std::function<void(const std::vector<cv::Mat>&)> write = [&](const std::vector<cv::Mat>& out) {
+        for (size_t v = 0; v < views.size(); ++v)
+            views[v].writer->write(out[v]);
+        ++counts.written;
+        progress.update(counts.written);
+    };
     try
     {
-        cv::Mat frame = input.first;
-        bool ended = false;
-        while (!ended && !gInterrupted)
-        {
-            if (frame.size() != srcSize || frame.type() != srcType)
-                throw std::runtime_error(input.name + ": frame " + std::to_string(index) +
-                                         " changes the size or type of the frames");
-            writeFrame(views, frame, index / input.fps);
-            ++counts.written;
-            progress.update(counts.written);
-            const int failures = readNextFrame(input.capture, frame);
-            ended = failures < 0;
-            if (!ended)
-            {
-                counts.skipped += failures;
-                index += failures + 1;
-            }
-        }
+        omnipara_samples::runFramePipeline(read, unwarp, write);
     }
     catch (const cv::Exception& e)
     {
