@@ -213,9 +213,9 @@ FileNode nodeOf(const FileStorage& fs, const String& filename, const char* name,
     return a.isNone() ? b : a;
 }
 
-/// Reads a whole camera file: K (validated; `k` as the file gives it, CV_64F), the distortion
-/// and xi (the ideal values when their keys are absent) and the image size.
-detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
+/// Opens a camera file for reading into `fs`, refusing a directory, an empty file, a file
+/// that cv::FileStorage would misread and one that is no map of keys, each with its reason.
+void openCameraFile(const String& filename, FileStorage& fs)
 {
     // cv::FileStorage says only "buf" of an empty file or a directory.
     std::error_code ec;
@@ -228,7 +228,6 @@ detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
     if (!hazard.empty())
         CV_Error(Error::StsParseError, "cannot parse camera file " + filename +
                                        " as YAML, JSON or XML: " + hazard);
-    FileStorage fs;
     try
     {
         fs.open(filename, FileStorage::READ);
@@ -249,11 +248,21 @@ detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
     if (!fs.root().isMap())
         refuse(filename, "expected a map of keys (camera_model, camera_matrix, ...) at the top "
                          "level");
-    // Without camera_model the file is cv::omnidir's (K, D and xi of a catadioptric camera).
+}
+
+/// Refuses a camera_model other than ours; without camera_model the file is cv::omnidir's
+/// (K, D and xi of a catadioptric camera).
+void checkCameraModel(const FileStorage& fs, const String& filename)
+{
     const FileNode model = fs["camera_model"];
     if (!model.isNone() && (!model.isString() || model.string() != kCameraModel))
         refuse(filename, "says camera_model: " + (model.isString() ? model.string() : "(not a string)") +
                                  "; expected paracatadioptric, or no camera_model (a cv::omnidir camera)");
+}
+
+/// K (`camera_matrix` or `K`) into `k` as CV_64F, and the ideal camera it describes, validated.
+detail::Intrinsics readCameraMatrix(const FileStorage& fs, const String& filename, Mat& k)
+{
     const FileNode kNode = nodeOf(fs, filename, "camera_matrix", "K");
     if (kNode.isNone())
         refuse(filename, "has no camera matrix: expected `camera_matrix` or `K`, a 3x3 matrix "
@@ -264,68 +273,88 @@ detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
     if (k.rows != 3 || k.cols != 3)
         refuse(filename, cv::format("expected a 3x3 %s, got %dx%d", kKey, k.rows, k.cols));
     // Validates the form of K and gives a message that names what is wrong.
-    detail::Intrinsics in =
-            detail::Intrinsics::fromCameraMatrix(k, "readCameraFile: camera file " + filename);
+    return detail::Intrinsics::fromCameraMatrix(k, "readCameraFile: camera file " + filename);
+}
 
-    // xi: a number, or a 1x1 matrix (as cv::omnidir::calibrate returns it), finite and >= 0;
-    // 1 when absent.
+/// xi: a number, or a 1x1 matrix (as cv::omnidir::calibrate returns it), finite and >= 0;
+/// `xi` is left as it is when the key is absent.
+void readXi(const FileStorage& fs, const String& filename, double& xi)
+{
     const FileNode xiNode = fs["xi"];
-    if (!xiNode.isNone())
+    if (xiNode.isNone())
+        return;
+    double value = readNumber(xiNode);
+    if (xiNode.isMap())
     {
-        double xi = readNumber(xiNode);
-        if (xiNode.isMap())
-        {
-            const Mat m = readMatrix(xiNode, filename, "xi");
-            if (m.total() != 1)
-                refuse(filename, cv::format("`xi` must be a number or a 1x1 matrix, got %dx%d",
-                                            m.rows, m.cols));
-            xi = m.at<double>(0);
-        }
-        if (!(xi >= 0) || !std::isfinite(xi))
-            refuse(filename, xiNode.isInt() || xiNode.isReal() || xiNode.isMap()
-                                     ? cv::format("`xi` must be finite and >= 0, got %g", xi)
-                                     : std::string("`xi` must be a number or a 1x1 matrix"));
-        in.xi = xi;
+        const Mat m = readMatrix(xiNode, filename, "xi");
+        if (m.total() != 1)
+            refuse(filename, cv::format("`xi` must be a number or a 1x1 matrix, got %dx%d",
+                                        m.rows, m.cols));
+        value = m.at<double>(0);
     }
-    // distortion_coefficients (or D): a matrix (as FileStorage writes a cv::Mat) or a sequence
-    // of the 4 finite values k1, k2, p1, p2; none when absent.
+    if (!(value >= 0) || !std::isfinite(value))
+        refuse(filename, xiNode.isInt() || xiNode.isReal() || xiNode.isMap()
+                                 ? cv::format("`xi` must be finite and >= 0, got %g", value)
+                                 : std::string("`xi` must be a number or a 1x1 matrix"));
+    xi = value;
+}
+
+/// distortion_coefficients (or D): a matrix (as FileStorage writes a cv::Mat) or a sequence
+/// of the 4 finite values k1, k2, p1, p2; `distortion` is left as it is when absent.
+void readDistortion(const FileStorage& fs, const String& filename, Eigen::Vector4d& distortion)
+{
     const FileNode dNode = nodeOf(fs, filename, "distortion_coefficients", "D");
     const char* const dKey = fs["distortion_coefficients"].isNone() ? "D" : "distortion_coefficients";
-    if (!dNode.isNone())
+    if (dNode.isNone())
+        return;
+    std::vector<double> values;
+    if (dNode.isSeq())
     {
-        std::vector<double> values;
-        if (dNode.isSeq())
-        {
-            for (const FileNode& v : dNode)
-                values.push_back(readNumber(v));
-        }
-        else
-        {
-            const Mat d = readMatrix(dNode, filename, dKey);
-            values.assign(d.begin<double>(), d.end<double>());
-        }
-        if (values.size() != 4)
-            refuse(filename, cv::format("`%s` must hold 4 values, cv::omnidir's (k1, k2, p1, "
-                                        "p2), got %zu (a camera of another model?)", dKey,
-                                        values.size()));
-        for (int i = 0; i < 4; ++i)
-        {
-            if (!std::isfinite(values[i]))
-                refuse(filename, cv::format("`%s` must hold 4 finite numbers (k1, k2, p1, "
-                                            "p2); it has NaN, Inf or a value that is not a "
-                                            "number", dKey));
-            in.distortion[i] = values[i];
-        }
+        for (const FileNode& v : dNode)
+            values.push_back(readNumber(v));
     }
+    else
+    {
+        const Mat d = readMatrix(dNode, filename, dKey);
+        values.assign(d.begin<double>(), d.end<double>());
+    }
+    if (values.size() != 4)
+        refuse(filename, cv::format("`%s` must hold 4 values, cv::omnidir's (k1, k2, p1, "
+                                    "p2), got %zu (a camera of another model?)", dKey,
+                                    values.size()));
+    for (int i = 0; i < 4; ++i)
+    {
+        if (!std::isfinite(values[i]))
+            refuse(filename, cv::format("`%s` must hold 4 finite numbers (k1, k2, p1, "
+                                        "p2); it has NaN, Inf or a value that is not a "
+                                        "number", dKey));
+        distortion[i] = values[i];
+    }
+}
 
-    imageSize = Size();
+/// image_width and image_height, positive integers, both or neither (an empty size).
+Size readImageSize(const FileStorage& fs, const String& filename)
+{
     const FileNode w = fs["image_width"], h = fs["image_height"];
     if (w.isNone() && h.isNone())
-        return in;
+        return Size();
     if (!w.isInt() || !h.isInt() || static_cast<int>(w) < 1 || static_cast<int>(h) < 1)
         refuse(filename, "expected image_width and image_height to be positive integers, "
                          "both or neither");
-    imageSize = Size(static_cast<int>(w), static_cast<int>(h));
+    return Size(static_cast<int>(w), static_cast<int>(h));
+}
+
+/// Reads a whole camera file: K (validated; `k` as the file gives it, CV_64F), the distortion
+/// and xi (the ideal values when their keys are absent) and the image size.
+detail::Intrinsics readCamera(const String& filename, Mat& k, Size& imageSize)
+{
+    FileStorage fs;
+    openCameraFile(filename, fs);
+    checkCameraModel(fs, filename);
+    detail::Intrinsics in = readCameraMatrix(fs, filename, k);
+    readXi(fs, filename, in.xi);
+    readDistortion(fs, filename, in.distortion);
+    imageSize = readImageSize(fs, filename);
     return in;
 }
 
