@@ -48,11 +48,34 @@ void writeStdDeviations(const detail::Covariance& covariance, int count, OutputA
     deviations.copyTo(out);
 }
 
-/// Both overloads of calibrateParacatadioptric; `distorted` says which, and with it D and xi
-/// are the guess's. Returns the RMS and the camera.
-double calibrate(InputArrayOfArrays lineImagePoints, InputOutputArray K, InputArray D, double xi,
-                 bool distorted, int flags, TermCriteria criteria, OutputArray stdDeviations,
-                 OutputArray perLineErrors, OutputArray inlierMask, detail::Intrinsics& camera)
+/// The camera arguments of one overload of calibrateParacatadioptric: K, and for the overload
+/// with them (`distorted`) D and xi, the guess's, which it estimates and returns.
+struct CameraArguments
+{
+    /// The overload without D and xi: the ideal model.
+    static CameraArguments ideal(InputOutputArray K) { return {K, noArray(), 1.0, false}; }
+    /// The overload with D and xi.
+    static CameraArguments distortedModel(InputOutputArray K, InputArray D, double xi)
+    {
+        return {K, D, xi, true};
+    }
+
+    InputOutputArray K;
+    InputArray D;
+    double xi;
+    bool distorted;
+};
+
+/// The optional outputs of calibrateParacatadioptric.
+struct OptionalOutputs
+{
+    OutputArray stdDeviations;
+    OutputArray perLineErrors;
+    OutputArray inlierMask;
+};
+
+/// Refuses unknown flags and the combinations of flags that cannot be estimated.
+void checkFlags(int flags, bool distorted)
 {
     if (flags & ~kKnownFlags)
         CV_Error(Error::StsBadFlag, cv::format("calibrateParacatadioptric: unknown flags 0x%x",
@@ -69,51 +92,131 @@ double calibrate(InputArrayOfArrays lineImagePoints, InputOutputArray K, InputAr
                                     "together with the radial distortion (a change of xi is one "
                                     "of f and k1): use CALIB_ESTIMATE_XI or "
                                     "CALIB_RADIAL_DISTORTION, not both");
-    const bool refine = !(flags & CALIB_CLOSED_FORM);
-    if (!refine && (flags & kExtendedFlags))
+    if ((flags & CALIB_CLOSED_FORM) && (flags & kExtendedFlags))
         CV_Error(Error::StsBadFlag, "calibrateParacatadioptric: CALIB_CLOSED_FORM is the ideal "
                                     "model's: it cannot estimate xi or the distortion");
-    // The deviations come from the refinement. Without it the output is left empty rather
-    // than refused: OpenCV's Python bindings pass a Mat for every output, so needed() is true
-    // there whether the caller asked or not.
-    if (!refine && stdDeviations.needed())
-        stdDeviations.release();
-    if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
-        CV_Error(Error::StsOutOfRange, "calibrateParacatadioptric: criteria.maxCount is negative");
+}
 
+/// The closed form's options from the flags and, in `guess`, the values of xi and the
+/// distortion where they are fixed and their start where free (the ideal model's by default).
+detail::ClosedFormOptions closedFormOptions(int flags, const CameraArguments& camera,
+                                            detail::Intrinsics& guess)
+{
     detail::ClosedFormOptions options;
     options.estimateAspect = !(flags & CALIB_FIX_ASPECT_RATIO);
     options.estimateSkew = !(flags & CALIB_FIX_SKEW);
     options.paper = (flags & CALIB_PAPER_ALGEBRAIC) != 0;
-    // The values of xi and the distortion where they are fixed, and their start where free.
-    detail::Intrinsics guess;
     if (flags & CALIB_USE_INTRINSIC_GUESS)
     {
-        guess = distorted ? detail::Intrinsics::fromCamera(K, D, xi, "calibrateParacatadioptric")
-                          : detail::Intrinsics::fromCameraMatrix(K, "calibrateParacatadioptric");
+        const char* const what = "calibrateParacatadioptric";
+        guess = camera.distorted
+                        ? detail::Intrinsics::fromCamera(camera.K, camera.D, camera.xi, what)
+                        : detail::Intrinsics::fromCameraMatrix(camera.K, what);
         options.fixed.aspect = guess.aspect;
         options.fixed.skew = guess.skew;
-        if (!refine && !guess.isIdeal())
+        if ((flags & CALIB_CLOSED_FORM) && !guess.isIdeal())
             CV_Error(Error::StsBadArg, "calibrateParacatadioptric: CALIB_CLOSED_FORM is the ideal "
                                        "model's: it needs xi = 1 and D = 0 in the guess");
     }
+    return options;
+}
+
+/// Which line images to use: all of them, or with CALIB_ROBUST those that RANSAC finds
+/// consistent with the ideal model's closed form, `test` then holding the points' noise.
+std::vector<bool> usedLineImages(const std::vector<Points2d>& sets, int flags,
+                                 const detail::ClosedFormOptions& options,
+                                 detail::InlierTest& test)
+{
+    if (!(flags & CALIB_ROBUST))
+        return std::vector<bool>(sets.size(), true);
+    // A floor keeps noise-free data from asking for agreement beyond rounding.
+    test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
+    return detail::findConsistentLineImages(sets, options, test, 0x6d69727266ull);
+}
+
+/// The refinement of the free parameters from `start` over the used sets (robustly with
+/// CALIB_ROBUST); throws when the line images do not determine them.
+detail::MaskedRefinement refineCalibration(const std::vector<Points2d>& sets,
+                                           const std::vector<bool>& inliers,
+                                           const detail::Intrinsics& start, int flags,
+                                           const TermCriteria& criteria,
+                                           const detail::InlierTest& test)
+{
+    const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(flags);
+    const detail::MaskedRefinement refined =
+            (flags & CALIB_ROBUST)
+                    ? detail::refineRobustly(sets, inliers, start, free, criteria, test)
+                    : detail::refineMasked(sets, inliers, start, free, criteria);
+    if (free.extended())
+        checkResolved(refined.result.information, free, "calibrateParacatadioptric",
+                      "the line images");
+    return refined;
+}
+
+/// Writes the camera matrix to K as CV_64F, or as the type of a fixed-type K (a Matx33f),
+/// which cannot become CV_64F.
+void writeCameraMatrix(const detail::Intrinsics& intrinsics, InputOutputArray K)
+{
+    const int kType = K.fixedType() && (K.depth() == CV_32F || K.depth() == CV_64F) ? K.type()
+                                                                                    : CV_64F;
+    Mat(intrinsics.cameraMatrix()).convertTo(K, kType);
+}
+
+/// The RMS distance over the points of the used sets, from each set's RMS distance.
+double pointRms(const std::vector<Points2d>& sets, const std::vector<bool>& inliers,
+                const std::vector<double>& errors)
+{
+    double sum2 = 0;
+    size_t count = 0;
+    for (size_t i = 0; i < sets.size(); ++i)
+        if (inliers[i])
+        {
+            sum2 += errors[i] * errors[i] * sets[i].size();
+            count += sets[i].size();
+        }
+    return std::sqrt(sum2 / count);
+}
+
+/// Writes the per-line errors and the inlier mask where they are asked for.
+void writeLineOutputs(const std::vector<double>& errors, const std::vector<bool>& inliers,
+                      const OptionalOutputs& outputs)
+{
+    if (outputs.perLineErrors.needed())
+        Mat(errors, true).copyTo(outputs.perLineErrors);
+    if (outputs.inlierMask.needed())
+    {
+        const int n = static_cast<int>(inliers.size());
+        Mat mask(n, 1, CV_8U);
+        for (int i = 0; i < n; ++i)
+            mask.at<uchar>(i) = inliers[i] ? 1 : 0;
+        mask.copyTo(outputs.inlierMask);
+    }
+}
+
+/// Both overloads of calibrateParacatadioptric: the closed form on the used line images,
+/// refined unless CALIB_CLOSED_FORM. Returns the RMS and the camera.
+double calibrate(InputArrayOfArrays lineImagePoints, const CameraArguments& camera, int flags,
+                 TermCriteria criteria, const OptionalOutputs& outputs, detail::Intrinsics& result)
+{
+    checkFlags(flags, camera.distorted);
+    const bool refine = !(flags & CALIB_CLOSED_FORM);
+    // The deviations come from the refinement. Without it the output is left empty rather
+    // than refused: OpenCV's Python bindings pass a Mat for every output, so needed() is true
+    // there whether the caller asked or not.
+    if (!refine && outputs.stdDeviations.needed())
+        outputs.stdDeviations.release();
+    if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
+        CV_Error(Error::StsOutOfRange, "calibrateParacatadioptric: criteria.maxCount is negative");
+
+    detail::Intrinsics guess;
+    const detail::ClosedFormOptions options = closedFormOptions(flags, camera, guess);
     const bool affine = options.estimateAspect || options.estimateSkew;
     const std::vector<Points2d> sets = detail::readLineImageSets(
             lineImagePoints, 3, affine ? 5 : 3, false, "calibrateParacatadioptric");
-    const int n = static_cast<int>(sets.size());
-
-    // Which line images to use: all of them, or those RANSAC finds consistent (with the ideal
-    // model's closed form).
-    std::vector<bool> inliers(n, true);
     detail::InlierTest test;
-    if (flags & CALIB_ROBUST)
-    {
-        // A floor keeps noise-free data from asking for agreement beyond rounding.
-        test.sigma = std::max(detail::estimatePointNoise(sets), 1e-9);
-        inliers = detail::findConsistentLineImages(sets, options, test, 0x6d69727266ull);
-    }
-    const std::vector<Points2d> used = detail::selected(sets, inliers);
-    detail::Intrinsics intrinsics = detail::closedFormCalibration(used, options);
+    std::vector<bool> inliers = usedLineImages(sets, flags, options, test);
+    detail::Intrinsics intrinsics = detail::closedFormCalibration(detail::selected(sets, inliers),
+                                                                  options);
     intrinsics.xi = guess.xi;
     intrinsics.distortion = guess.distortion;
 
@@ -122,47 +225,24 @@ double calibrate(InputArrayOfArrays lineImagePoints, InputOutputArray K, InputAr
     std::vector<double> exact;
     if (refine)
     {
-        const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(flags);
         const detail::MaskedRefinement refined =
-                (flags & CALIB_ROBUST)
-                        ? detail::refineRobustly(sets, inliers, intrinsics, free, criteria, test)
-                        : detail::refineMasked(sets, inliers, intrinsics, free, criteria);
-        if (free.extended())
-            checkResolved(refined.result.information, free, "calibrateParacatadioptric",
-                          "the line images");
+                refineCalibration(sets, inliers, intrinsics, flags, criteria, test);
         inliers = refined.inliers;
         intrinsics = refined.bundle.intrinsics;
-        if (stdDeviations.needed())
-            writeStdDeviations(refined.result.covariance, distorted ? 10 : 5, stdDeviations);
+        if (outputs.stdDeviations.needed())
+            writeStdDeviations(refined.result.covariance, camera.distorted ? 10 : 5,
+                               outputs.stdDeviations);
         exact = detail::lineResidualRms(refined.bundle, detail::selected(sets, inliers));
     }
+    const int n = static_cast<int>(sets.size());
     std::vector<double> errors(n);
     for (int i = 0, k = 0; i < n; ++i)
         errors[i] = refine && inliers[i] ? exact[k++] : detail::lineImageRms(sets[i], intrinsics);
-    // CV_64F, or the type of a fixed-type K (a Matx33f), which cannot become CV_64F.
-    const int kType = K.fixedType() && (K.depth() == CV_32F || K.depth() == CV_64F) ? K.type()
-                                                                                    : CV_64F;
-    Mat(intrinsics.cameraMatrix()).convertTo(K, kType);
-    camera = intrinsics;
-
-    double sum2 = 0;
-    size_t count = 0;
-    for (int i = 0; i < n; ++i)
-        if (inliers[i])
-        {
-            sum2 += errors[i] * errors[i] * sets[i].size();
-            count += sets[i].size();
-        }
-    if (perLineErrors.needed())
-        Mat(errors, true).copyTo(perLineErrors);
-    if (inlierMask.needed())
-    {
-        Mat mask(n, 1, CV_8U);
-        for (int i = 0; i < n; ++i)
-            mask.at<uchar>(i) = inliers[i] ? 1 : 0;
-        mask.copyTo(inlierMask);
-    }
-    return std::sqrt(sum2 / count);
+    writeCameraMatrix(intrinsics, camera.K);
+    result = intrinsics;
+    const double rms = pointRms(sets, inliers, errors);
+    writeLineOutputs(errors, inliers, outputs);
+    return rms;
 }
 
 /// Both overloads of computeCramerRaoBound.
@@ -204,8 +284,8 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
                                  OutputArray perLineErrors, OutputArray inlierMask)
 {
     detail::Intrinsics camera;
-    return calibrate(lineImagePoints, K, noArray(), 1.0, false, flags, criteria, stdDeviations,
-                     perLineErrors, inlierMask, camera);
+    return calibrate(lineImagePoints, CameraArguments::ideal(K), flags, criteria,
+                     {stdDeviations, perLineErrors, inlierMask}, camera);
 }
 
 double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutputArray K,
@@ -222,8 +302,8 @@ double calibrateParacatadioptric(InputArrayOfArrays lineImagePoints, InputOutput
         CV_Error(Error::StsBadArg, "calibrateParacatadioptric: distortion D must be CV_32F or "
                                    "CV_64F");
     detail::Intrinsics camera;
-    const double rms = calibrate(lineImagePoints, K, D, xi, true, flags, criteria, stdDeviations,
-                                 perLineErrors, inlierMask, camera);
+    const double rms = calibrate(lineImagePoints, CameraArguments::distortedModel(K, D, xi), flags,
+                                 criteria, {stdDeviations, perLineErrors, inlierMask}, camera);
     // CV_64F, or the type of a fixed-type D (a Vec4f).
     const int dType = D.fixedType() && (D.depth() == CV_32F || D.depth() == CV_64F) ? D.depth()
                                                                                     : CV_64F;
