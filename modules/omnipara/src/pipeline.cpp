@@ -127,14 +127,19 @@ std::vector<Mat> readPictures(InputArrayOfArrays images)
     return greys;
 }
 
-/// Line images of every picture, with the camera when given; each set's picture in `owner`.
-std::vector<Points2d> detectAll(const std::vector<Mat>& greys, const Mat& mask,
-                                const detail::Intrinsics* camera,
-                                const PictureCalibrationParams& params, std::vector<int>& owner,
-                                const std::string& stage)
+/// The line images of all the pictures, and for each the index of its picture.
+struct Detections
 {
-    std::vector<Points2d> pool;
-    owner.clear();
+    std::vector<Points2d> sets;
+    std::vector<int> owner;
+};
+
+/// Line images of every picture, with the camera when given.
+Detections detectAll(const std::vector<Mat>& greys, const Mat& mask,
+                     const detail::Intrinsics* camera, const PictureCalibrationParams& params,
+                     const std::string& stage)
+{
+    Detections found;
     for (size_t i = 0; i < greys.size(); ++i)
     {
         std::vector<Mat> lines;
@@ -145,18 +150,18 @@ std::vector<Points2d> detectAll(const std::vector<Mat>& greys, const Mat& mask,
             detectLineImages(greys[i], mask, lines, noArray(), params.detector);
         for (const Mat& l : lines)
         {
-            pool.push_back(detail::readPoints2d(l, kFunction));
-            owner.push_back(static_cast<int>(i));
+            found.sets.push_back(detail::readPoints2d(l, kFunction));
+            found.owner.push_back(static_cast<int>(i));
         }
         progress(params, cv::format("%s: picture %d of %d, %d line images", stage.c_str(),
                                     static_cast<int>(i + 1), static_cast<int>(greys.size()),
                                     static_cast<int>(lines.size())));
     }
-    if (pool.size() < 3)
+    if (found.sets.size() < 3)
         CV_Error(Error::StsNoConv, cv::format("%s: only %d line images found in the pictures: the "
                                               "calibration needs at least 3", kFunction,
-                                              static_cast<int>(pool.size())));
-    return pool;
+                                              static_cast<int>(found.sets.size())));
+    return found;
 }
 
 std::vector<Mat> asMats(const std::vector<Points2d>& sets)
@@ -301,10 +306,8 @@ void checkPlausible(const detail::MaskedRefinement& refined, Size imageSize, dou
                           rayDeviation, horizon));
 }
 
-}  // namespace
-
-PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray mask,
-                                         const PictureCalibrationParams& params)
+/// Refuses flags outside the model's and a number of passes other than 1 or 2.
+void checkParams(const PictureCalibrationParams& params)
 {
     if (params.flags & ~kModelFlags)
         CV_Error(Error::StsBadFlag, cv::format("%s: flags may hold only CALIB_FIX_ASPECT_RATIO, "
@@ -319,8 +322,11 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
     if (params.passes < 1 || params.passes > 2)
         CV_Error(Error::StsOutOfRange, cv::format("%s: passes must be 1 or 2, got %d", kFunction,
                                                   params.passes));
-    const std::vector<Mat> greys = readPictures(images);
-    const Size size = greys.front().size();
+}
+
+/// The mask of the usable pixels, CV_8UC1 of the pictures' size, or empty for all of them.
+Mat readMask(InputArray mask, Size size)
+{
     Mat usable;
     if (!mask.empty())
     {
@@ -329,63 +335,91 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
             CV_Error(Error::StsBadArg, cv::format("%s: the mask must be CV_8UC1 of the pictures' "
                                                   "size %dx%d", kFunction, size.width, size.height));
     }
-    const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(params.flags);
-    // The ideal camera of a distorted model is a start: from the longest sets only.
-    const size_t idealSets = free.extended() ? kMaxStartSets : 0;
+    return usable;
+}
 
-    // Stages 1 and 2: the ideal camera.
-    std::vector<int> owner;
-    std::vector<bool> inliers;
-    std::vector<Points2d> sets = detectAll(greys, usable, nullptr, params, owner, "detection");
-    detail::Intrinsics camera = idealCalibration(sets, params.flags, idealSets, inliers);
-    if (params.checkPlausibility)
-        checkCenterAndHorizon(camera, size);
+/// One line of progress: the ideal camera and how many of the sets it kept.
+void reportIdealCamera(const PictureCalibrationParams& params, const detail::Intrinsics& camera,
+                       const std::vector<bool>& inliers)
+{
     progress(params, cv::format("ideal camera: f = %.2f, center (%.2f, %.2f), %d of %d line "
                                 "images kept", camera.f, camera.center.x(), camera.center.y(),
                                 static_cast<int>(std::count(inliers.begin(), inliers.end(), true)),
-                                static_cast<int>(sets.size())));
+                                static_cast<int>(inliers.size())));
+}
+
+/// Stages 1 and 2: the robust ideal calibration from the line images detected without a
+/// camera, then params.passes - 1 times from those detected with it. `found` and `inliers`
+/// are the last pass's.
+detail::Intrinsics idealCamera(const std::vector<Mat>& greys, const Mat& usable,
+                               const PictureCalibrationParams& params,
+                               const detail::FreeIntrinsics& free, Detections& found,
+                               std::vector<bool>& inliers)
+{
+    // The ideal camera of a distorted model is a start: from the longest sets only.
+    const size_t idealSets = free.extended() ? kMaxStartSets : 0;
+    found = detectAll(greys, usable, nullptr, params, "detection");
+    detail::Intrinsics camera = idealCalibration(found.sets, params.flags, idealSets, inliers);
+    if (params.checkPlausibility)
+        checkCenterAndHorizon(camera, greys.front().size());
+    reportIdealCamera(params, camera, inliers);
     for (int pass = 1; pass < params.passes; ++pass)
     {
-        sets = detectAll(greys, usable, &camera, params, owner,
-                         "detection with the ideal camera");
-        camera = idealCalibration(sets, params.flags, idealSets, inliers);
-        progress(params, cv::format("ideal camera: f = %.2f, center (%.2f, %.2f), %d of %d line "
-                                    "images kept", camera.f, camera.center.x(), camera.center.y(),
-                                    static_cast<int>(std::count(inliers.begin(), inliers.end(), true)),
-                                    static_cast<int>(sets.size())));
+        found = detectAll(greys, usable, &camera, params, "detection with the ideal camera");
+        camera = idealCalibration(found.sets, params.flags, idealSets, inliers);
+        reportIdealCamera(params, camera, inliers);
     }
+    return camera;
+}
 
-    // Stage 3: the free parameters from the ideal camera over the sets that it kept; for a
-    // distorted model, from there the detections with the distorted camera.
+/// The distorted camera from its first refinement: its center moved to the mirror's rim where
+/// the pictures show it, then kDistortedPasses detections with the distorted camera, each
+/// refined over all its sets. `found` is the last detection's.
+detail::MaskedRefinement distortedRefinement(const std::vector<Mat>& greys, const Mat& usable,
+                                             const PictureCalibrationParams& params,
+                                             const detail::FreeIntrinsics& free,
+                                             detail::MaskedRefinement refined, Detections& found)
+{
+    progress(params, cv::format("distorted camera from the ideal one: f = %.2f, k1 = %.4f",
+                                refined.bundle.intrinsics.f,
+                                refined.bundle.intrinsics.distortion[0]));
+    detail::Intrinsics camera = refined.bundle.intrinsics;
+    const Eigen::Vector2d rim = rimCenter(greys, usable, camera);
+    if (rim.allFinite())
+    {
+        progress(params, cv::format("the mirror's rim centered at (%.2f, %.2f): the start "
+                                    "of the center", rim.x(), rim.y()));
+        camera.center = rim;
+    }
+    for (int pass = 0; pass < kDistortedPasses; ++pass)
+    {
+        found = detectAll(greys, usable, &camera, params, "detection with the distorted camera");
+        refined = detail::refineMasked(found.sets, std::vector<bool>(found.sets.size(), true),
+                                       camera, free, kCriteria, huberThreshold(found.sets));
+        camera = refined.bundle.intrinsics;
+        progress(params, cv::format("distorted camera: f = %.2f, center (%.2f, %.2f), "
+                                    "k1 = %.4f", camera.f, camera.center.x(),
+                                    camera.center.y(), camera.distortion[0]));
+    }
+    return refined;
+}
+
+/// Stage 3: the free parameters from the ideal camera over the sets that it kept; for a
+/// distorted model, from there the detections with the distorted camera. A failure other
+/// than StsNoConv is reported as the refinement's.
+detail::MaskedRefinement refineCamera(const std::vector<Mat>& greys, const Mat& usable,
+                                      const PictureCalibrationParams& params,
+                                      const detail::FreeIntrinsics& free,
+                                      const detail::Intrinsics& ideal,
+                                      const std::vector<bool>& inliers, Detections& found)
+{
     detail::MaskedRefinement refined;
     try
     {
-        refined = detail::refineMasked(sets, inliers, camera, free, kCriteria, huberThreshold(sets));
+        refined = detail::refineMasked(found.sets, inliers, ideal, free, kCriteria,
+                                       huberThreshold(found.sets));
         if (free.extended())
-        {
-            progress(params, cv::format("distorted camera from the ideal one: f = %.2f, k1 = %.4f",
-                                        refined.bundle.intrinsics.f,
-                                        refined.bundle.intrinsics.distortion[0]));
-            camera = refined.bundle.intrinsics;
-            const Eigen::Vector2d rim = rimCenter(greys, usable, camera);
-            if (rim.allFinite())
-            {
-                progress(params, cv::format("the mirror's rim centered at (%.2f, %.2f): the start "
-                                            "of the center", rim.x(), rim.y()));
-                camera.center = rim;
-            }
-            for (int pass = 0; pass < kDistortedPasses; ++pass)
-            {
-                sets = detectAll(greys, usable, &camera, params, owner,
-                                 "detection with the distorted camera");
-                refined = detail::refineMasked(sets, std::vector<bool>(sets.size(), true), camera,
-                                               free, kCriteria, huberThreshold(sets));
-                camera = refined.bundle.intrinsics;
-                progress(params, cv::format("distorted camera: f = %.2f, center (%.2f, %.2f), "
-                                            "k1 = %.4f", camera.f, camera.center.x(),
-                                            camera.center.y(), camera.distortion[0]));
-            }
-        }
+            refined = distortedRefinement(greys, usable, params, free, refined, found);
     }
     catch (const cv::Exception& e)
     {
@@ -393,27 +427,23 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
             throw;
         CV_Error(Error::StsNoConv, cv::format("%s: the refinement failed: %s", kFunction, e.err.c_str()));
     }
-    camera = refined.bundle.intrinsics;
-    if (free.extended())
-    {
-        const std::string unresolved = detail::unresolvedCombination(refined.result.information,
-                                                                     free, 1e-12);
-        if (!unresolved.empty())
-            CV_Error(Error::StsNoConv, cv::format("%s: the line images do not determine the "
-                                                  "combination of %s", kFunction,
-                                                  unresolved.c_str()));
-    }
+    return refined;
+}
 
-    PictureCalibration result;
-    result.K = camera.cameraMatrix();
-    result.D = camera.distortionCoefficients();
-    result.xi = camera.xi;
-    result.imageSize = size;
-    Mat sd(10, 1, CV_64F);
-    for (int k = 0; k < 10; ++k)
-        sd.at<double>(k) = std::sqrt(std::max(refined.result.lineCovariance(k, k), 0.0));
-    result.stdDeviations = sd;
-    result.rayDeviation = rayDeviationOf(camera, refined.result.lineCovariance);
+/// Throws when the line images do not determine a combination of the free parameters.
+void checkResolved(const detail::MaskedRefinement& refined, const detail::FreeIntrinsics& free)
+{
+    const std::string unresolved = detail::unresolvedCombination(refined.result.information,
+                                                                 free, 1e-12);
+    if (!unresolved.empty())
+        CV_Error(Error::StsNoConv, cv::format("%s: the line images do not determine the "
+                                              "combination of %s", kFunction,
+                                              unresolved.c_str()));
+}
+
+/// The RMS distance of the kept sets' points to their refined line images.
+double pointRms(const detail::MaskedRefinement& refined, const std::vector<Points2d>& sets)
+{
     const std::vector<double> rms = detail::lineResidualRms(refined.bundle,
                                                             detail::selected(sets, refined.inliers));
     double sum2 = 0;
@@ -425,44 +455,93 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
             count += sets[i].size();
             ++k;
         }
-    result.rms = std::sqrt(sum2 / count);
-    result.lineImages = asMats(sets);
-    result.pictureOf = owner;
+    return std::sqrt(sum2 / count);
+}
+
+/// The refined camera with its deviations, its RMS and the line images it was refined from.
+PictureCalibration resultOf(const detail::MaskedRefinement& refined, const Detections& found,
+                            Size size)
+{
+    const detail::Intrinsics& camera = refined.bundle.intrinsics;
+    PictureCalibration result;
+    result.K = camera.cameraMatrix();
+    result.D = camera.distortionCoefficients();
+    result.xi = camera.xi;
+    result.imageSize = size;
+    Mat sd(10, 1, CV_64F);
+    for (int k = 0; k < 10; ++k)
+        sd.at<double>(k) = std::sqrt(std::max(refined.result.lineCovariance(k, k), 0.0));
+    result.stdDeviations = sd;
+    result.rayDeviation = rayDeviationOf(camera, refined.result.lineCovariance);
+    result.rms = pointRms(refined, found.sets);
+    result.lineImages = asMats(found.sets);
+    result.pictureOf = found.owner;
     for (bool in : refined.inliers)
         result.inliers.push_back(in ? 1 : 0);
+    return result;
+}
 
+/// Each picture alone, refined from the pooled camera over its own kept sets: how far its
+/// camera puts the rays from the pooled one's and its own deviation, NaN where its sets do
+/// not refine a camera.
+void comparePictures(size_t pictures, const Detections& found,
+                     const detail::MaskedRefinement& refined, const detail::FreeIntrinsics& free,
+                     PictureCalibration& result)
+{
+    const detail::Intrinsics& camera = refined.bundle.intrinsics;
+    const std::vector<Points2d>& sets = found.sets;
+    const double huber = huberThreshold(sets);
+    for (size_t p = 0; p < pictures; ++p)
+    {
+        std::vector<bool> own(sets.size());
+        for (size_t i = 0; i < sets.size(); ++i)
+            own[i] = refined.inliers[i] && found.owner[i] == static_cast<int>(p);
+        double distance = std::numeric_limits<double>::quiet_NaN();
+        double deviation = std::numeric_limits<double>::quiet_NaN();
+        if (std::count(own.begin(), own.end(), true) > static_cast<long>(free.indices().size()))
+        {
+            try
+            {
+                const detail::MaskedRefinement alone =
+                        detail::refineMasked(sets, own, camera, free, kCriteria, huber);
+                distance = rayDistance(alone.bundle.intrinsics, camera);
+                deviation = rayDeviationOf(alone.bundle.intrinsics, alone.result.lineCovariance);
+            }
+            catch (const cv::Exception&)
+            {
+                // Its line images alone do not refine a camera: NaN says so.
+            }
+        }
+        result.pictureRayDistance.push_back(distance);
+        result.pictureRayDeviation.push_back(deviation);
+    }
+}
+
+}  // namespace
+
+PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray mask,
+                                         const PictureCalibrationParams& params)
+{
+    checkParams(params);
+    const std::vector<Mat> greys = readPictures(images);
+    const Size size = greys.front().size();
+    const Mat usable = readMask(mask, size);
+    const detail::FreeIntrinsics free = detail::freeIntrinsicsOf(params.flags);
+
+    Detections found;
+    std::vector<bool> inliers;
+    const detail::Intrinsics ideal = idealCamera(greys, usable, params, free, found, inliers);
+    const detail::MaskedRefinement refined =
+            refineCamera(greys, usable, params, free, ideal, inliers, found);
+    if (free.extended())
+        checkResolved(refined, free);
+
+    PictureCalibration result = resultOf(refined, found, size);
     if (params.checkPlausibility)
         checkPlausible(refined, size, result.rayDeviation);
-
-    // Each picture alone, from the pooled camera, against it.
     if (greys.size() > 1)
-    {
-        const double huber = huberThreshold(sets);
-        for (size_t p = 0; p < greys.size(); ++p)
-        {
-            std::vector<bool> own(sets.size());
-            for (size_t i = 0; i < sets.size(); ++i)
-                own[i] = refined.inliers[i] && owner[i] == static_cast<int>(p);
-            double distance = std::numeric_limits<double>::quiet_NaN();
-            double deviation = std::numeric_limits<double>::quiet_NaN();
-            if (std::count(own.begin(), own.end(), true) > static_cast<long>(free.indices().size()))
-            {
-                try
-                {
-                    const detail::MaskedRefinement alone =
-                            detail::refineMasked(sets, own, camera, free, kCriteria, huber);
-                    distance = rayDistance(alone.bundle.intrinsics, camera);
-                    deviation = rayDeviationOf(alone.bundle.intrinsics, alone.result.lineCovariance);
-                }
-                catch (const cv::Exception&)
-                {
-                    // Its line images alone do not refine a camera: NaN says so.
-                }
-            }
-            result.pictureRayDistance.push_back(distance);
-            result.pictureRayDeviation.push_back(deviation);
-        }
-    }
+        comparePictures(greys.size(), found, refined, free, result);
+    const detail::Intrinsics& camera = refined.bundle.intrinsics;
     progress(params, cv::format("camera: f = %.2f, center (%.2f, %.2f), rays within %.2f px",
                                 camera.f, camera.center.x(), camera.center.y(), result.rayDeviation));
     return result;
