@@ -340,10 +340,9 @@ LineGroupingParams::LineGroupingParams() : angleTolerance(0.5), minLines(3), max
 
 namespace {
 
-int groupLineImages(InputArrayOfArrays lineImagePoints, const Intrinsics& intrinsics,
-                    OutputArray groups, OutputArray directions, const LineGroupingParams& params)
+/// Refuses grouping parameters outside their ranges.
+void checkGroupingParams(const LineGroupingParams& params)
 {
-    const char* fn = "groupParallelLineImages";
     if (!(params.angleTolerance > 0) || !(params.angleTolerance < 90))
         CV_Error(Error::StsOutOfRange, "groupParallelLineImages: params.angleTolerance must be "
                                        "in (0, 90) degrees");
@@ -352,109 +351,170 @@ int groupLineImages(InputArrayOfArrays lineImagePoints, const Intrinsics& intrin
                                        "least 3 (any two line images share a pair of points)");
     if (params.maxGroups < 0)
         CV_Error(Error::StsOutOfRange, "groupParallelLineImages: params.maxGroups is negative");
-    const std::vector<Points2d> sets = detail::readLineImageSets(lineImagePoints, 0, 2, true, fn);
-    const int L = static_cast<int>(sets.size());
-    std::vector<Vector3d> n(L);
-    for (int j = 0; j < L; ++j)
-        n[j] = detail::fitLineImage(sets[j], intrinsics);
+}
 
-    const double tol = std::sin(params.angleTolerance * CV_PI / 180);
-    std::vector<int> label(L, -1);
-    std::vector<Vector3d> dirs;
-    auto members = [&](const Vector3d& u) {
+/// Line images grouped greedily by a common direction: line image k, the unit normal n_k of
+/// its plane, is parallel to u when |n_k . u| < tol (the sine of the angle tolerance).
+class ParallelSets
+{
+public:
+    ParallelSets(const std::vector<Vector3d>& normals, double tol)
+        : n_(normals), label_(normals.size(), -1), tol_(tol)
+    {
+    }
+
+    /// The line images of no set yet that are parallel to u.
+    std::vector<int> members(const Vector3d& u) const
+    {
         std::vector<int> in;
-        for (int k = 0; k < L; ++k)
-            if (label[k] < 0 && std::abs(n[k].dot(u)) < tol)
+        for (int k = 0; k < size(); ++k)
+            if (label_[k] < 0 && std::abs(n_[k].dot(u)) < tol_)
                 in.push_back(k);
         return in;
-    };
-    while (params.maxGroups == 0 || static_cast<int>(dirs.size()) < params.maxGroups)
+    }
+
+    /// The common direction of the pair of free line images that the most free line images
+    /// share, ties going to the smaller sum of |n . u|; `count` is how many share it (0: none).
+    Vector3d mostSharedDirection(int& count) const
     {
-        // The pair whose common direction the most free line images share; ties go to the
-        // smaller sum of |n . u|.
+        const int L = size();
         int bestCount = 0;
         double bestSum = 0;
         Vector3d best;
         for (int i = 0; i < L; ++i)
         {
-            if (label[i] >= 0)
+            if (label_[i] >= 0)
                 continue;
             for (int j = i + 1; j < L; ++j)
             {
-                if (label[j] >= 0)
+                if (label_[j] >= 0)
                     continue;
-                const Vector3d c = n[i].cross(n[j]);
+                const Vector3d c = n_[i].cross(n_[j]);
                 // Nearly the same plane: the direction is noise.
-                if (c.norm() < tol)
+                if (c.norm() < tol_)
                     continue;
                 const Vector3d u = c.normalized();
-                int count = 0;
+                int shared = 0;
                 double sum = 0;
                 for (int k = 0; k < L; ++k)
                 {
-                    const double e = std::abs(n[k].dot(u));
-                    if (label[k] < 0 && e < tol)
+                    const double e = std::abs(n_[k].dot(u));
+                    if (label_[k] < 0 && e < tol_)
                     {
-                        ++count;
+                        ++shared;
                         sum += e;
                     }
                 }
-                if (count > bestCount || (count == bestCount && sum < bestSum))
+                if (shared > bestCount || (shared == bestCount && sum < bestSum))
                 {
-                    bestCount = count;
+                    bestCount = shared;
                     bestSum = sum;
                     best = u;
                 }
             }
         }
-        if (bestCount < params.minLines)
-            break;
-        // Refine the direction on its members (the axis fit) until the members settle.
-        std::vector<int> in = members(best);
+        count = bestCount;
+        return best;
+    }
+
+    /// The direction refitted on its members (the axis fit) until the members settle, for at
+    /// most five passes or until they would drop under minLines; `in` is the members kept.
+    Vector3d refine(Vector3d u, int minLines, std::vector<int>& in) const
+    {
+        in = members(u);
         for (int pass = 0; pass < 5; ++pass)
         {
             std::vector<Vector3d> vs;
             for (int k : in)
-                vs.push_back(n[k]);
-            const Vector3d u = leastPerpendicular(vs);
+                vs.push_back(n_[k]);
+            u = leastPerpendicular(vs);
             std::vector<int> next = members(u);
-            best = u;
-            if (next == in || static_cast<int>(next.size()) < params.minLines)
+            if (next == in || static_cast<int>(next.size()) < minLines)
                 break;
             in = next;
         }
+        return u;
+    }
+
+    /// Puts the line images `in` into set `set`.
+    void assign(const std::vector<int>& in, int set)
+    {
+        for (int k : in)
+            label_[k] = set;
+    }
+
+    /// Each line image's set, -1 for none.
+    const std::vector<int>& labels() const { return label_; }
+
+private:
+    int size() const { return static_cast<int>(n_.size()); }
+
+    std::vector<Vector3d> n_;
+    std::vector<int> label_;
+    double tol_;
+};
+
+/// The unit normal of each line image's plane (eq. 9).
+std::vector<Vector3d> lineNormals(const std::vector<Points2d>& sets, const Intrinsics& intrinsics)
+{
+    std::vector<Vector3d> n(sets.size());
+    for (size_t j = 0; j < sets.size(); ++j)
+        n[j] = detail::fitLineImage(sets[j], intrinsics);
+    return n;
+}
+
+/// Writes the sets' directions as a Gx1 CV_64FC3 where they are asked for.
+void writeDirections(const std::vector<Vector3d>& dirs, OutputArray directions)
+{
+    if (!directions.needed())
+        return;
+    Mat d(static_cast<int>(dirs.size()), 1, CV_64FC3);
+    for (size_t g = 0; g < dirs.size(); ++g)
+        d.at<Vec3d>(static_cast<int>(g)) = Vec3d(dirs[g].x(), dirs[g].y(), dirs[g].z());
+    d.copyTo(directions);
+}
+
+int groupLineImages(InputArrayOfArrays lineImagePoints, const Intrinsics& intrinsics,
+                    OutputArray groups, OutputArray directions, const LineGroupingParams& params)
+{
+    checkGroupingParams(params);
+    const std::vector<Points2d> sets = detail::readLineImageSets(lineImagePoints, 0, 2, true,
+                                                                 "groupParallelLineImages");
+    ParallelSets grouping(lineNormals(sets, intrinsics),
+                          std::sin(params.angleTolerance * CV_PI / 180));
+    std::vector<Vector3d> dirs;
+    while (params.maxGroups == 0 || static_cast<int>(dirs.size()) < params.maxGroups)
+    {
+        int count = 0;
+        const Vector3d start = grouping.mostSharedDirection(count);
+        if (count < params.minLines)
+            break;
+        std::vector<int> in;
+        const Vector3d u = grouping.refine(start, params.minLines, in);
         if (static_cast<int>(in.size()) < params.minLines)
             break;
-        for (int k : in)
-            label[k] = static_cast<int>(dirs.size());
-        dirs.push_back(best.z() < 0 ? Vector3d(-best) : best);
+        grouping.assign(in, static_cast<int>(dirs.size()));
+        dirs.push_back(u.z() < 0 ? Vector3d(-u) : u);
     }
-    Mat(label, true).copyTo(groups);
-    if (directions.needed())
-    {
-        Mat d(static_cast<int>(dirs.size()), 1, CV_64FC3);
-        for (size_t g = 0; g < dirs.size(); ++g)
-            d.at<Vec3d>(static_cast<int>(g)) = Vec3d(dirs[g].x(), dirs[g].y(), dirs[g].z());
-        d.copyTo(directions);
-    }
+    Mat(grouping.labels(), true).copyTo(groups);
+    writeDirections(dirs, directions);
     return static_cast<int>(dirs.size());
 }
 
-double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
-                        const Intrinsics& intrinsics, OutputArray normal,
-                        OutputArray stdDeviations, OutputArray vanishingPoints,
-                        OutputArray horizon, int flags, TermCriteria criteria)
+/// Refuses unknown flags and a negative iteration count.
+void checkPlaneArguments(int flags, const TermCriteria& criteria)
 {
-    const char* fn = "estimatePlaneOrientation";
     if (flags & ~PLANE_CLOSED_FORM)
         CV_Error(Error::StsBadFlag, cv::format("estimatePlaneOrientation: unknown flags 0x%x",
                                                flags & ~PLANE_CLOSED_FORM));
     if ((criteria.type & TermCriteria::COUNT) && criteria.maxCount < 0)
         CV_Error(Error::StsOutOfRange, "estimatePlaneOrientation: criteria.maxCount is negative");
-    const bool refineMl = !(flags & PLANE_CLOSED_FORM);
-    const std::vector<Points2d> sets = detail::readLineImageSets(lineImagePoints, 0, 3, true, fn);
-    const int L = static_cast<int>(sets.size());
+}
 
+/// The line images of each set, the sets in increasing order of label (a negative label is
+/// no set); refuses a set of one line image and fewer than two sets.
+std::map<int, std::vector<int>> setsOfLabels(InputArray groups, int L)
+{
     Mat labelsMat = groups.getMat();
     if (labelsMat.empty() || static_cast<int>(labelsMat.total()) != L ||
         labelsMat.channels() != 1)
@@ -465,7 +525,6 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
     Mat labels;
     labelsMat.reshape(1, L).convertTo(labels, CV_32S);
 
-    // Sets in increasing order of label; their line images.
     std::map<int, std::vector<int>> byLabel;
     for (int j = 0; j < L; ++j)
         if (labels.at<int>(j) >= 0)
@@ -479,28 +538,37 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
         CV_Error(Error::StsBadArg, cv::format("estimatePlaneOrientation: need at least two sets "
                                               "of at least two parallel lines, got %d set(s)",
                                               static_cast<int>(byLabel.size())));
+    return byLabel;
+}
 
-    // Step 2: a line image fitted to each set of points (eq. 9).
-    PlaneModel model;
-    std::vector<int> setOf;
+/// The line images that the plane's model is fitted to, in the order of model.n: each one's
+/// points, the terms of its points and its set.
+struct PlaneLines
+{
+    std::vector<const Points2d*> points;
     std::vector<std::vector<PointTerm>> terms;
-    std::vector<const Points2d*> used;
-    std::vector<int> setLabels;
+    std::vector<int> setOf;
+};
+
+/// The paper's steps 2 and 3: a line image fitted to each set of points (eq. 9), into model.n
+/// and `lines`, and each set's axis of coaxal circles, the direction u_g in every one of its
+/// line images' planes (its images are the vanishing points), into model.u.
+void fitLinesAndAxes(const std::vector<Points2d>& sets,
+                     const std::map<int, std::vector<int>>& byLabel, const Intrinsics& intrinsics,
+                     PlaneModel& model, PlaneLines& lines)
+{
     for (const auto& kv : byLabel)
     {
-        const int g = static_cast<int>(setLabels.size());
-        setLabels.push_back(kv.first);
+        const int g = static_cast<int>(model.u.size());
         std::vector<Vector3d> ns;
         for (int j : kv.second)
         {
             ns.push_back(detail::fitLineImage(sets[j], intrinsics));
             model.n.push_back(ns.back());
-            setOf.push_back(g);
-            terms.push_back(pointTerms(sets[j], intrinsics));
-            used.push_back(&sets[j]);
+            lines.setOf.push_back(g);
+            lines.terms.push_back(pointTerms(sets[j], intrinsics));
+            lines.points.push_back(&sets[j]);
         }
-        // Step 3: the axis of the coaxal circles, the direction u_g in every line image's
-        // plane; its images are the vanishing points.
         double spread = 0;
         Vector3d u = leastPerpendicular(ns, &spread);
         if (spread < kMinAxisSpread)
@@ -510,7 +578,12 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
                                                   kv.first));
         model.u.push_back(u.z() < 0 ? Vector3d(-u) : u);
     }
-    // Step 4: the horizon, the great circle through all the vanishing points.
+}
+
+/// The paper's step 4: the horizon, the great circle through all the vanishing points, whose
+/// pole is model.N; refuses sets whose directions coincide.
+void fitHorizon(PlaneModel& model)
+{
     const int G = static_cast<int>(model.u.size());
     double minAngle = CV_PI;
     for (int a = 0; a < G; ++a)
@@ -523,8 +596,13 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
                                               "sets coincide (within %.2g degrees): their "
                                               "vanishing points are the same and give no horizon",
                                               kMinDirectionAngle * 180 / CV_PI));
-    // Constrain the model: each u_g into the horizon's plane, each n_j through its u_g.
-    for (int g = 0; g < G; ++g)
+}
+
+/// Makes the closed form a model of the refinement: each u_g into the horizon's plane, each
+/// n_j through its set's u_g.
+void constrainModel(PlaneModel& model, const std::vector<int>& setOf)
+{
+    for (size_t g = 0; g < model.u.size(); ++g)
         model.u[g] = (model.u[g] - model.u[g].dot(model.N) * model.N).normalized();
     for (int j = 0; j < static_cast<int>(model.n.size()); ++j)
     {
@@ -532,22 +610,30 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
         Vector3d nj = model.n[j] - model.n[j].dot(u) * u;
         model.n[j] = nj.norm() > 0 ? Vector3d(nj.normalized()) : perpendicular(u);
     }
+}
 
+/// The maximum-likelihood refinement of the model; returns the covariance of N scaled by the
+/// residual noise (the final sum of squares over the degrees of freedom).
+Eigen::Matrix3d refineModel(PlaneModel& model, const PlaneLines& lines,
+                            const TermCriteria& criteria)
+{
     Eigen::Matrix3d covN = Eigen::Matrix3d::Zero();
-    if (refineMl)
-    {
-        const double cost = refine(model, setOf, terms, criteria, &covN);
-        size_t count = 0;
-        for (const auto& t : terms)
-            count += t.size();
-        const int dof = static_cast<int>(count) - (2 + G + static_cast<int>(model.n.size()));
-        covN *= dof > 0 ? cost / dof : 0.0;
-    }
+    const double cost = refine(model, lines.setOf, lines.terms, criteria, &covN);
+    size_t count = 0;
+    for (const auto& t : lines.terms)
+        count += t.size();
+    const int G = static_cast<int>(model.u.size());
+    const int dof = static_cast<int>(count) - (2 + G + static_cast<int>(model.n.size()));
+    covN *= dof > 0 ? cost / dof : 0.0;
+    return covN;
+}
 
-    // The sign: the plane faces the viewpoint, N . X < 0 for the rays of its points.
+/// The sign of N: the plane faces the viewpoint, N . X < 0 for the rays of its points.
+void faceTheViewpoint(PlaneModel& model, const PlaneLines& lines, const Intrinsics& intrinsics)
+{
     double side = 0;
     const Model::Params params = intrinsics.params();
-    for (const Points2d* set : used)
+    for (const Points2d* set : lines.points)
         for (const Eigen::Vector2d& p : *set)
         {
             const Vector3d X = Model::unproject(params, p);
@@ -556,17 +642,82 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
         }
     if (side > 0)
         model.N = -model.N;
+}
 
+/// The RMS distance in pixels of the points to the model's line images.
+double pointRms(const PlaneModel& model, const PlaneLines& lines, const Intrinsics& intrinsics)
+{
     double sum2 = 0;
     size_t count = 0;
-    for (size_t j = 0; j < used.size(); ++j)
-        for (double d : detail::lineImageDistances(*used[j], model.n[j], intrinsics))
+    for (size_t j = 0; j < lines.points.size(); ++j)
+        for (double d : detail::lineImageDistances(*lines.points[j], model.n[j], intrinsics))
             if (std::isfinite(d))  // NaN where a pixel does not back-project
             {
                 sum2 += d * d;
                 ++count;
             }
+    return std::sqrt(sum2 / std::max<size_t>(count, 1));
+}
 
+/// Writes each set's two vanishing points, the images of +u_g and -u_g, as a (2G)x1 CV_64FC2
+/// (NaN where a direction does not project) where they are asked for.
+void writeVanishingPoints(const PlaneModel& model, const Intrinsics& intrinsics,
+                          OutputArray vanishingPoints)
+{
+    if (!vanishingPoints.needed())
+        return;
+    const int G = static_cast<int>(model.u.size());
+    Mat vp(2 * G, 1, CV_64FC2);
+    for (int g = 0; g < G; ++g)
+    {
+        const Vector3d u = model.u[g].z() < 0 ? Vector3d(-model.u[g]) : model.u[g];
+        for (int s = 0; s < 2; ++s)
+        {
+            Eigen::Vector2d pixel(std::numeric_limits<double>::quiet_NaN(),
+                                  std::numeric_limits<double>::quiet_NaN());
+            Model::project(intrinsics.params(), s == 0 ? u : Vector3d(-u), pixel);
+            vp.at<Vec2d>(2 * g + s) = Vec2d(pixel.x(), pixel.y());
+        }
+    }
+    vp.copyTo(vanishingPoints);
+}
+
+/// Writes the 3x3 pixel conic of the horizon, the line image of N, where it is asked for; for
+/// a camera with distortion or xi != 1, where the horizon is no conic, leaves it empty.
+void writeHorizon(const PlaneModel& model, const Intrinsics& intrinsics, OutputArray horizon)
+{
+    if (!horizon.needed())
+        return;
+    if (intrinsics.isIdeal())
+        Mat(lineImageConic(Vec3d(model.N.x(), model.N.y(), model.N.z()),
+                           intrinsics.cameraMatrix())).copyTo(horizon);
+    else
+        horizon.release();
+}
+
+double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
+                        const Intrinsics& intrinsics, OutputArray normal,
+                        OutputArray stdDeviations, OutputArray vanishingPoints,
+                        OutputArray horizon, int flags, TermCriteria criteria)
+{
+    checkPlaneArguments(flags, criteria);
+    const bool refineMl = !(flags & PLANE_CLOSED_FORM);
+    const std::vector<Points2d> sets = detail::readLineImageSets(lineImagePoints, 0, 3, true,
+                                                                 "estimatePlaneOrientation");
+    const std::map<int, std::vector<int>> byLabel =
+            setsOfLabels(groups, static_cast<int>(sets.size()));
+
+    // The paper's closed form (steps 2 to 4), then the maximum likelihood from it.
+    PlaneModel model;
+    PlaneLines lines;
+    fitLinesAndAxes(sets, byLabel, intrinsics, model, lines);
+    fitHorizon(model);
+    constrainModel(model, lines.setOf);
+    const Eigen::Matrix3d covN = refineMl ? refineModel(model, lines, criteria)
+                                          : Eigen::Matrix3d::Zero();
+    faceTheViewpoint(model, lines, intrinsics);
+
+    const double rms = pointRms(model, lines, intrinsics);
     // The normal is reported in the scene frame (the camera frame with y reversed), where the
     // views of planeViewRotation and initRectifyMaps take it.
     writeVec3(Vector3d(model.N.x(), -model.N.y(), model.N.z()), normal);
@@ -577,32 +728,9 @@ double planeOrientation(InputArrayOfArrays lineImagePoints, InputArray groups,
         else
             stdDeviations.release();
     }
-    if (vanishingPoints.needed())
-    {
-        Mat vp(2 * G, 1, CV_64FC2);
-        for (int g = 0; g < G; ++g)
-        {
-            const Vector3d u = model.u[g].z() < 0 ? Vector3d(-model.u[g]) : model.u[g];
-            for (int s = 0; s < 2; ++s)
-            {
-                Eigen::Vector2d pixel(std::numeric_limits<double>::quiet_NaN(),
-                                      std::numeric_limits<double>::quiet_NaN());
-                Model::project(intrinsics.params(), s == 0 ? u : Vector3d(-u), pixel);
-                vp.at<Vec2d>(2 * g + s) = Vec2d(pixel.x(), pixel.y());
-            }
-        }
-        vp.copyTo(vanishingPoints);
-    }
-    if (horizon.needed())
-    {
-        // Through distortion or xi != 1 the horizon is no conic.
-        if (intrinsics.isIdeal())
-            Mat(lineImageConic(Vec3d(model.N.x(), model.N.y(), model.N.z()),
-                               intrinsics.cameraMatrix())).copyTo(horizon);
-        else
-            horizon.release();
-    }
-    return std::sqrt(sum2 / std::max<size_t>(count, 1));
+    writeVanishingPoints(model, intrinsics, vanishingPoints);
+    writeHorizon(model, intrinsics, horizon);
+    return rms;
 }
 
 }  // namespace
