@@ -165,21 +165,23 @@ void splitAtCorners(const EdgeMap& edges, const std::vector<int>& chain, double 
     flush();
 }
 
-/// Joins chains whose ends face each other across at most maxGap pixels: each end's
-/// outward tangent (over its last six points) points at the other end, the two tangents are
-/// opposite within 20 degrees, the other end lies near the tangent line, and the gradients
-/// agree (the same side dark: allowing either side joined the sides of crossing bars). Closest pairs first; no chain is joined into a loop.
-void bridgeGaps(const EdgeMap& edges, std::vector<std::vector<int>>& chains, int maxGap)
+/// One end of a chain: its point, its outward tangent and its gradient.
+struct ChainEnd
+{
+    Eigen::Vector2d p, t;
+    Eigen::Vector2f g;
+};
+
+/// A possible bridge between two ends (2c: the start of chain c, 2c + 1: its end), with its
+/// cost: lower is better.
+using Bridge = std::pair<double, std::pair<int, int>>;
+
+/// The two ends of every chain, 2c the start of chain c and 2c + 1 its end; the outward tangent
+/// is taken over the last six points.
+std::vector<ChainEnd> chainEnds(const EdgeMap& edges, const std::vector<std::vector<int>>& chains)
 {
     const int n = static_cast<int>(chains.size());
-    if (maxGap <= 0 || n < 2)
-        return;
-    struct End
-    {
-        Eigen::Vector2d p, t;
-        Eigen::Vector2f g;
-    };
-    std::vector<End> ends(2 * n);  // 2c: the start of chain c, 2c + 1: its end
+    std::vector<ChainEnd> ends(2 * n);
     for (int c = 0; c < n; ++c)
     {
         const std::vector<int>& chain = chains[c];
@@ -189,30 +191,38 @@ void bridgeGaps(const EdgeMap& edges, std::vector<std::vector<int>>& chains, int
         {
             const int tip = side ? chain[len - 1] : chain[0];
             const int inner = side ? chain[len - 1 - k] : chain[k];
-            End& e = ends[2 * c + side];
+            ChainEnd& e = ends[2 * c + side];
             e.p = edges.points[tip];
             e.t = (edges.points[tip] - edges.points[inner]).normalized();
             e.g = edges.gradient[tip];
         }
     }
-    // A grid of maxGap-sized cells holds the ends.
-    const int cellsX = edges.index.cols / maxGap + 1, cellsY = edges.index.rows / maxGap + 1;
+    return ends;
+}
+
+/// The bridges between ends of two chains that face each other across at most maxGap pixels
+/// (see bridgeGaps), cheapest first; the ends are looked up in a grid of maxGap-sized cells
+/// over the image of `imageSize`.
+std::vector<Bridge> facingEnds(const std::vector<ChainEnd>& ends, int maxGap, Size imageSize)
+{
+    const int count = static_cast<int>(ends.size());
+    const int cellsX = imageSize.width / maxGap + 1, cellsY = imageSize.height / maxGap + 1;
     std::vector<std::vector<int>> cells(cellsX * cellsY);
     auto cellOf = [&](const Eigen::Vector2d& p, int& cx, int& cy) {
         cx = std::min(std::max(static_cast<int>(p.x() / maxGap), 0), cellsX - 1);
         cy = std::min(std::max(static_cast<int>(p.y() / maxGap), 0), cellsY - 1);
     };
-    for (int e = 0; e < 2 * n; ++e)
+    for (int e = 0; e < count; ++e)
     {
         int cx, cy;
         cellOf(ends[e].p, cx, cy);
         cells[cy * cellsX + cx].push_back(e);
     }
     const double cosOpposite = std::cos(20 * CV_PI / 180);
-    std::vector<std::pair<double, std::pair<int, int>>> candidates;
-    for (int a = 0; a < 2 * n; ++a)
+    std::vector<Bridge> candidates;
+    for (int a = 0; a < count; ++a)
     {
-        const End& ea = ends[a];
+        const ChainEnd& ea = ends[a];
         int cx, cy;
         cellOf(ea.p, cx, cy);
         for (int y = std::max(0, cy - 1); y <= std::min(cellsY - 1, cy + 1); ++y)
@@ -221,7 +231,7 @@ void bridgeGaps(const EdgeMap& edges, std::vector<std::vector<int>>& chains, int
                 {
                     if (b <= a || b / 2 == a / 2)
                         continue;
-                    const End& eb = ends[b];
+                    const ChainEnd& eb = ends[b];
                     const Eigen::Vector2d d = eb.p - ea.p;
                     const double dist = d.norm();
                     if (!(dist > 0) || dist > maxGap || d.dot(ea.t) <= 0 || d.dot(eb.t) >= 0 ||
@@ -236,15 +246,22 @@ void bridgeGaps(const EdgeMap& edges, std::vector<std::vector<int>>& chains, int
                 }
     }
     std::sort(candidates.begin(), candidates.end());
-    std::vector<int> link(2 * n, -1), root(n);
-    for (int c = 0; c < n; ++c)
+    return candidates;
+}
+
+/// The bridges taken, cheapest first, while both ends are free and the bridge closes no loop:
+/// for each end the end it is linked to, or -1.
+std::vector<int> chooseBridges(const std::vector<Bridge>& candidates, int chains)
+{
+    std::vector<int> link(2 * chains, -1), root(chains);
+    for (int c = 0; c < chains; ++c)
         root[c] = c;
     auto find = [&](int c) {
         while (root[c] != c)
             c = root[c] = root[root[c]];
         return c;
     };
-    for (const auto& candidate : candidates)
+    for (const Bridge& candidate : candidates)
     {
         const int a = candidate.second.first, b = candidate.second.second;
         if (link[a] >= 0 || link[b] >= 0 || find(a / 2) == find(b / 2))
@@ -253,6 +270,14 @@ void bridgeGaps(const EdgeMap& edges, std::vector<std::vector<int>>& chains, int
         link[b] = a;
         root[find(a / 2)] = find(b / 2);
     }
+    return link;
+}
+
+/// The chains joined along their links, each run traced from a free end.
+std::vector<std::vector<int>> joinLinked(const std::vector<std::vector<int>>& chains,
+                                         const std::vector<int>& link)
+{
+    const int n = static_cast<int>(chains.size());
     std::vector<std::vector<int>> joined;
     std::vector<uchar> done(n, 0);
     for (int c = 0; c < n; ++c)
@@ -279,7 +304,22 @@ void bridgeGaps(const EdgeMap& edges, std::vector<std::vector<int>>& chains, int
         }
         joined.push_back(std::move(out));
     }
-    chains = std::move(joined);
+    return joined;
+}
+
+/// Joins chains whose ends face each other across at most maxGap pixels: each end's
+/// outward tangent (over its last six points) points at the other end, the two tangents are
+/// opposite within 20 degrees, the other end lies near the tangent line, and the gradients
+/// agree (the same side dark: allowing either side joined the sides of crossing bars).
+/// Closest pairs first; no chain is joined into a loop.
+void bridgeGaps(const EdgeMap& edges, std::vector<std::vector<int>>& chains, int maxGap)
+{
+    const int n = static_cast<int>(chains.size());
+    if (maxGap <= 0 || n < 2)
+        return;
+    const std::vector<ChainEnd> ends = chainEnds(edges, chains);
+    const std::vector<Bridge> candidates = facingEnds(ends, maxGap, edges.index.size());
+    chains = joinLinked(chains, chooseBridges(candidates, n));
 }
 
 }  // namespace
