@@ -226,8 +226,29 @@ public:
                 leftovers.push_back(piece);
             return;
         }
-        std::pair<int, int> run(0, 0);
         Curve curve;
+        const std::pair<int, int> run = longestArc(piece, curve);
+        if (run.second - run.first < params_.minArcLength)
+        {
+            leftovers.push_back(piece);
+            return;
+        }
+        Arc arc;
+        arc.idx.assign(piece.begin() + run.first, piece.begin() + run.second);
+        if (!model_.fit(arc.idx, arc.curve))
+            arc.curve = curve;
+        arcs.push_back(std::move(arc));
+        process(std::vector<int>(piece.begin(), piece.begin() + run.first), arcs, leftovers);
+        process(std::vector<int>(piece.begin() + run.second, piece.end()), arcs, leftovers);
+    }
+
+private:
+    /// The longest run of the piece on one curve, [begin, end), and that curve: the whole
+    /// piece when one curve fits it all, else RANSAC's run, refitted on the run twice.
+    std::pair<int, int> longestArc(const std::vector<int>& piece, Curve& curve)
+    {
+        const int n = static_cast<int>(piece.size());
+        std::pair<int, int> run(0, 0);
         // The common case first: the whole piece on one curve.
         if (model_.fit(piece, curve))
         {
@@ -251,21 +272,11 @@ public:
             curve = refined;
             run = next;
         }
-        if (run.second - run.first < params_.minArcLength)
-        {
-            leftovers.push_back(piece);
-            return;
-        }
-        Arc arc;
-        arc.idx.assign(piece.begin() + run.first, piece.begin() + run.second);
-        if (!model_.fit(arc.idx, arc.curve))
-            arc.curve = curve;
-        arcs.push_back(std::move(arc));
-        process(std::vector<int>(piece.begin(), piece.begin() + run.first), arcs, leftovers);
-        process(std::vector<int>(piece.begin() + run.second, piece.end()), arcs, leftovers);
+        return run;
     }
 
-private:
+    /// RANSAC over minimal samples spread along the piece: the longest run found, [begin,
+    /// end), and its curve in `bestCurve`.
     std::pair<int, int> ransac(const std::vector<int>& piece, Curve& bestCurve)
     {
         const int n = static_cast<int>(piece.size());
@@ -385,17 +396,14 @@ Points2d orderAlongCurve(const EdgeMap& edges, const std::vector<int>& idx)
     return out;
 }
 
-}  // namespace
-
-std::vector<Points2d> findLineImages(const EdgeMap& edges,
-                                     const std::vector<std::vector<int>>& chains,
-                                     const Intrinsics* intrinsics,
-                                     const LineImageDetectorParams& params)
+/// Stage 3: the arcs of every chain of at least params.minChainLength points; the shorter
+/// chains and the pieces of chains on no arc go to `leftovers`.
+std::vector<Arc> findArcs(const EdgeMap& edges, const std::vector<std::vector<int>>& chains,
+                          const CurveModel& model, const LineImageDetectorParams& params,
+                          std::vector<std::vector<int>>& leftovers)
 {
-    const CurveModel model(edges, intrinsics);
     ArcFinder finder(edges, model, params);
     std::vector<Arc> arcs;
-    std::vector<std::vector<int>> leftovers;
     for (const std::vector<int>& chain : chains)
     {
         if (static_cast<int>(chain.size()) >= params.minChainLength)
@@ -403,8 +411,14 @@ std::vector<Points2d> findLineImages(const EdgeMap& edges,
         else
             leftovers.push_back(chain);
     }
+    return arcs;
+}
 
-    // Filters: too wiggly, too small a circle, the rim or the lens disc.
+/// The arcs that can be pieces of line images, longest first: not too wiggly, not on too small
+/// a circle, not the rim or the lens disc.
+std::vector<Arc> lineArcs(const EdgeMap& edges, const CurveModel& model, std::vector<Arc> arcs,
+                          const Intrinsics* intrinsics, const LineImageDetectorParams& params)
+{
     const int minSide = std::min(edges.grey.cols, edges.grey.rows);
     const double minRadius = params.minRadius > 0 ? params.minRadius
                              : intrinsics          ? intrinsics->f
@@ -434,9 +448,80 @@ std::vector<Points2d> findLineImages(const EdgeMap& edges,
     }
     std::stable_sort(kept.begin(), kept.end(),
                      [](const Arc& a, const Arc& b) { return a.idx.size() > b.idx.size(); });
+    return kept;
+}
 
-    // Merging, longest first: an arc joins a group when it lies on the group's curve with the
-    // same side dark and the joint fit stays good.
+/// A line image grown from one arc: the points of the arcs and pieces that joined it, and the
+/// curve fitted to them.
+class GrowingLineImage
+{
+public:
+    GrowingLineImage(const CurveModel& model, const Arc& seed)
+        : model_(model), group_(seed.idx), curve_(seed.curve),
+          polarity_(model.polarity(curve_, group_)), fittedSize_(group_.size())
+    {
+    }
+
+    /// Adds the points `idx` when they lie on the curve (their RMS distance within rmsLimit),
+    /// with the same side dark, and the joint fit's RMS stays within jointLimit.
+    bool tryJoin(const std::vector<int>& idx, double rmsLimit, double jointLimit)
+    {
+        // Cheap rejection on three points first.
+        const int probes[3] = {idx.front(), idx[idx.size() / 2], idx.back()};
+        for (int i : probes)
+            if (model_.distance(curve_, i) > 3 * rmsLimit)
+                return false;
+        // The two sides of a bar lie close: they must not merge. Arcs whose dark side
+        // changes (a checkerboard's line across its corners) merge with either.
+        const int other = model_.polarity(curve_, idx);
+        if (polarity_ != 0 && other != 0 && other != polarity_)
+            return false;
+        const double rms = model_.rms(curve_, idx);
+        if (rms > rmsLimit)
+            return false;
+        // A short piece already on the curve joins without a refit; the curve is refitted
+        // when the group has grown by half since its last fit.
+        if (rms <= 0.7 * jointLimit && 4 * idx.size() <= group_.size())
+        {
+            group_.insert(group_.end(), idx.begin(), idx.end());
+            Curve refitted;
+            if (2 * group_.size() > 3 * fittedSize_ && model_.fit(group_, refitted))
+            {
+                curve_ = refitted;
+                fittedSize_ = group_.size();
+            }
+            return true;
+        }
+        std::vector<int> joint = group_;
+        joint.insert(joint.end(), idx.begin(), idx.end());
+        Curve jointCurve;
+        if (!model_.fit(joint, jointCurve) || model_.rms(jointCurve, joint) > jointLimit)
+            return false;
+        group_ = std::move(joint);
+        curve_ = jointCurve;
+        fittedSize_ = group_.size();
+        polarity_ = model_.polarity(curve_, group_);
+        return true;
+    }
+
+    /// The points, to be moved out when the line image is complete.
+    std::vector<int>& points() { return group_; }
+
+private:
+    const CurveModel& model_;
+    std::vector<int> group_;
+    Curve curve_;
+    int polarity_;
+    size_t fittedSize_;  ///< the size of the group when the curve was last fitted
+};
+
+/// Stage 4: the arcs merged, longest first, into line images: an arc joins a line image when
+/// it lies on its curve with the same side dark and the joint fit stays good. With intrinsics
+/// the leftover pieces that lie on a line image join it too, and are cleared.
+std::vector<std::vector<int>> mergeArcs(const CurveModel& model, const std::vector<Arc>& kept,
+                                        std::vector<std::vector<int>>& leftovers,
+                                        const LineImageDetectorParams& params)
+{
     std::vector<std::vector<int>> groups;
     std::vector<uchar> used(kept.size(), 0);
     for (size_t a = 0; a < kept.size(); ++a)
@@ -444,68 +529,42 @@ std::vector<Points2d> findLineImages(const EdgeMap& edges,
         if (used[a])
             continue;
         used[a] = 1;
-        std::vector<int> group = kept[a].idx;
-        Curve curve = kept[a].curve;
-        int polarity = model.polarity(curve, group);
-        size_t fittedSize = group.size();
-        auto tryJoin = [&](const std::vector<int>& idx, double rmsLimit, double jointLimit) {
-            // Cheap rejection on three points first.
-            const int probes[3] = {idx.front(), idx[idx.size() / 2], idx.back()};
-            for (int i : probes)
-                if (model.distance(curve, i) > 3 * rmsLimit)
-                    return false;
-            // The two sides of a bar lie close: they must not merge. Arcs whose dark side
-            // changes (a checkerboard's line across its corners) merge with either.
-            const int other = model.polarity(curve, idx);
-            if (polarity != 0 && other != 0 && other != polarity)
-                return false;
-            const double rms = model.rms(curve, idx);
-            if (rms > rmsLimit)
-                return false;
-            // A short piece already on the curve joins without a refit; the curve is refitted
-            // when the group has grown by half since its last fit.
-            if (rms <= 0.7 * jointLimit && 4 * idx.size() <= group.size())
-            {
-                group.insert(group.end(), idx.begin(), idx.end());
-                Curve refitted;
-                if (2 * group.size() > 3 * fittedSize && model.fit(group, refitted))
-                {
-                    curve = refitted;
-                    fittedSize = group.size();
-                }
-                return true;
-            }
-            std::vector<int> joint = group;
-            joint.insert(joint.end(), idx.begin(), idx.end());
-            Curve jointCurve;
-            if (!model.fit(joint, jointCurve) || model.rms(jointCurve, joint) > jointLimit)
-                return false;
-            group = std::move(joint);
-            curve = jointCurve;
-            fittedSize = group.size();
-            polarity = model.polarity(curve, group);
-            return true;
-        };
+        GrowingLineImage group(model, kept[a]);
         for (size_t b = a + 1; b < kept.size(); ++b)
-            if (!used[b] && tryJoin(kept[b].idx, params.mergeThreshold, params.maxArcRms))
+            if (!used[b] && group.tryJoin(kept[b].idx, params.mergeThreshold, params.maxArcRms))
                 used[b] = 1;
         // With intrinsics a line image is pinned by few points: short pieces that lie on it
         // join it.
-        if (intrinsics)
+        if (model.constrained())
             for (std::vector<int>& piece : leftovers)
                 if (piece.size() >= 5 &&
-                    tryJoin(piece, 0.5 * params.inlierThreshold + 0.5 * params.maxArcRms,
-                            params.maxArcRms))
+                    group.tryJoin(piece, 0.5 * params.inlierThreshold + 0.5 * params.maxArcRms,
+                                  params.maxArcRms))
                     piece.clear();
-        groups.push_back(std::move(group));
+        groups.push_back(std::move(group.points()));
     }
+    return groups;
+}
+
+}  // namespace
+
+std::vector<Points2d> findLineImages(const EdgeMap& edges,
+                                     const std::vector<std::vector<int>>& chains,
+                                     const Intrinsics* intrinsics,
+                                     const LineImageDetectorParams& params)
+{
+    const CurveModel model(edges, intrinsics);
+    std::vector<std::vector<int>> leftovers;
+    std::vector<Arc> arcs = findArcs(edges, chains, model, params, leftovers);
+    const std::vector<Arc> kept = lineArcs(edges, model, std::move(arcs), intrinsics, params);
+    std::vector<std::vector<int>> groups = mergeArcs(model, kept, leftovers, params);
+
     std::stable_sort(groups.begin(), groups.end(),
                      [](const std::vector<int>& a, const std::vector<int>& b) {
                          return a.size() > b.size();
                      });
     if (params.maxLineImages > 0 && static_cast<int>(groups.size()) > params.maxLineImages)
         groups.resize(params.maxLineImages);
-
     std::vector<Points2d> out;
     out.reserve(groups.size());
     for (const std::vector<int>& group : groups)
