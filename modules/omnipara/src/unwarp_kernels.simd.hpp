@@ -6,7 +6,7 @@
 // coordinates, their encoding as remap table entries, and the bilinear interpolation of 8-bit
 // images from such entries. The AVX-512 compilation adds the kernels of
 // unwarp_kernels_avx512.hpp, in raw intrinsics, and takes 1 / sqrt and 1 / x from AVX-512's
-// estimates in inverseSqrt and reciprocal. No include guard: the dispatcher includes this file
+// estimates in squareRoot and reciprocal. No include guard: the dispatcher includes this file
 // once per mode with CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY.
 
 #include <algorithm>
@@ -103,28 +103,29 @@ struct CameraConstants
     }
 };
 
-/// 1 / sqrt(q) and 1 / a, from the AVX-512 estimates (14 bits) and one Newton step: a relative
-/// error near 2^-27, below half a unit in the last place of the float maps, and the division
-/// and square root of a vector of doubles cost a dozen cycles or more each, these a few. (The
-/// other instruction sets divide.) q = 0 gives NaN, a = 0 infinity or NaN: the callers select
-/// those lanes away.
-inline v_float64 inverseSqrt(const v_float64& q)
+/// sqrt(q) and 1 / a. With AVX-512, q / sqrt(q) and 1 / a from its estimates (14 bits) and one
+/// Newton step: a relative error near 2^-27, below half a unit in the last place of the float
+/// maps, where the square root and the division of a vector of doubles cost a dozen cycles or
+/// more each and these a few. The other instruction sets take the square root and divide. The
+/// zero ray (q = 0) gives NaN or 0 and a = 0 infinity or NaN: the callers select those lanes
+/// away.
+inline v_float64 squareRoot(const v_float64& q)
 {
 #if CV_AVX512_SKX
     const v_float64 half = vx_setall_f64(0.5) * q, threeHalves = vx_setall_f64(1.5);
     const v_float64 y(_mm512_rsqrt14_pd(q.val));
-    return y * v_fma(vx_setzero_f64() - half, y * y, threeHalves);
+    return q * (y * v_fma(vx_setzero_f64() - half, y * y, threeHalves));
 #else
-    return vx_setall_f64(1.) / v_sqrt(q);
+    return v_sqrt(q);
 #endif
 }
-inline v_float32 inverseSqrt(const v_float32& q)
+inline v_float32 squareRoot(const v_float32& q)
 {
 #if CV_AVX512_SKX
     const v_float32 y(_mm512_rsqrt14_ps(q.val));
-    return y * v_fma(vx_setall_f32(-0.5f) * q, y * y, vx_setall_f32(1.5f));
+    return q * (y * v_fma(vx_setall_f32(-0.5f) * q, y * y, vx_setall_f32(1.5f)));
 #else
-    return vx_setall_f32(1.f) / v_sqrt(q);
+    return v_sqrt(q);
 #endif
 }
 inline v_float64 reciprocal(const v_float64& a)
@@ -165,7 +166,7 @@ inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, con
     {
         r2[k] = v_fma(X[k], X[k], Y[k] * Y[k]);
         const V q = v_fma(Z[k], Z[k], r2[k]);
-        rho[k] = q * inverseSqrt(q);  // NaN for the zero ray, which the comparisons reject
+        rho[k] = squareRoot(q);  // NaN or 0 for the zero ray, which the comparisons reject
         front = front && v_check_all(Z[k] >= c.zero);
     }
     if (front)  // the common case, every ray in front of the mirror's horizon

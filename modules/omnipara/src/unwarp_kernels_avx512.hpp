@@ -17,7 +17,7 @@
 /// the row. Along a row the ray (X, Y, Z) is affine in u, and so are X' = fx X + s Y and
 /// Y' = fy Y, and |ray|^2 is a quadratic in u: per pixel x = X' / (Z + xi rho) + cx,
 /// y = Y' / (Z + xi rho) + cy, with rho = sqrt(q) and the division from the 14-bit estimates
-/// and one Newton step each (as inverseSqrt and reciprocal), masks in mask registers, and no
+/// and one Newton step each (as squareRoot and reciprocal), masks in mask registers, and no
 /// select where every lane is valid. The estimates after their Newton step (below 2^-27
 /// relative each, and xi rho <= Z + xi rho in front of the mirror) move a coordinate by less
 /// than 1.5e-8 |x - cx|, 3e-5 px where |x - cx| < 2000. A vector with a ray behind the
