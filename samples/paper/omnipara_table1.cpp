@@ -199,109 +199,160 @@ void residuals(const std::vector<Picture>& pictures, const cv::Matx33d& K,
     }
 }
 
-PoseFit fitPoses(const std::vector<Picture>& pictures, const cv::Matx33d& startK, bool freeIntrinsics)
+/// The evaluation algorithm's unknowns: (f, cx, cy) when they are free, then each picture's
+/// pose (its Rodrigues vector and translation); the aspect ratio and skew stay startK's.
+struct PoseProblem
 {
-    const int n = static_cast<int>(pictures.size()), ni = freeIntrinsics ? 3 : 0;
-    std::vector<cv::Vec6d> poses(n);
-    for (int i = 0; i < n; ++i)
-    {
-        cv::Vec3d rv;
-        cv::Rodrigues(pictures[i].poseR, rv);
-        poses[i] = cv::Vec6d(rv[0], rv[1], rv[2], pictures[i].poseT[0], pictures[i].poseT[1],
-                             pictures[i].poseT[2]);
-    }
+    const std::vector<Picture>& pictures;
+    cv::Matx33d startK;
+    bool freeIntrinsics;
+    int n, ni, m;  ///< pictures, free intrinsics (3 or 0), unknowns
     double f, aspect, skew;
     cv::Point2d c;
-    op::decomposeCameraMatrix(startK, f, c, aspect, skew);
-    const int m = ni + 6 * n;
-    std::vector<double> x(m);
-    if (freeIntrinsics)
+
+    PoseProblem(const std::vector<Picture>& pictures_, const cv::Matx33d& startK_, bool freeIntrinsics_)
+        : pictures(pictures_), startK(startK_), freeIntrinsics(freeIntrinsics_),
+          n(static_cast<int>(pictures_.size())), ni(freeIntrinsics_ ? 3 : 0), m(ni + 6 * n)
     {
-        x[0] = f;
-        x[1] = c.x;
-        x[2] = c.y;
+        op::decomposeCameraMatrix(startK, f, c, aspect, skew);
     }
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < 6; ++j)
-            x[ni + 6 * i + j] = poses[i][j];
-    const auto unpack = [&](const std::vector<double>& v, cv::Matx33d& K, std::vector<cv::Vec6d>& P) {
-        K = freeIntrinsics ? op::composeCameraMatrix(v[0], cv::Point2d(v[1], v[2]), aspect, skew) : startK;
-        P.resize(n);
+
+    /// The unknowns at the start: startK's (f, cx, cy) and the poses of the ground truth.
+    std::vector<double> start() const
+    {
+        std::vector<double> x(m);
+        if (freeIntrinsics)
+        {
+            x[0] = f;
+            x[1] = c.x;
+            x[2] = c.y;
+        }
+        for (int i = 0; i < n; ++i)
+        {
+            cv::Vec3d rv;
+            cv::Rodrigues(pictures[i].poseR, rv);
+            const cv::Vec6d pose(rv[0], rv[1], rv[2], pictures[i].poseT[0], pictures[i].poseT[1],
+                                 pictures[i].poseT[2]);
+            for (int j = 0; j < 6; ++j)
+                x[ni + 6 * i + j] = pose[j];
+        }
+        return x;
+    }
+
+    /// The camera and the poses that the unknowns x hold.
+    void unpack(const std::vector<double>& x, cv::Matx33d& K, std::vector<cv::Vec6d>& poses) const
+    {
+        K = freeIntrinsics ? op::composeCameraMatrix(x[0], cv::Point2d(x[1], x[2]), aspect, skew) : startK;
+        poses.resize(n);
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < 6; ++j)
-                P[i][j] = v[ni + 6 * i + j];
-    };
-    std::vector<double> r, r2;
-    cv::Matx33d K;
-    std::vector<cv::Vec6d> P;
-    unpack(x, K, P);
-    residuals(pictures, K, P, r);
-    double cost = 0;
+                poses[i][j] = x[ni + 6 * i + j];
+    }
+
+    /// The corners' residuals at the unknowns x.
+    void residualsAt(const std::vector<double>& x, std::vector<double>& r) const
+    {
+        cv::Matx33d K;
+        std::vector<cv::Vec6d> poses;
+        unpack(x, K, poses);
+        residuals(pictures, K, poses, r);
+    }
+};
+
+double sumOfSquares(const std::vector<double>& r)
+{
+    double sum = 0;
     for (double e : r)
-        cost += e * e;
-    double lambda = 1e-3;
+        sum += e * e;
+    return sum;
+}
+
+/// The Jacobian of the residuals r at x, by forward differences.
+void numericJacobian(const PoseProblem& problem, const std::vector<double>& x,
+                     const std::vector<double>& r, cv::Mat& J)
+{
+    std::vector<double> r2;
+    J.create(static_cast<int>(r.size()), problem.m, CV_64F);
+    for (int j = 0; j < problem.m; ++j)
+    {
+        std::vector<double> xp = x;
+        const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
+        xp[j] += h;
+        problem.residualsAt(xp, r2);
+        for (size_t k = 0; k < r.size(); ++k)
+            J.at<double>(static_cast<int>(k), j) = (r2[k] - r[k]) / h;
+    }
+}
+
+/// One Levenberg-Marquardt step from x with the Jacobian J: the damping lambda is raised
+/// tenfold, ten times at most, until the cost falls. Returns whether it fell; then x, r and
+/// cost are the step's, gain the cost's relative fall, and lambda is lowered tenfold (not
+/// below 1e-9).
+bool dampedStep(const PoseProblem& problem, const cv::Mat& J, std::vector<double>& x,
+                std::vector<double>& r, double& cost, double& lambda, double& gain)
+{
+    const cv::Mat JtJ = J.t() * J, Jtr = J.t() * cv::Mat(r);
+    std::vector<double> r2;
+    for (int attempt = 0; attempt < 10; ++attempt)
+    {
+        cv::Mat A = JtJ.clone();
+        for (int j = 0; j < problem.m; ++j)
+            A.at<double>(j, j) *= 1 + lambda;
+        cv::Mat step;
+        cv::solve(A, -Jtr, step, cv::DECOMP_CHOLESKY);
+        std::vector<double> xn = x;
+        for (int j = 0; j < problem.m; ++j)
+            xn[j] += step.at<double>(j);
+        problem.residualsAt(xn, r2);
+        const double newCost = sumOfSquares(r2);
+        if (newCost < cost)
+        {
+            gain = (cost - newCost) / cost;
+            x = xn;
+            r = r2;
+            cost = newCost;
+            lambda = std::max(1e-9, lambda / 10);
+            return true;
+        }
+        lambda *= 10;
+    }
+    return false;
+}
+
+/// The standard deviations of (f, cx, cy), the first unknowns, from the Jacobian J of the m
+/// unknowns and the cost at the solution.
+cv::Vec3d intrinsicDeviations(const cv::Mat& J, double cost, int m)
+{
+    const double sigma2 = cost / (J.rows - m);
+    const cv::Mat covariance = (J.t() * J).inv(cv::DECOMP_SVD) * sigma2;
+    cv::Vec3d sd;
+    for (int j = 0; j < 3; ++j)
+        sd[j] = std::sqrt(covariance.at<double>(j, j));
+    return sd;
+}
+
+/// The evaluation algorithm: Levenberg-Marquardt over the poses and, when freeIntrinsics,
+/// (f, cx, cy), from startK and the poses of the ground truth.
+PoseFit fitPoses(const std::vector<Picture>& pictures, const cv::Matx33d& startK, bool freeIntrinsics)
+{
+    const PoseProblem problem(pictures, startK, freeIntrinsics);
+    std::vector<double> x = problem.start(), r;
+    problem.residualsAt(x, r);
+    double cost = sumOfSquares(r), lambda = 1e-3;
     cv::Mat J;
     for (int iteration = 0; iteration < 100; ++iteration)
     {
-        J.create(static_cast<int>(r.size()), m, CV_64F);
-        for (int j = 0; j < m; ++j)
-        {
-            std::vector<double> xp = x;
-            const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
-            xp[j] += h;
-            cv::Matx33d Kp;
-            std::vector<cv::Vec6d> Pp;
-            unpack(xp, Kp, Pp);
-            residuals(pictures, Kp, Pp, r2);
-            for (size_t k = 0; k < r.size(); ++k)
-                J.at<double>(static_cast<int>(k), j) = (r2[k] - r[k]) / h;
-        }
-        const cv::Mat JtJ = J.t() * J, Jtr = J.t() * cv::Mat(r);
-        bool improved = false;
-        for (int attempt = 0; attempt < 10 && !improved; ++attempt)
-        {
-            cv::Mat A = JtJ.clone();
-            for (int j = 0; j < m; ++j)
-                A.at<double>(j, j) *= 1 + lambda;
-            cv::Mat step;
-            cv::solve(A, -Jtr, step, cv::DECOMP_CHOLESKY);
-            std::vector<double> xn = x;
-            for (int j = 0; j < m; ++j)
-                xn[j] += step.at<double>(j);
-            cv::Matx33d Kn;
-            std::vector<cv::Vec6d> Pn;
-            unpack(xn, Kn, Pn);
-            residuals(pictures, Kn, Pn, r2);
-            double newCost = 0;
-            for (double e : r2)
-                newCost += e * e;
-            if (newCost < cost)
-            {
-                improved = true;
-                const double gain = (cost - newCost) / cost;
-                x = xn;
-                r = r2;
-                cost = newCost;
-                lambda = std::max(1e-9, lambda / 10);
-                if (gain < 1e-12)
-                    iteration = 1000;
-            }
-            else
-                lambda *= 10;
-        }
-        if (!improved)
+        numericJacobian(problem, x, r, J);
+        double gain = 0;
+        if (!dampedStep(problem, J, x, r, cost, lambda, gain) || gain < 1e-12)
             break;
     }
     PoseFit fit;
-    unpack(x, fit.K, P);
+    std::vector<cv::Vec6d> poses;
+    problem.unpack(x, fit.K, poses);
     fit.rms = std::sqrt(cost / (r.size() / 2));  // per point: the distance in pixels
-    if (freeIntrinsics && J.rows > m)
-    {
-        const double sigma2 = cost / (J.rows - m);
-        const cv::Mat covariance = (J.t() * J).inv(cv::DECOMP_SVD) * sigma2;
-        for (int j = 0; j < 3; ++j)
-            fit.sd[j] = std::sqrt(covariance.at<double>(j, j));
-    }
+    if (freeIntrinsics && J.rows > problem.m)
+        fit.sd = intrinsicDeviations(J, cost, problem.m);
     return fit;
 }
 
@@ -422,17 +473,12 @@ void printTable(const Set& set, const std::vector<Column>& columns)
                 corners, set.pictures.size(), std::sqrt(offset / corners));
 }
 
-void runSet(const std::string& prefix, int count, double fov, double fovError)
+/// Columns (a) and (a1): the mirror boundary with the true field of view, and with a nominal
+/// one that is off by fovError degrees (none when it is 0): a real mirror's field of view is
+/// known only to its maker's tolerance, and its rim is seldom sharp.
+void addMirrorBoundaryColumns(const std::vector<std::string>& paths, double fov, double fovError,
+                              std::vector<Column>& columns)
 {
-    const Set set = loadSet(prefix, count);
-    std::vector<std::string> paths;
-    for (const Picture& p : set.pictures)
-        paths.push_back(p.imagePath);
-    std::vector<Column> columns;
-
-    // (a) the mirror boundary with the true field of view, and (a1) with a nominal one that is
-    // off by --fov-error degrees: a real mirror's field of view is known only to its maker's
-    // tolerance, and its rim is seldom sharp.
     std::vector<double> errors = {0.0};
     if (fovError != 0)
         errors.push_back(fovError);
@@ -452,10 +498,15 @@ void runSet(const std::string& prefix, int count, double fov, double fovError)
                              r.stdDeviations.at<double>(2));
         columns.push_back(c);
     }
-    // (b) line images detected in the pictures, with the detector's defaults (no smoothing
-    // before the edges, thin stripes corrected); (b0) without the correction of thin stripes
-    // (LineImageDetectorParams::stripeCorrection = false, the detector before it); (b1) with
-    // 1 px of smoothing: the grid's thin bars are 1 to 3 px wide and smoothing moves their edges.
+}
+
+/// Columns (b), (b0) and (b1): line images detected in the pictures, with the detector's
+/// defaults (no smoothing before the edges, thin stripes corrected); without the correction of
+/// thin stripes (LineImageDetectorParams::stripeCorrection = false, the detector before it);
+/// with 1 px of smoothing: the grid's thin bars are 1 to 3 px wide and smoothing moves their
+/// edges. A variant that fails prints why and has no column.
+void addLineImageColumns(const std::vector<std::string>& paths, std::vector<Column>& columns)
+{
     struct Variant
     {
         const char* name;
@@ -489,12 +540,21 @@ void runSet(const std::string& prefix, int count, double fov, double fovError)
     {
         std::printf("%s failed: %s\n", v.name, e.what());
     }
-    // (c) the evaluation algorithm, from the mirror boundary's estimate.
-    const PoseFit evaluation = fitPoses(set.pictures, columns.front().K, true);
-    columns.push_back({"(c) evaluation algorithm", evaluation.K, true, evaluation.sd,
-                       "intrinsics and six poses minimising the corner distances (poses start "
-                       "from the render's), std from its Jacobian"});
-    // (d) cv::omnidir::calibrate, xi fixed at 1, no distortion, no skew.
+}
+
+/// Column (c): the evaluation algorithm, from the mirror boundary's estimate startK.
+Column evaluationColumn(const Set& set, const cv::Matx33d& startK)
+{
+    const PoseFit evaluation = fitPoses(set.pictures, startK, true);
+    return {"(c) evaluation algorithm", evaluation.K, true, evaluation.sd,
+            "intrinsics and six poses minimising the corner distances (poses start "
+            "from the render's), std from its Jacobian"};
+}
+
+/// Column (d): cv::omnidir::calibrate on the pictures with 10 corners or more, xi fixed at 1,
+/// no distortion, no skew. When it fails it prints why and has no column.
+void addOmnidirColumn(const Set& set, std::vector<Column>& columns)
+{
     try
     {
         std::vector<cv::Mat> object, image;
@@ -522,6 +582,20 @@ void runSet(const std::string& prefix, int count, double fov, double fovError)
     {
         std::printf("(d) cv::omnidir::calibrate failed: %s\n", e.err.c_str());
     }
+}
+
+/// Table 1 of one set of renders: its columns (a) to (e), printed.
+void runSet(const std::string& prefix, int count, double fov, double fovError)
+{
+    const Set set = loadSet(prefix, count);
+    std::vector<std::string> paths;
+    for (const Picture& p : set.pictures)
+        paths.push_back(p.imagePath);
+    std::vector<Column> columns;
+    addMirrorBoundaryColumns(paths, fov, fovError, columns);
+    addLineImageColumns(paths, columns);
+    columns.push_back(evaluationColumn(set, columns.front().K));
+    addOmnidirColumn(set, columns);
     columns.push_back({"(e) ground truth", set.trueK, false, cv::Vec3d(0, 0, 0), ""});
     printTable(set, columns);
 }
