@@ -440,38 +440,51 @@ void printSetsOnThePlane(const std::vector<cv::Mat>& lines, const cv::Mat& group
     }
 }
 
-/// Writes the steps of Fig. 5 to PREFIX_{b_circles,c_line_images,d_vanishing_points,
-/// e_horizon,f_rectified}.png.
-void writeSteps(const std::string& steps, const cv::Mat& picture, const std::vector<cv::Mat>& lines,
-                const cv::Mat& groups, const cv::Mat& vps, const cv::Vec3d& N, double tilt,
-                double azimuth, const cv::Mat& rectified, const SourceCamera& camera)
+/// What the steps of Fig. 5 draw: the picture, the camera, the line images with their labels
+/// (-1: in no set) and normals, and the vanishing points, two a set in the order of setIds.
+struct StepsScene
 {
-    const cv::Matx33d& K = camera.K;
-    const cv::Mat& D = camera.D;
-    const double xi = camera.xi;
-    const bool idealCamera = camera.ideal();
-    std::vector<int> g(groups.begin<int>(), groups.end<int>());
-    std::vector<int> setIds;  // labels in increasing order, the order of the vanishing points
-    for (int label : g)
-        if (label >= 0 && std::find(setIds.begin(), setIds.end(), label) == setIds.end())
-            setIds.push_back(label);
-    std::sort(setIds.begin(), setIds.end());
-    auto slot = [&](int label) {
-        return static_cast<int>(std::find(setIds.begin(), setIds.end(), label) - setIds.begin());
-    };
-    std::vector<cv::Point2d> vanishing;
-    for (int i = 0; i < vps.rows; ++i)
-        vanishing.emplace_back(vps.at<cv::Vec2d>(i)[0], vps.at<cv::Vec2d>(i)[1]);
+    cv::Mat picture;
+    SourceCamera camera;
+    std::vector<cv::Mat> lines;
+    std::vector<int> labels;
     std::vector<cv::Vec3d> normals;
-    for (const cv::Mat& l : lines)
-        normals.push_back(op::fitLineImage(l, K, D, xi));
+    std::vector<int> setIds;  ///< labels in increasing order, the order of the vanishing points
+    std::vector<cv::Point2d> vanishing;
 
-    // b: circles fitted to the points of each line image (before the intrinsics are used).
-    Canvas b = makeCanvas(picture, vanishing);
-    for (size_t j = 0; j < lines.size(); ++j)
+    /// The colour slot of line j: its set's place in setIds, -1 for a line in no set.
+    int slotOf(size_t j) const
     {
-        const cv::Vec4d circle = op::fitCircle(lines[j]);
-        const cv::Scalar color = groupColor(g[j] < 0 ? -1 : slot(g[j]));
+        if (labels[j] < 0)
+            return -1;
+        return static_cast<int>(std::find(setIds.begin(), setIds.end(), labels[j]) - setIds.begin());
+    }
+};
+
+StepsScene stepsScene(const cv::Mat& picture, const std::vector<cv::Mat>& lines,
+                      const cv::Mat& groups, const cv::Mat& vps, const SourceCamera& camera)
+{
+    StepsScene s{picture, camera, lines, std::vector<int>(groups.begin<int>(), groups.end<int>()),
+                 {}, {}, {}};
+    for (int label : s.labels)
+        if (label >= 0 && std::find(s.setIds.begin(), s.setIds.end(), label) == s.setIds.end())
+            s.setIds.push_back(label);
+    std::sort(s.setIds.begin(), s.setIds.end());
+    for (int i = 0; i < vps.rows; ++i)
+        s.vanishing.emplace_back(vps.at<cv::Vec2d>(i)[0], vps.at<cv::Vec2d>(i)[1]);
+    for (const cv::Mat& l : lines)
+        s.normals.push_back(op::fitLineImage(l, camera.K, camera.D, camera.xi));
+    return s;
+}
+
+/// Step b: circles fitted to the points of each line image (before the intrinsics are used).
+Canvas circlesStep(const StepsScene& s)
+{
+    Canvas b = makeCanvas(s.picture, s.vanishing);
+    for (size_t j = 0; j < s.lines.size(); ++j)
+    {
+        const cv::Vec4d circle = op::fitCircle(s.lines[j]);
+        const cv::Scalar color = groupColor(s.slotOf(j));
         if (circle[0] > 1e-12)
         {
             const cv::Point2d center(-circle[1] / (2 * circle[0]), -circle[2] / (2 * circle[0]));
@@ -480,60 +493,85 @@ void writeSteps(const std::string& steps, const cv::Mat& picture, const std::vec
                 cv::circle(b.image, b.toCanvas(center), cvRound(16 * radius * b.scale), color, 1,
                            cv::LINE_AA, 4);
         }
-        drawPoints(b, lines[j], color);
+        drawPoints(b, s.lines[j], color);
     }
     caption(b, "(b) circles fitted to the line images' points");
-    write(steps + "_b_circles.png", b.image);
+    return b;
+}
 
-    // c: line images fitted with the intrinsics (eq. 9), their centers and each set's axis.
-    Canvas c = makeCanvas(picture, vanishing);
-    for (size_t j = 0; j < lines.size(); ++j)
+/// Step c: line images fitted with the intrinsics (eq. 9), their centers and each set's axis.
+Canvas lineImagesStep(const StepsScene& s)
+{
+    const cv::Matx33d& K = s.camera.K;
+    const bool idealCamera = s.camera.ideal();
+    Canvas c = makeCanvas(s.picture, s.vanishing);
+    for (size_t j = 0; j < s.lines.size(); ++j)
     {
-        const int s = g[j] < 0 ? -1 : slot(g[j]);
-        drawLineImage(c, normals[j], K, D, xi, groupColor(s), 1);
+        const int slot = s.slotOf(j);
+        drawLineImage(c, s.normals[j], K, s.camera.D, s.camera.xi, groupColor(slot), 1);
         // The circles' centers and the lines through them are the ideal camera's construction
         // (through distortion or xi != 1 the line images are no circles).
-        const cv::Point2d center = lineImageCenter(normals[j], K);
+        const cv::Point2d center = lineImageCenter(s.normals[j], K);
         if (idealCamera && c.inside(center))
-            cv::circle(c.image, c.toCanvas(center), 16 * 3, groupColor(s), cv::FILLED, cv::LINE_AA, 4);
+            cv::circle(c.image, c.toCanvas(center), 16 * 3, groupColor(slot), cv::FILLED, cv::LINE_AA, 4);
     }
     const cv::Matx33d Kinv = K.inv();
-    for (size_t s = 0; s < setIds.size() && idealCamera; ++s)
+    for (size_t set = 0; set < s.setIds.size() && idealCamera; ++set)
     {
         // The centers of a set's circles lie on the line u . (m, 1) = 0 in normalised
         // coordinates, K^-T u in pixels, with u the set's direction.
         cv::Mat ray;
-        op::backprojectPoints(cv::Mat(1, 1, CV_64FC2, cv::Scalar(vanishing[2 * s].x,
-                                                                 vanishing[2 * s].y)), ray, K,
-                              D, xi);
+        op::backprojectPoints(cv::Mat(1, 1, CV_64FC2, cv::Scalar(s.vanishing[2 * set].x,
+                                                                 s.vanishing[2 * set].y)), ray, K,
+                              s.camera.D, s.camera.xi);
         const cv::Vec3d u = ray.at<cv::Vec3d>(0);
-        drawLine(c, Kinv.t() * u, groupColor(static_cast<int>(s)));
+        drawLine(c, Kinv.t() * u, groupColor(static_cast<int>(set)));
     }
     caption(c, "(c) line images fitted with the intrinsics; lines through their centers");
-    write(steps + "_c_line_images.png", c.image);
+    return c;
+}
 
-    // d: the vanishing points, where each set's circles meet.
-    Canvas d = makeCanvas(picture, vanishing);
-    for (size_t j = 0; j < lines.size(); ++j)
-        if (g[j] >= 0)
-            drawLineImage(d, normals[j], K, D, xi, groupColor(slot(g[j])) * 0.6, 1);
-    for (size_t i = 0; i < vanishing.size(); ++i)
-        drawCross(d, vanishing[i], groupColor(static_cast<int>(i / 2)));
+/// Step d: the vanishing points, where each set's circles meet.
+Canvas vanishingPointsStep(const StepsScene& s)
+{
+    Canvas d = makeCanvas(s.picture, s.vanishing);
+    for (size_t j = 0; j < s.lines.size(); ++j)
+        if (s.labels[j] >= 0)
+            drawLineImage(d, s.normals[j], s.camera.K, s.camera.D, s.camera.xi,
+                          groupColor(s.slotOf(j)) * 0.6, 1);
+    for (size_t i = 0; i < s.vanishing.size(); ++i)
+        drawCross(d, s.vanishing[i], groupColor(static_cast<int>(i / 2)));
     caption(d, "(d) vanishing points");
-    write(steps + "_d_vanishing_points.png", d.image);
+    return d;
+}
 
-    // e: the horizon through the vanishing points; its center gives the plane's orientation.
-    Canvas e = makeCanvas(picture, vanishing);
-    drawLineImage(e, N, K, D, xi, cv::Scalar(0, 255, 255), 2);
-    for (size_t i = 0; i < vanishing.size(); ++i)
-        drawCross(e, vanishing[i], groupColor(static_cast<int>(i / 2)));
-    const cv::Point2d h = lineImageCenter(N, K);
-    if (idealCamera)
+/// Step e: the horizon through the vanishing points; its center gives the plane's orientation
+/// (the normal N, tilt and azimuth in degrees).
+Canvas horizonStep(const StepsScene& s, const cv::Vec3d& N, double tilt, double azimuth)
+{
+    Canvas e = makeCanvas(s.picture, s.vanishing);
+    drawLineImage(e, N, s.camera.K, s.camera.D, s.camera.xi, cv::Scalar(0, 255, 255), 2);
+    for (size_t i = 0; i < s.vanishing.size(); ++i)
+        drawCross(e, s.vanishing[i], groupColor(static_cast<int>(i / 2)));
+    const cv::Point2d h = lineImageCenter(N, s.camera.K);
+    if (s.camera.ideal())
         drawCross(e, h, cv::Scalar(0, 255, 255), 5);
     caption(e, "(e) horizon of the plane");
     caption(e, cv::format("normal %.1f deg from the mirror axis, azimuth %.1f deg", tilt, azimuth), 1);
-    write(steps + "_e_horizon.png", e.image);
+    return e;
+}
 
+/// Writes the steps of Fig. 5 to PREFIX_{b_circles,c_line_images,d_vanishing_points,
+/// e_horizon,f_rectified}.png.
+void writeSteps(const std::string& steps, const cv::Mat& picture, const std::vector<cv::Mat>& lines,
+                const cv::Mat& groups, const cv::Mat& vps, const cv::Vec3d& N, double tilt,
+                double azimuth, const cv::Mat& rectified, const SourceCamera& camera)
+{
+    const StepsScene scene = stepsScene(picture, lines, groups, vps, camera);
+    write(steps + "_b_circles.png", circlesStep(scene).image);
+    write(steps + "_c_line_images.png", lineImagesStep(scene).image);
+    write(steps + "_d_vanishing_points.png", vanishingPointsStep(scene).image);
+    write(steps + "_e_horizon.png", horizonStep(scene, N, tilt, azimuth).image);
     write(steps + "_f_rectified.png", rectified);
     std::printf("steps written to %s_{b_circles,c_line_images,d_vanishing_points,e_horizon,"
                 "f_rectified}.png\n", steps.c_str());
