@@ -26,10 +26,7 @@ namespace omnipara_samples {
 namespace distortion_study {
 
 namespace op = cv::omnipara;
-using op::detail::AnnulusParams;
-using op::detail::AnnulusScene;
-using op::detail::annulusScene;
-using op::detail::parametersOf;
+using namespace cv::omnipara::detail;  // AnnulusParams, AnnulusScene, annulusScene, parametersOf
 
 const int kKnown = op::CALIB_FIX_ASPECT_RATIO | op::CALIB_FIX_SKEW;
 const char* const kNames[10] = {"f", "cx", "cy", "a", "beta", "xi", "k1", "k2", "p1", "p2"};
