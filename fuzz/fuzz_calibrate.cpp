@@ -40,6 +40,110 @@ cv::Mat lineImagePoints(const cv::Vec3d& n, double f, double alpha, double beta,
     return p;
 }
 
+/// The scene that the bytes choose, its camera, and how it is spoilt as a whole.
+struct Scene
+{
+    /// 0 arbitrary numbers, 1 line images of arbitrary planes, 2 coaxal line images (planes
+    /// through one axis), 3 straight line images only.
+    int kind = 0;
+    double f = 0, alpha = 1, beta = 0;
+    cv::Point2d c;
+    cv::Vec3d axis;
+    double noise = 0, scale = 1;
+};
+
+Scene takeScene(FuzzedDataProvider& in)
+{
+    Scene s;
+    s.kind = in.ConsumeIntegralInRange<int>(0, 3);
+    const double f = takeNear(in, 20, 400), alpha = takeNear(in, 0.7, 1.4),
+                 beta = takeNear(in, -0.05, 0.05);
+    s.f = f, s.alpha = alpha, s.beta = beta;
+    const cv::Point2d c(takeNear(in, 0, 800), takeNear(in, 0, 600));
+    s.c = c;
+    s.axis = cv::normalize(cv::Vec3d(takeNear(in, -1, 1), takeNear(in, -1, 1),
+                                     takeNear(in, -1, 1) + 1e-9));
+    s.noise = in.ConsumeBool() ? 0.0 : takeNear(in, 0, 2);
+    s.scale = in.ConsumeIntegralInRange<int>(0, 7) == 0 ? takeDouble(in) : 1.0;
+    return s;
+}
+
+/// The `count` points of a line image of the scene, before it is spoilt.
+cv::Mat takeCleanLineImage(FuzzedDataProvider& in, const Scene& s, int count)
+{
+    cv::Mat p;
+    if (s.kind == 0)
+    {
+        p.create(count, 2, CV_64F);
+        for (int i = 0; i < 2 * count; ++i)
+            p.at<double>(i / 2, i % 2) = takeDouble(in);
+        return p;
+    }
+    cv::Vec3d n(takeNear(in, -1, 1), takeNear(in, -1, 1), takeNear(in, 0, 1));
+    if (s.kind == 2)
+        n -= s.axis * s.axis.dot(n);  // n perpendicular to the axis: the planes share it
+    if (s.kind == 3)
+        n[2] = 0;
+    const double nn = cv::norm(n);
+    n = nn > 0 && std::isfinite(nn) ? n / nn : cv::Vec3d(1, 0, 0);
+    const double start = takeNear(in, -7, 7), span = takeNear(in, -7, 7);
+    return lineImagePoints(n, s.f, s.alpha, s.beta, s.c, count, start, span);
+}
+
+/// Spoils a line image of count > 0 points: a repeated point, a special coordinate, or the
+/// points on one line.
+void spoil(FuzzedDataProvider& in, cv::Mat& p, int count)
+{
+    switch (in.ConsumeIntegralInRange<int>(0, 7))
+    {
+    case 0:
+        p.row(in.ConsumeIntegralInRange<int>(0, count - 1)).copyTo(
+                p.row(in.ConsumeIntegralInRange<int>(0, count - 1)));
+        break;
+    case 1:
+        p.at<double>(in.ConsumeIntegralInRange<int>(0, count - 1),
+                     in.ConsumeIntegralInRange<int>(0, 1)) = takeDouble(in);
+        break;
+    case 2:
+        for (int i = 0; i < count; ++i)
+            p.at<double>(i, 1) = p.at<double>(i, 0) * 0.5 + 3;
+        break;
+    default: break;
+    }
+}
+
+/// The line images of the scene, noisy and spoilt, in any depth and layout of the arrays.
+std::vector<cv::Mat> takeLineImages(FuzzedDataProvider& in, const Scene& s, int flags)
+{
+    const int lineCount = in.ConsumeIntegralInRange<int>(0, 12);
+    std::vector<cv::Mat> lines;
+    for (int l = 0; l < lineCount && in.remaining_bytes() > 0; ++l)
+    {
+        // CALIB_ROBUST runs up to 500 closed forms: fewer points keep the harness fast (under
+        // ASan 12 lines of 40 points take seconds, which is work, not a hang).
+        const int count = in.ConsumeIntegralInRange<int>(
+                0, (flags & cv::omnipara::CALIB_ROBUST) ? 16 : 40);
+        cv::Mat p = takeCleanLineImage(in, s, count);
+        if (count == 0)
+        {
+            lines.push_back(in.ConsumeBool() ? cv::Mat() : p);  // an empty line image
+            continue;
+        }
+        if (s.noise > 0 && std::isfinite(s.noise))
+        {
+            cv::Mat e(p.size(), CV_64F);
+            cv::RNG rng(l + 1);
+            rng.fill(e, cv::RNG::NORMAL, 0, s.noise);
+            p += e;
+        }
+        spoil(in, p, count);
+        if (s.scale != 1.0)
+            p *= s.scale;
+        lines.push_back(omnipara_fuzz::asArray(in, p));
+    }
+    return lines;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
@@ -50,80 +154,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     int flags = in.ConsumeIntegral<uint8_t>() & 0x3f;
     if (in.ConsumeIntegralInRange<int>(0, 31) == 0)
         flags = in.ConsumeIntegral<int>();  // unknown bits too
-
-    // The scene: 0 arbitrary numbers, 1 line images of arbitrary planes, 2 coaxal line images
-    // (planes through one axis), 3 straight line images only.
-    const int scene = in.ConsumeIntegralInRange<int>(0, 3);
-    const double f = takeNear(in, 20, 400), alpha = takeNear(in, 0.7, 1.4),
-                 beta = takeNear(in, -0.05, 0.05);
-    const cv::Point2d c(takeNear(in, 0, 800), takeNear(in, 0, 600));
-    const cv::Vec3d axis = cv::normalize(cv::Vec3d(takeNear(in, -1, 1), takeNear(in, -1, 1),
-                                                   takeNear(in, -1, 1) + 1e-9));
-    const double noise = in.ConsumeBool() ? 0.0 : takeNear(in, 0, 2);
-    const double scale = in.ConsumeIntegralInRange<int>(0, 7) == 0 ? takeDouble(in) : 1.0;
-
-    const int lineCount = in.ConsumeIntegralInRange<int>(0, 12);
-    std::vector<cv::Mat> lines;
-    for (int l = 0; l < lineCount && in.remaining_bytes() > 0; ++l)
-    {
-        // CALIB_ROBUST runs up to 500 closed forms: fewer points keep the harness fast (under
-        // ASan 12 lines of 40 points take seconds, which is work, not a hang).
-        const int count = in.ConsumeIntegralInRange<int>(
-                0, (flags & cv::omnipara::CALIB_ROBUST) ? 16 : 40);
-        cv::Mat p;
-        if (scene == 0)
-        {
-            p.create(count, 2, CV_64F);
-            for (int i = 0; i < 2 * count; ++i)
-                p.at<double>(i / 2, i % 2) = takeDouble(in);
-        }
-        else
-        {
-            cv::Vec3d n(takeNear(in, -1, 1), takeNear(in, -1, 1), takeNear(in, 0, 1));
-            if (scene == 2)
-                n -= axis * axis.dot(n);  // n perpendicular to the axis: the planes share it
-            if (scene == 3)
-                n[2] = 0;
-            const double nn = cv::norm(n);
-            n = nn > 0 && std::isfinite(nn) ? n / nn : cv::Vec3d(1, 0, 0);
-            const double start = takeNear(in, -7, 7), span = takeNear(in, -7, 7);
-            p = lineImagePoints(n, f, alpha, beta, c, count, start, span);
-        }
-        if (count == 0)
-        {
-            lines.push_back(in.ConsumeBool() ? cv::Mat() : p);  // an empty line image
-            continue;
-        }
-        if (noise > 0 && std::isfinite(noise))
-        {
-            cv::Mat e(p.size(), CV_64F);
-            cv::RNG rng(l + 1);
-            rng.fill(e, cv::RNG::NORMAL, 0, noise);
-            p += e;
-        }
-        {
-            // Spoil it: a repeated point, a special coordinate, or the points on one line.
-            switch (in.ConsumeIntegralInRange<int>(0, 7))
-            {
-            case 0:
-                p.row(in.ConsumeIntegralInRange<int>(0, count - 1)).copyTo(
-                        p.row(in.ConsumeIntegralInRange<int>(0, count - 1)));
-                break;
-            case 1:
-                p.at<double>(in.ConsumeIntegralInRange<int>(0, count - 1),
-                             in.ConsumeIntegralInRange<int>(0, 1)) = takeDouble(in);
-                break;
-            case 2:
-                for (int i = 0; i < count; ++i)
-                    p.at<double>(i, 1) = p.at<double>(i, 0) * 0.5 + 3;
-                break;
-            default: break;
-            }
-        }
-        if (scale != 1.0)
-            p *= scale;
-        lines.push_back(omnipara_fuzz::asArray(in, p));
-    }
+    const Scene scene = takeScene(in);
+    const std::vector<cv::Mat> lines = takeLineImages(in, scene, flags);
 
     cv::Mat K;
     if (in.ConsumeBool())
