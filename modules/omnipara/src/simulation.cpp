@@ -147,14 +147,9 @@ double truncatedNormal(RNG& rng, double mean, double stddev, double lo, double h
                                    "leaves almost nothing within its truncation");
 }
 
-}  // namespace
-
-void simulateLineImages(const SimulationParams& params, OutputArrayOfArrays lineImagePoints,
-                        OutputArray K, OutputArray normals, OutputArrayOfArrays noiseFreePoints)
+/// The true camera: the parameters' intrinsics with the center drawn within centerRange.
+detail::Intrinsics trueIntrinsics(const SimulationParams& params, RNG& rng)
 {
-    checkParams(params);
-    RNG rng(static_cast<uint64>(params.seed) * 2654435761u + 1);
-
     detail::Intrinsics truth;
     truth.f = params.focalLength;
     truth.center = Eigen::Vector2d(rng.uniform(-params.centerRange, params.centerRange),
@@ -164,80 +159,102 @@ void simulateLineImages(const SimulationParams& params, OutputArrayOfArrays line
     truth.xi = params.xi;
     truth.distortion = Eigen::Vector4d(params.distortion[0], params.distortion[1],
                                        params.distortion[2], params.distortion[3]);
+    return truth;
+}
+
+/// A plane with a uniform normal (z >= 0), redrawn while its line image shows less than
+/// subtendedMin of its great circle.
+Eigen::Vector3d drawPlaneNormal(RNG& rng, double cosHalfFov, double subtendedMin)
+{
+    Eigen::Vector3d normal;
+    for (int draws = 0;; ++draws)
+    {
+        if (draws == kMaxDraws)
+            CV_Error(Error::StsOutOfRange, "simulateLineImages: almost no line image fits "
+                                           "in the field of view");
+        normal = Eigen::Vector3d(rng.gaussian(1), rng.gaussian(1), rng.gaussian(1));
+        if (normal.norm() < 1e-9)
+            continue;
+        normal.normalize();
+        if (GreatCircle(normal, cosHalfFov).visibleArc() >= degrees(subtendedMin))
+            break;
+    }
+    return normal.z() < 0 ? Eigen::Vector3d(-normal) : normal;
+}
+
+/// The m points of the line image of the plane through `circle`, over an arc of the subtended
+/// angle's distribution within the visible part: noise-free in `clean`, with the pixel noise
+/// in `noisy`.
+void simulateLineImage(const SimulationParams& params, const Model::Params& modelParams,
+                       const GreatCircle& circle, RNG& rng, Mat& clean, Mat& noisy)
+{
+    const double subtended =
+            std::min(degrees(truncatedNormal(rng, params.subtendedMean, params.subtendedStddev,
+                                             params.subtendedMin, params.subtendedMax)),
+                     circle.visibleArc());
+    const double central = rng.uniform(-circle.halfVisible, circle.halfVisible);
+    const int m = params.pointsPerLine;
+    clean.create(m, 2, CV_64F);
+    noisy.create(m, 2, CV_64F);
+    for (int j = 0; j < m; ++j)
+    {
+        double phi = 0;
+        for (int draws = 0;; ++draws)
+        {
+            // The subtended angle is at least as large as the visible arc's overlap with it, so
+            // a few draws land inside.
+            CV_Assert(draws < kMaxDraws);
+            phi = central + rng.uniform(-subtended / 2, subtended / 2);
+            if (circle.visible(phi))
+                break;
+        }
+        Eigen::Vector2d pixel;
+        CV_Assert(Model::project(modelParams, circle.ray(phi), pixel));
+        clean.at<double>(j, 0) = pixel.x();
+        clean.at<double>(j, 1) = pixel.y();
+        noisy.at<double>(j, 0) = pixel.x() + rng.gaussian(params.noiseSigma);
+        noisy.at<double>(j, 1) = pixel.y() + rng.gaussian(params.noiseSigma);
+    }
+}
+
+/// Writes the point sets into an OutputArrayOfArrays, one m x 2 matrix each.
+void writeSets(const std::vector<Mat>& sets, OutputArrayOfArrays out)
+{
+    const int n = static_cast<int>(sets.size());
+    out.create(n, 1, CV_64F, -1, true);
+    for (int i = 0; i < n; ++i)
+    {
+        out.create(sets[i].rows, 2, CV_64F, i, true);
+        sets[i].copyTo(out.getMat(i));
+    }
+}
+
+}  // namespace
+
+void simulateLineImages(const SimulationParams& params, OutputArrayOfArrays lineImagePoints,
+                        OutputArray K, OutputArray normals, OutputArrayOfArrays noiseFreePoints)
+{
+    checkParams(params);
+    RNG rng(static_cast<uint64>(params.seed) * 2654435761u + 1);
+    const detail::Intrinsics truth = trueIntrinsics(params, rng);
     const Model::Params modelParams = truth.params();
     checkOneToOne(params, modelParams);
     const double cosHalfFov = std::cos(degrees(params.fieldOfView) / 2);
 
-    const int n = params.numLines, m = params.pointsPerLine;
+    const int n = params.numLines;
     Mat normalsOut(n, 3, CV_64F);
     std::vector<Mat> noisy(n), clean(n);
     for (int i = 0; i < n; ++i)
     {
-        // A plane with a uniform normal, redrawn while its line image shows too little.
-        Eigen::Vector3d normal;
-        int draws = 0;
-        for (;; ++draws)
-        {
-            if (draws == kMaxDraws)
-                CV_Error(Error::StsOutOfRange, "simulateLineImages: almost no line image fits "
-                                               "in the field of view");
-            normal = Eigen::Vector3d(rng.gaussian(1), rng.gaussian(1), rng.gaussian(1));
-            if (normal.norm() < 1e-9)
-                continue;
-            normal.normalize();
-            if (GreatCircle(normal, cosHalfFov).visibleArc() >= degrees(params.subtendedMin))
-                break;
-        }
-        if (normal.z() < 0)
-            normal = -normal;
-        const GreatCircle circle(normal, cosHalfFov);
+        const Eigen::Vector3d normal = drawPlaneNormal(rng, cosHalfFov, params.subtendedMin);
         for (int c = 0; c < 3; ++c)
             normalsOut.at<double>(i, c) = normal[c];
-
-        const double subtended =
-                std::min(degrees(truncatedNormal(rng, params.subtendedMean, params.subtendedStddev,
-                                                 params.subtendedMin, params.subtendedMax)),
-                         circle.visibleArc());
-        const double central = rng.uniform(-circle.halfVisible, circle.halfVisible);
-
-        clean[i].create(m, 2, CV_64F);
-        noisy[i].create(m, 2, CV_64F);
-        for (int j = 0; j < m; ++j)
-        {
-            double phi = 0;
-            for (draws = 0;; ++draws)
-            {
-                // The subtended angle is at least as large as the visible arc's overlap with
-                // it, so a few draws land inside.
-                CV_Assert(draws < kMaxDraws);
-                phi = central + rng.uniform(-subtended / 2, subtended / 2);
-                if (circle.visible(phi))
-                    break;
-            }
-            Eigen::Vector2d pixel;
-            CV_Assert(Model::project(modelParams, circle.ray(phi), pixel));
-            clean[i].at<double>(j, 0) = pixel.x();
-            clean[i].at<double>(j, 1) = pixel.y();
-            noisy[i].at<double>(j, 0) = pixel.x() + rng.gaussian(params.noiseSigma);
-            noisy[i].at<double>(j, 1) = pixel.y() + rng.gaussian(params.noiseSigma);
-        }
+        simulateLineImage(params, modelParams, GreatCircle(normal, cosHalfFov), rng, clean[i],
+                          noisy[i]);
     }
-
-    lineImagePoints.create(n, 1, CV_64F, -1, true);
-    for (int i = 0; i < n; ++i)
-    {
-        lineImagePoints.create(m, 2, CV_64F, i, true);
-        noisy[i].copyTo(lineImagePoints.getMat(i));
-    }
+    writeSets(noisy, lineImagePoints);
     if (noiseFreePoints.needed())
-    {
-        noiseFreePoints.create(n, 1, CV_64F, -1, true);
-        for (int i = 0; i < n; ++i)
-        {
-            noiseFreePoints.create(m, 2, CV_64F, i, true);
-            clean[i].copyTo(noiseFreePoints.getMat(i));
-        }
-    }
+        writeSets(clean, noiseFreePoints);
     Mat(truth.cameraMatrix()).copyTo(K);
     normalsOut.copyTo(normals);
 }
