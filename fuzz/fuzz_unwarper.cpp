@@ -33,6 +33,80 @@ cv::Mat takeMap(FuzzedDataProvider& in, cv::Size size, int type, cv::Size src)
     return m;
 }
 
+/// An Unwarper made from maps of any types and sizes (Unwarper::create).
+cv::Ptr<cv::omnipara::Unwarper> takeTableUnwarper(FuzzedDataProvider& in, cv::Size srcSize,
+                                                  int srcType)
+{
+    const cv::Size mapSize = omnipara_fuzz::takeSize(in, 48 * 48);
+    const int type1 = omnipara_fuzz::takeType(in);
+    const int type2 = in.ConsumeBool() ? -1 : omnipara_fuzz::takeType(in);
+    const cv::Size size2 = in.ConsumeBool() ? mapSize : omnipara_fuzz::takeSize(in, 48 * 48);
+    const cv::Mat map1 = takeMap(in, mapSize, type1, srcSize);
+    const cv::Mat map2 = type2 < 0 ? cv::Mat() : takeMap(in, size2, type2, srcSize);
+    return cv::omnipara::Unwarper::create(map1, map2, srcSize, srcType);
+}
+
+/// An Unwarper of a hostile camera and view (Unwarper::createView).
+cv::Ptr<cv::omnipara::Unwarper> takeViewUnwarper(FuzzedDataProvider& in, cv::Size srcSize,
+                                                 int srcType)
+{
+    const cv::Mat K = omnipara_fuzz::takeCameraMatrix(in);
+    cv::Mat D;
+    if (in.ConsumeBool())
+    {
+        D.create(1, 4, CV_64F);
+        for (int i = 0; i < 4; ++i)
+            D.at<double>(i) = omnipara_fuzz::takeNear(in, -0.3, 0.3);
+    }
+    const double xi = in.ConsumeBool() ? 1.0 : omnipara_fuzz::takeDouble(in);
+    const int view = in.ConsumeIntegralInRange<int>(-1, 4);
+    const cv::Size viewSize = omnipara_fuzz::takeSize(in, 48 * 48);
+    const cv::Mat newK = omnipara_fuzz::takeCameraMatrix(in);
+    const double fov = in.ConsumeBool() ? 360.0 : omnipara_fuzz::takeDouble(in);
+    return cv::omnipara::Unwarper::createView(K, D, xi, view, newK, viewSize, srcSize, srcType,
+                                              fov);
+}
+
+/// One round: perhaps a new rotation, then apply() to the expected source, another size or
+/// type, or a view into a larger image, into a new image, the source itself, or a wrong-sized
+/// one. Throws cv::Exception where the library refuses.
+void applyRound(FuzzedDataProvider& in, cv::omnipara::Unwarper& unwarper, int round,
+                cv::Size srcSize, int srcType)
+{
+    if (in.ConsumeIntegralInRange<int>(0, 3) == 0)
+        unwarper.setRotation(omnipara_fuzz::takeRotation(in));
+    const cv::Size s = in.ConsumeBool() ? srcSize : omnipara_fuzz::takeSize(in, 64 * 64);
+    const int t = in.ConsumeBool() ? srcType : omnipara_fuzz::takeType(in);
+    if (s.width < 1 || s.height < 1 || s.width > 64 * 64 || s.height > 64 * 64 || t < 0 ||
+        t > CV_64FC4)
+        return;
+    cv::Mat big(s.height + 2, s.width + 3, t);
+    cv::RNG(round).fill(big, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat src = in.ConsumeBool() ? big(cv::Rect(1, 1, s.width, s.height))
+                                   : big(cv::Rect(0, 0, s.width, s.height)).clone();
+    switch (in.ConsumeIntegralInRange<int>(0, 2))
+    {
+    case 0:
+    {
+        cv::Mat dst;
+        unwarper.apply(src, dst);
+        OMNIPARA_FUZZ_REQUIRE(dst.size() == unwarper.dstSize() && dst.type() == srcType);
+        break;
+    }
+    case 1:
+        unwarper.apply(src, src);
+        OMNIPARA_FUZZ_REQUIRE(src.size() == unwarper.dstSize() && src.type() == srcType);
+        break;
+    default:
+    {
+        cv::Mat dst(3, 5, CV_16UC2);
+        unwarper.apply(src, dst);
+        OMNIPARA_FUZZ_REQUIRE(dst.size() == unwarper.dstSize() && dst.type() == srcType);
+        break;
+    }
+    }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
@@ -45,35 +119,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     cv::Ptr<cv::omnipara::Unwarper> unwarper;
     try
     {
-        if (in.ConsumeBool())
-        {
-            const cv::Size mapSize = omnipara_fuzz::takeSize(in, 48 * 48);
-            const int type1 = omnipara_fuzz::takeType(in);
-            const int type2 = in.ConsumeBool() ? -1 : omnipara_fuzz::takeType(in);
-            const cv::Size size2 =
-                    in.ConsumeBool() ? mapSize : omnipara_fuzz::takeSize(in, 48 * 48);
-            const cv::Mat map1 = takeMap(in, mapSize, type1, srcSize);
-            const cv::Mat map2 = type2 < 0 ? cv::Mat() : takeMap(in, size2, type2, srcSize);
-            unwarper = cv::omnipara::Unwarper::create(map1, map2, srcSize, srcType);
-        }
-        else
-        {
-            const cv::Mat K = omnipara_fuzz::takeCameraMatrix(in);
-            cv::Mat D;
-            if (in.ConsumeBool())
-            {
-                D.create(1, 4, CV_64F);
-                for (int i = 0; i < 4; ++i)
-                    D.at<double>(i) = omnipara_fuzz::takeNear(in, -0.3, 0.3);
-            }
-            const double xi = in.ConsumeBool() ? 1.0 : omnipara_fuzz::takeDouble(in);
-            const int view = in.ConsumeIntegralInRange<int>(-1, 4);
-            const cv::Size viewSize = omnipara_fuzz::takeSize(in, 48 * 48);
-            const cv::Mat newK = omnipara_fuzz::takeCameraMatrix(in);
-            const double fov = in.ConsumeBool() ? 360.0 : omnipara_fuzz::takeDouble(in);
-            unwarper = cv::omnipara::Unwarper::createView(K, D, xi, view, newK, viewSize,
-                                                          srcSize, srcType, fov);
-        }
+        unwarper = in.ConsumeBool() ? takeTableUnwarper(in, srcSize, srcType)
+                                    : takeViewUnwarper(in, srcSize, srcType);
     }
     catch (const cv::Exception&)
     {
@@ -86,40 +133,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     {
         try
         {
-            if (in.ConsumeIntegralInRange<int>(0, 3) == 0)
-                unwarper->setRotation(omnipara_fuzz::takeRotation(in));
-            // The source: the expected one, another size or type, or a view into a larger
-            // image; the output a new image, the source itself, or a wrong-sized one.
-            const cv::Size s = in.ConsumeBool() ? srcSize : omnipara_fuzz::takeSize(in, 64 * 64);
-            const int t = in.ConsumeBool() ? srcType : omnipara_fuzz::takeType(in);
-            if (s.width < 1 || s.height < 1 || s.width > 64 * 64 || s.height > 64 * 64 || t < 0 ||
-                t > CV_64FC4)
-                continue;
-            cv::Mat big(s.height + 2, s.width + 3, t);
-            cv::RNG(round).fill(big, cv::RNG::UNIFORM, 0, 256);
-            cv::Mat src = in.ConsumeBool() ? big(cv::Rect(1, 1, s.width, s.height))
-                                           : big(cv::Rect(0, 0, s.width, s.height)).clone();
-            switch (in.ConsumeIntegralInRange<int>(0, 2))
-            {
-            case 0:
-            {
-                cv::Mat dst;
-                unwarper->apply(src, dst);
-                OMNIPARA_FUZZ_REQUIRE(dst.size() == unwarper->dstSize() && dst.type() == srcType);
-                break;
-            }
-            case 1:
-                unwarper->apply(src, src);
-                OMNIPARA_FUZZ_REQUIRE(src.size() == unwarper->dstSize() && src.type() == srcType);
-                break;
-            default:
-            {
-                cv::Mat dst(3, 5, CV_16UC2);
-                unwarper->apply(src, dst);
-                OMNIPARA_FUZZ_REQUIRE(dst.size() == unwarper->dstSize() && dst.type() == srcType);
-                break;
-            }
-            }
+            applyRound(in, *unwarper, round, srcSize, srcType);
         }
         catch (const cv::Exception&)
         {
