@@ -103,8 +103,25 @@ void setBytes(benchmark::State& state, const cv::Mat& out)
 class UniversalIntrinsicsOnly
 {
 public:
-    UniversalIntrinsicsOnly() { setenv("OMNIPARA_UNIVERSAL_INTRINSICS", "1", 1); }
-    ~UniversalIntrinsicsOnly() { unsetenv("OMNIPARA_UNIVERSAL_INTRINSICS"); }
+    UniversalIntrinsicsOnly()
+    {
+        const char* before = std::getenv(kName);
+        had_ = before != nullptr;
+        before_ = had_ ? before : "";
+        setenv(kName, "1", 1);
+    }
+    ~UniversalIntrinsicsOnly()
+    {
+        if (had_)
+            setenv(kName, before_.c_str(), 1);
+        else
+            unsetenv(kName);
+    }
+
+private:
+    static constexpr const char* kName = "OMNIPARA_UNIVERSAL_INTRINSICS";
+    bool had_;
+    std::string before_;  ///< the variable's value before, restored after
 };
 
 // ---- map building

@@ -27,8 +27,8 @@ struct ViewGeometry
 {
     int view = kPerspective;  ///< a ViewKind
     int width = 0;            ///< of the view
-    /// The kernels in raw AVX2 or AVX-512 intrinsics may run where the CPU has them; false,
-    /// only those in universal intrinsics (see useRawIntrinsics).
+    /// The kernels in raw AVX-512 intrinsics may run where the CPU has them; false, only those
+    /// in universal intrinsics (see useRawIntrinsics).
     bool rawIntrinsics = true;
 
     // The camera: K, the distortion (k1, k2, p1, p2) and xi of the unified model.

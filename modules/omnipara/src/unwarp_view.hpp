@@ -54,7 +54,7 @@ const double kMaxMapPixels = 134217728;  // 2^27
 void checkViewSize(Size size, const char* caller, const char* what,
                    double maxPixels = static_cast<double>(kMaxViewSide) * kMaxViewSide);
 
-/// Whether the kernels in raw AVX2 and AVX-512 intrinsics may run (where the CPU has them):
+/// Whether the kernels in raw AVX-512 intrinsics may run (where the CPU has them):
 /// true unless the environment variable OMNIPARA_UNIVERSAL_INTRINSICS is 1, which leaves the
 /// universal-intrinsics kernels only, for their tests and for the benchmark that compares the
 /// two. Read by each initUnwarpMaps and at the creation of each Unwarper.
