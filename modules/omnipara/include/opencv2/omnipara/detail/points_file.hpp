@@ -6,8 +6,8 @@
 // `true_camera_matrix`, `image_width` and `image_height`. Used by omnipara_calibrate --points
 // (samples/; omnipara_rectify --points opens its file with openStorage), by
 // tests/test_file_readers.cpp and tests/test_fuzz_regressions.cpp, and by the fuzzing harness
-// fuzz/fuzz_points_file.cpp, which all run this one header-only code. A detail of the module, not its API: opencv2/omnipara.hpp
-// does not include it, and it needs C++17 (<filesystem>).
+// fuzz/fuzz_points_file.cpp, which all run this one header-only code. A detail of the module,
+// not its API: opencv2/omnipara.hpp does not include it, and it needs C++17 (<filesystem>).
 //
 // Every failure throws std::runtime_error with one line that names the file, the entry and
 // what was expected. Integer matrices (dt u, c, w, s, i) are accepted and converted: pixel
