@@ -1,6 +1,7 @@
 // The maximum-likelihood refinement, its standard deviations, the Cramer-Rao bound and the
 // robust path of calibrateParacatadioptric, on the paper's simulated scenes.
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -330,6 +331,27 @@ TEST(RobustCalibration, WorksWithTheClosedFormAlone)
     const cv::Vec<double, 5> error = intrinsics(K) - intrinsics(s.K);
     EXPECT_LT(std::hypot(error[1], error[2]), 15);
     EXPECT_LT(std::abs(error[0]), 5);
+}
+
+TEST(RobustCalibration, RefusesWhenNoHypothesisExplainsALineImage)
+{
+    // Noise-free line images under an aspect ratio fixed 5 % off: no three agree on a camera
+    // that fits any of them. The search must draw its hypotheses and refuse with a message;
+    // fuzz_calibrate found that a best hypothesis with no inliers asked for more draws than an
+    // int holds (a report under the sanitizers, a search stopped after one draw without them).
+    const Scene s = simulate(8);
+    cv::Matx33d K = s.K;
+    K(1, 1) /= 0.95 * 0.95;
+    try
+    {
+        op::calibrateParacatadioptric(s.clean, K, kKnownAspect | op::CALIB_ROBUST |
+                                                          op::CALIB_USE_INTRINSIC_GUESS);
+        ADD_FAILURE() << "a camera was returned";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.err.find("found no three line images that agree"), std::string::npos) << e.err;
+    }
 }
 
 TEST(RobustCalibration, KeepsEverythingOnCleanData)

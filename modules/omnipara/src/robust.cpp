@@ -238,8 +238,10 @@ std::vector<bool> findConsistentLineImages(const std::vector<Points2d>& sets,
         const double allInliers = std::pow(static_cast<double>(best.count) / n, 3);
         if (allInliers >= 1)
             break;
-        needed = std::min(kMaxHypotheses, static_cast<int>(std::ceil(
-                std::log(1 - kConfidence) / std::log(1 - std::max(allInliers, 1e-12)))));
+        // Capped in double: a best hypothesis with no inliers asks for ~1e13 draws, past int.
+        const double draws = std::ceil(std::log(1 - kConfidence) /
+                                       std::log(1 - std::max(allInliers, 1e-12)));
+        needed = static_cast<int>(std::min<double>(kMaxHypotheses, draws));
     }
     if (best.count < 3)
         CV_Error(Error::StsNoConv, "calibrateParacatadioptric: CALIB_ROBUST found no three line "
