@@ -20,6 +20,7 @@
 #include "intrinsics.hpp"
 #include "line_image_fit.hpp"
 #include "paracatadioptric_model.hpp"
+#include "ransac.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -309,10 +310,7 @@ private:
                 // The usual adaptive bound: enough samples to draw one within the best run
                 // with probability 0.99.
                 const double w = static_cast<double>(best.second - best.first) / n;
-                const double miss = 1 - std::pow(w, k);
-                if (miss > 0 && miss < 1)
-                    iterations = std::min(iterations,
-                                          static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))));
+                iterations = ransacDraws(std::pow(w, k), 0.01, iterations);
             }
         }
         return best;

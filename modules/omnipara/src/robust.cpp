@@ -10,6 +10,7 @@
 #include "intrinsics.hpp"
 #include "line_image_fit.hpp"
 #include "paracatadioptric_model.hpp"
+#include "ransac.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -238,10 +239,7 @@ std::vector<bool> findConsistentLineImages(const std::vector<Points2d>& sets,
         const double allInliers = std::pow(static_cast<double>(best.count) / n, 3);
         if (allInliers >= 1)
             break;
-        // Capped in double: a best hypothesis with no inliers asks for ~1e13 draws, past int.
-        const double draws = std::ceil(std::log(1 - kConfidence) /
-                                       std::log(1 - std::max(allInliers, 1e-12)));
-        needed = static_cast<int>(std::min<double>(kMaxHypotheses, draws));
+        needed = ransacDraws(allInliers, 1 - kConfidence, kMaxHypotheses);
     }
     if (best.count < 3)
         CV_Error(Error::StsNoConv, "calibrateParacatadioptric: CALIB_ROBUST found no three line "
