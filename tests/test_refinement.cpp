@@ -335,10 +335,11 @@ TEST(RobustCalibration, WorksWithTheClosedFormAlone)
 
 TEST(RobustCalibration, RefusesWhenNoHypothesisExplainsALineImage)
 {
-    // Noise-free line images under an aspect ratio fixed 5 % off: no three agree on a camera
-    // that fits any of them. The search must draw its hypotheses and refuse with a message;
-    // fuzz_calibrate found that a best hypothesis with no inliers asked for more draws than an
-    // int holds (a report under the sanitizers, a search stopped after one draw without them).
+    // Noise-free line images under an aspect ratio fixed 5 % off: the first hypothesis explains
+    // none of them, and no three agree on a camera. The search must go on drawing and refuse
+    // with its message. For a best hypothesis with no inliers the adaptive bound is about 7e12
+    // draws, which must be capped before it becomes an int (an overflowing cast is a report
+    // under the sanitizers, and on x86 without them INT_MIN: a search of one draw).
     const Scene s = simulate(8);
     cv::Matx33d K = s.K;
     K(1, 1) /= 0.95 * 0.95;
