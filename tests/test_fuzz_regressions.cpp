@@ -157,3 +157,29 @@ TEST(FuzzRegressions, NulBytesAreRefusedByBothReadersInsteadOfCrashingOpenCV)
     const BytesFile file(bytes);
     expectRefusedBeforeParsing(file.path, "the file holds a NUL byte");
 }
+
+// fuzz_calibrate found it: coordinates near 1e-305, whose squares underflow. The closed form's
+// frame (the points at unit RMS spread) had a spread of 0, its points were NaN, and the rank 0
+// of their QR decomposition made Eigen offset a null pointer (a report under the sanitizers).
+// The closed form is invariant to the scale of the coordinates, down to those and up to those
+// whose sum overflows.
+TEST(FuzzRegressions, ClosedFormHoldsAtTheEndsOfTheDoubleRange)
+{
+    op::SimulationParams params;
+    params.seed = 3;
+    std::vector<cv::Mat> noisy, clean;
+    cv::Mat K, normals;
+    op::simulateLineImages(params, noisy, K, normals, clean);
+    for (double scale : {1e-300, 1e305})
+    {
+        SCOPED_TRACE(scale);
+        std::vector<cv::Mat> scaled;
+        for (const cv::Mat& points : clean)
+            scaled.push_back(points * scale);
+        cv::Mat estimate;
+        op::calibrateParacatadioptric(scaled, estimate, op::CALIB_CLOSED_FORM);
+        const cv::Mat expected = K.rowRange(0, 2) * scale;
+        EXPECT_LE(cv::norm(estimate.rowRange(0, 2), expected, cv::NORM_INF | cv::NORM_RELATIVE),
+                  1e-9);
+    }
+}

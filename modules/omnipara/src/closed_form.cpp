@@ -2,6 +2,7 @@
 // LICENSE file found in the top-level directory of this distribution.
 #include "closed_form.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/QR>
@@ -45,6 +46,26 @@ Frame frameOf(const std::vector<Points2d>& sets)
         for (const Eigen::Vector2d& p : set)
             spread2 += (p - frame.mean).squaredNorm();
     frame.scale = std::sqrt(spread2 / count);
+    if (frame.mean.allFinite() && frame.scale > 0 && std::isfinite(frame.scale))
+        return frame;
+    // Coordinates near the ends of the double range, whose sum overflows or whose squares
+    // underflow: the mean of p / count, and the spread in units of the largest deviation.
+    frame.mean.setZero();
+    for (const Points2d& set : sets)
+        for (const Eigen::Vector2d& p : set)
+            frame.mean += p / static_cast<double>(count);
+    double largest = 0;
+    for (const Points2d& set : sets)
+        for (const Eigen::Vector2d& p : set)
+            largest = std::max(largest, (p - frame.mean).cwiseAbs().maxCoeff());
+    spread2 = 0;
+    for (const Points2d& set : sets)
+        for (const Eigen::Vector2d& p : set)
+            spread2 += ((p - frame.mean) / largest).squaredNorm();
+    frame.scale = largest * std::sqrt(spread2 / count);
+    if (!(frame.scale > 0) || !std::isfinite(frame.scale))
+        CV_Error(Error::StsBadArg, "calibrateParacatadioptric: the points of the line images "
+                                   "have no spread that a double can hold");
     return frame;
 }
 
