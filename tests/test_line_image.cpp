@@ -55,7 +55,8 @@ void expectCircle(const cv::Vec4d& c, const cv::Point2d& center, double radius,
     expectNormalised(c);
     ASSERT_GT(c[0], 0);
     const cv::Point2d fitCenter(-c[1] / (2 * c[0]), -c[2] / (2 * c[0]));
-    EXPECT_LE(cv::norm(fitCenter - center), tolerance * radius) << "center " << fitCenter;
+    // Relative to the radius before the norm, whose squares would overflow at 1e300.
+    EXPECT_LE(cv::norm((fitCenter - center) / radius), tolerance) << "center " << fitCenter;
     EXPECT_NEAR(1 / (2 * c[0]), radius, tolerance * radius);
 }
 
@@ -205,6 +206,23 @@ TEST(FitCircle, RecoversExactCircleFarFromOrigin)
         for (int method : kMethods)
         {
             SCOPED_TRACE(::testing::Message() << methodName(method) << " radius " << radius);
+            expectCircle(op::fitCircle(points, method), center, radius);
+        }
+    }
+}
+
+TEST(FitCircle, RecoversTheCircleAtTheEndsOfTheDoubleRange)
+{
+    // The squares of the spread underflow at 1e-300 and overflow at 1e300: the frame of the
+    // fit must still be found, and the circle given back in the coordinates of the points.
+    for (double scale : {1e-300, 1e300})
+    {
+        const cv::Point2d center(3 * scale, -4 * scale);
+        const double radius = 2 * scale;
+        const cv::Mat points = arcPoints(center, radius, 0.3, 2.0, 15);
+        for (int method : kMethods)
+        {
+            SCOPED_TRACE(::testing::Message() << methodName(method) << " scale " << scale);
             expectCircle(op::fitCircle(points, method), center, radius);
         }
     }

@@ -7,14 +7,16 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "point_frame.hpp"
+
 namespace cv {
 namespace omnipara {
 namespace detail {
 
 namespace {
 
-/// Points moved to their centroid and scaled to unit RMS distance from it, so that the
-/// fits below work on O(1) numbers whatever the pixel coordinates are.
+/// Points moved to their centroid and scaled to unit RMS distance from it (pointFrameOf), so
+/// that the fits below work on O(1) numbers whatever the pixel coordinates are.
 struct Normalized
 {
     Points2d points;
@@ -24,17 +26,15 @@ struct Normalized
 
 Normalized normalize(const Points2d& points)
 {
-    Normalized n;
-    n.mean.setZero();
-    for (const Eigen::Vector2d& p : points)
-        n.mean += p;
-    n.mean /= static_cast<double>(points.size());
-    double sum2 = 0;
-    for (const Eigen::Vector2d& p : points)
-        sum2 += (p - n.mean).squaredNorm();
-    n.scale = std::sqrt(sum2 / points.size());
-    if (!(n.scale > 0))
+    const PointFrame frame = pointFrameOf([&](const auto& visit) {
+        for (const Eigen::Vector2d& p : points)
+            visit(p);
+    });
+    if (!isUsable(frame))
         CV_Error(Error::StsBadArg, "fitCircle: all points are equal");
+    Normalized n;
+    n.mean = frame.mean;
+    n.scale = frame.scale;
     n.points.reserve(points.size());
     for (const Eigen::Vector2d& p : points)
         n.points.push_back((p - n.mean) / n.scale);
@@ -44,19 +44,25 @@ Normalized normalize(const Points2d& points)
 /// The circle of normalised coordinates in the original ones, D^2 + E^2 - 4AF = 1, A >= 0.
 Circle denormalize(const Circle& a, const Normalized& n)
 {
-    // With p' = (p - mean) / scale, multiplying a(p') = 0 by scale^2 gives a polynomial in p.
-    const double s = n.scale;
-    const Eigen::Vector2d& mu = n.mean;
-    Circle c(a[0],
-             s * a[1] - 2 * a[0] * mu.x(),
-             s * a[2] - 2 * a[0] * mu.y(),
-             a[0] * mu.squaredNorm() - s * (a[1] * mu.x() + a[2] * mu.y()) + s * s * a[3]);
-    // D^2 + E^2 - 4AF is translation invariant and scales with s^2: take it from the
-    // normalised coefficients, where it suffers no cancellation.
+    // With p' = (p - mean) / scale, multiplying a(p') = 0 by scale^2 gives a polynomial in p,
+    // whose D^2 + E^2 - 4AF is s^2 times that of a: translation invariant, and taken from the
+    // normalised coefficients, where it suffers no cancellation. Each coefficient is divided
+    // by s once before it is formed (mu / s is O(1)), so that coordinates near the ends of the
+    // double range neither overflow nor underflow on the way.
     const double pratt = a[1] * a[1] + a[2] * a[2] - 4 * a[0] * a[3];
     if (!(pratt > 0))
         CV_Error(Error::StsNoConv, "fitCircle: the points do not determine a real circle");
-    c /= s * std::sqrt(pratt);
+    const double s = n.scale;
+    const Eigen::Vector2d& mu = n.mean;
+    const Eigen::Vector2d muOverS = mu / s;
+    Circle c(a[0] / s,
+             a[1] - 2 * a[0] * muOverS.x(),
+             a[2] - 2 * a[0] * muOverS.y(),
+             a[0] * muOverS.dot(mu) - (a[1] * mu.x() + a[2] * mu.y()) + s * a[3]);
+    c /= std::sqrt(pratt);
+    if (!c.allFinite())
+        CV_Error(Error::StsNoConv, "fitCircle: the circle's coefficients are beyond the range of a "
+                                   "double");
     if (c[0] < 0)
         c = -c;
     return c;

@@ -11,6 +11,7 @@
 #include "circle_fit.hpp"
 #include "intrinsics.hpp"
 #include "line_image_fit.hpp"
+#include "point_frame.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -22,48 +23,15 @@ namespace {
 /// taken as rank deficient: the line images are coaxal (section 3.1).
 const double kMinSphereConditioning = 1e-10;
 
-/// The frame in which the closed form runs: all points moved to their centroid and scaled to
-/// unit RMS spread, so that every linear system holds O(1) numbers.
-struct Frame
+/// The frame of all the sets' points (pointFrameOf), in which the closed form runs.
+PointFrame frameOf(const std::vector<Points2d>& sets)
 {
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    double scale = 1;
-};
-
-Frame frameOf(const std::vector<Points2d>& sets)
-{
-    Frame frame;
-    size_t count = 0;
-    for (const Points2d& set : sets)
-        for (const Eigen::Vector2d& p : set)
-        {
-            frame.mean += p;
-            ++count;
-        }
-    frame.mean /= static_cast<double>(count);
-    double spread2 = 0;
-    for (const Points2d& set : sets)
-        for (const Eigen::Vector2d& p : set)
-            spread2 += (p - frame.mean).squaredNorm();
-    frame.scale = std::sqrt(spread2 / count);
-    if (frame.mean.allFinite() && frame.scale > 0 && std::isfinite(frame.scale))
-        return frame;
-    // Coordinates near the ends of the double range, whose sum overflows or whose squares
-    // underflow: the mean of p / count, and the spread in units of the largest deviation.
-    frame.mean.setZero();
-    for (const Points2d& set : sets)
-        for (const Eigen::Vector2d& p : set)
-            frame.mean += p / static_cast<double>(count);
-    double largest = 0;
-    for (const Points2d& set : sets)
-        for (const Eigen::Vector2d& p : set)
-            largest = std::max(largest, (p - frame.mean).cwiseAbs().maxCoeff());
-    spread2 = 0;
-    for (const Points2d& set : sets)
-        for (const Eigen::Vector2d& p : set)
-            spread2 += ((p - frame.mean) / largest).squaredNorm();
-    frame.scale = largest * std::sqrt(spread2 / count);
-    if (!(frame.scale > 0) || !std::isfinite(frame.scale))
+    const PointFrame frame = pointFrameOf([&](const auto& visit) {
+        for (const Points2d& set : sets)
+            for (const Eigen::Vector2d& p : set)
+                visit(p);
+    });
+    if (!isUsable(frame))
         CV_Error(Error::StsBadArg, "calibrateParacatadioptric: the points of the line images "
                                    "have no spread that a double can hold");
     return frame;
@@ -196,7 +164,7 @@ Intrinsics withInvariant(const std::vector<Points2d>& q, const std::vector<doubl
 Intrinsics closedFormCalibration(const std::vector<Points2d>& sets, const ClosedFormOptions& options)
 {
     const int n = static_cast<int>(sets.size());
-    const Frame frame = frameOf(sets);
+    const PointFrame frame = frameOf(sets);
     std::vector<Points2d> q(n);
     for (int i = 0; i < n; ++i)
         for (const Eigen::Vector2d& p : sets[i])
