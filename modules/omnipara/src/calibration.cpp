@@ -162,21 +162,6 @@ void writeCameraMatrix(const detail::Intrinsics& intrinsics, InputOutputArray K)
     Mat(intrinsics.cameraMatrix()).convertTo(K, kType);
 }
 
-/// The RMS distance over the points of the used sets, from each set's RMS distance.
-double pointRms(const std::vector<Points2d>& sets, const std::vector<bool>& inliers,
-                const std::vector<double>& errors)
-{
-    double sum2 = 0;
-    size_t count = 0;
-    for (size_t i = 0; i < sets.size(); ++i)
-        if (inliers[i])
-        {
-            sum2 += errors[i] * errors[i] * sets[i].size();
-            count += sets[i].size();
-        }
-    return std::sqrt(sum2 / count);
-}
-
 /// Writes the per-line errors and the inlier mask where they are asked for.
 void writeLineOutputs(const std::vector<double>& errors, const std::vector<bool>& inliers,
                       const OptionalOutputs& outputs)
@@ -240,7 +225,8 @@ double calibrate(InputArrayOfArrays lineImagePoints, const CameraArguments& came
         errors[i] = refine && inliers[i] ? exact[k++] : detail::lineImageRms(sets[i], intrinsics);
     writeCameraMatrix(intrinsics, camera.K);
     result = intrinsics;
-    const double rms = pointRms(sets, inliers, errors);
+    const double rms = detail::pooledRms(detail::selected(sets, inliers),
+                                         detail::selected(errors, inliers));
     writeLineOutputs(errors, inliers, outputs);
     return rms;
 }

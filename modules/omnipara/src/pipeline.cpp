@@ -441,23 +441,6 @@ void checkResolved(const detail::MaskedRefinement& refined, const detail::FreeIn
                                               unresolved.c_str()));
 }
 
-/// The RMS distance of the kept sets' points to their refined line images.
-double pointRms(const detail::MaskedRefinement& refined, const std::vector<Points2d>& sets)
-{
-    const std::vector<double> rms = detail::lineResidualRms(refined.bundle,
-                                                            detail::selected(sets, refined.inliers));
-    double sum2 = 0;
-    size_t count = 0;
-    for (size_t i = 0, k = 0; i < sets.size(); ++i)
-        if (refined.inliers[i])
-        {
-            sum2 += rms[k] * rms[k] * sets[i].size();
-            count += sets[i].size();
-            ++k;
-        }
-    return std::sqrt(sum2 / count);
-}
-
 /// The refined camera with its deviations, its RMS and the line images it was refined from.
 PictureCalibration resultOf(const detail::MaskedRefinement& refined, const Detections& found,
                             Size size)
@@ -473,7 +456,8 @@ PictureCalibration resultOf(const detail::MaskedRefinement& refined, const Detec
         sd.at<double>(k) = std::sqrt(std::max(refined.result.lineCovariance(k, k), 0.0));
     result.stdDeviations = sd;
     result.rayDeviation = rayDeviationOf(camera, refined.result.lineCovariance);
-    result.rms = pointRms(refined, found.sets);
+    const std::vector<Points2d> used = detail::selected(found.sets, refined.inliers);
+    result.rms = detail::pooledRms(used, detail::lineResidualRms(refined.bundle, used));
     result.lineImages = asMats(found.sets);
     result.pictureOf = found.owner;
     for (bool in : refined.inliers)

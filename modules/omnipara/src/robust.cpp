@@ -77,13 +77,16 @@ bool estimate(const std::vector<Points2d>& sets, const std::vector<bool>& chosen
 
 }  // namespace
 
-std::vector<Points2d> selected(const std::vector<Points2d>& sets, const std::vector<bool>& mask)
+double pooledRms(const std::vector<Points2d>& sets, const std::vector<double>& rms)
 {
-    std::vector<Points2d> out;
+    double sum2 = 0;
+    size_t count = 0;
     for (size_t i = 0; i < sets.size(); ++i)
-        if (mask[i])
-            out.push_back(sets[i]);
-    return out;
+    {
+        sum2 += rms[i] * rms[i] * sets[i].size();
+        count += sets[i].size();
+    }
+    return std::sqrt(sum2 / count);
 }
 
 namespace {

@@ -64,8 +64,20 @@ std::vector<bool> findConsistentLineImages(const std::vector<Points2d>& sets,
                                            const ClosedFormOptions& options,
                                            const InlierTest& test, uint64 seed);
 
-/// The sets where mask is true.
-std::vector<Points2d> selected(const std::vector<Points2d>& sets, const std::vector<bool>& mask);
+/// The items (sets, or a value per set) where mask is true, in their order.
+template <typename T>
+std::vector<T> selected(const std::vector<T>& items, const std::vector<bool>& mask)
+{
+    std::vector<T> out;
+    for (size_t i = 0; i < items.size(); ++i)
+        if (mask[i])
+            out.push_back(items[i]);
+    return out;
+}
+
+/// The RMS distance over all the points of `sets` from each set's own RMS distance, `rms`
+/// (one value a set, in their order).
+double pooledRms(const std::vector<Points2d>& sets, const std::vector<double>& rms);
 
 /// The refinement of the sets in `inliers`, from `start`.
 struct MaskedRefinement
