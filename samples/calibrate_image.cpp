@@ -407,6 +407,14 @@ int runImageCalibration(const ImageCalibrationOptions& options)
 {
     if (options.output.empty())
         throw std::runtime_error("--output is required (see --help)");
+    // The reference is read before any work: a wrong path costs no calibration.
+    cv::Mat referenceK, referenceD;
+    double referenceXi = 1;
+    if (!options.reference.empty())
+    {
+        cv::Size size;
+        op::readCameraFile(options.reference, referenceK, referenceD, referenceXi, size);
+    }
     const ImageCalibrationResult result = calibrateImages(options);
     const bool boundary = options.method == "mirror-boundary";
 
@@ -454,6 +462,13 @@ int runImageCalibration(const ImageCalibrationOptions& options)
                     "deviation, RMS over the directions)\n", result.rayDeviation);
     if (result.rms >= 0)
         std::printf("rms distance of the points to their line images: %.4f px\n", result.rms);
+    if (!referenceK.empty())
+        std::printf("against %s: center off by %.2f px, rays 30 to 95 degrees off the axis land "
+                    "%.2f px RMS from where it puts them\n", options.reference.c_str(),
+                    std::hypot(result.K(0, 2) - referenceK.at<double>(0, 2),
+                               result.K(1, 2) - referenceK.at<double>(1, 2)),
+                    op::rayDistance(result.K, result.D, result.xi, referenceK, referenceD,
+                                    referenceXi));
     std::printf("camera written to %s\n", options.output.c_str());
 
     for (const auto& overlay : overlays)

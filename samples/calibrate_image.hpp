@@ -27,6 +27,7 @@ struct ImageCalibrationOptions
     std::string output;               ///< camera file
     std::string overlay;              ///< overlay image, "" for none
     int overlayWidth = 0;             ///< width of the overlay in pixels, 0 for the image's
+    std::string reference;            ///< camera file to compare the estimate with, "" for none
     cv::omnipara::LineImageDetectorParams detector;
     bool progress = false;            ///< one line on stderr per stage and picture
 };

@@ -55,7 +55,10 @@ const char* const kKeys =
         "{overlay        |             | with --image: the overlay image to write (PATH_i.EXT for several images) }"
         "{overlay-width  | 0           | with --overlay: its width in pixels (0: the image's) }"
         "{edge-blur      | -1          | with --image: LineImageDetectorParams::blurSigma, the smoothing "
-        "before the edges in pixels (negative: the detector's default) }";
+        "before the edges in pixels (negative: the detector's default) }"
+        "{reference      |             | with --image: a camera file to hold the estimate against "
+        "(a chessboard calibration, a render's ground truth): prints how far the mirror center "
+        "and the rays 30 to 95 degrees off the axis land from it }";
 
 int gArgc = 0;
 char** gArgv = nullptr;
@@ -111,6 +114,7 @@ int runImages(const cv::CommandLineParser& parser)
     options.output = parser.get<std::string>("output");
     options.overlay = parser.get<std::string>("overlay");
     options.overlayWidth = parser.get<int>("overlay-width");
+    options.reference = parser.get<std::string>("reference");
     const double edgeBlur = parser.get<double>("edge-blur");
     if (edgeBlur >= 0)
         options.detector.blurSigma = edgeBlur;

@@ -470,6 +470,60 @@ TEST(ComposeCameraMatrix, RejectsNonPositiveFocalLengthOrAspect)
 }
 
 // ---------------------------------------------------------------------------------------------
+// rayDistance
+
+TEST(RayDistance, IsZeroForOneCameraAndTheShiftForAMovedCenter)
+{
+    const cv::Matx33d K = op::composeCameraMatrix(148.6, cv::Point2d(643.9, 520.8));
+    const cv::Vec4d D(-0.064, 0.0042, 0.00076, -0.00047);
+    EXPECT_EQ(op::rayDistance(K, D, 1, K, D, 1), 0);
+    // A moved center moves every ray by the same offset, distorted or not.
+    const cv::Matx33d moved = op::composeCameraMatrix(148.6, cv::Point2d(646.9, 524.8));
+    EXPECT_NEAR(op::rayDistance(K, D, 1, moved, D, 1), 5, 1e-9);
+    EXPECT_NEAR(op::rayDistance(K, cv::noArray(), 1, moved, cv::noArray(), 1, 0, 180), 5, 1e-9);
+}
+
+TEST(RayDistance, IsTheRmsOverTheDirectionsOfItsRange)
+{
+    // Without distortion a ray theta off the axis lands 2 f tan(theta / 2) from the center, so
+    // two focal lengths put it 2 (f2 - f1) tan(theta / 2) apart, at every azimuth: the RMS over
+    // whole degrees of the range. A range in radians or a wrong step gives another number.
+    const cv::Point2d center(320, 240);
+    const double f1 = 150, f2 = 153;
+    for (const cv::Vec2d& range : {cv::Vec2d(30, 95), cv::Vec2d(0, 60), cv::Vec2d(45, 45)})
+    {
+        double sum2 = 0;
+        int count = 0;
+        for (int theta = static_cast<int>(range[0]); theta <= range[1]; ++theta, ++count)
+            sum2 += std::pow(2 * (f2 - f1) * std::tan(theta * CV_PI / 360), 2);
+        EXPECT_NEAR(op::rayDistance(op::composeCameraMatrix(f1, center), cv::noArray(), 1,
+                                    op::composeCameraMatrix(f2, center), cv::noArray(), 1,
+                                    range[0], range[1]),
+                    std::sqrt(sum2 / count), 1e-9)
+                << range;
+    }
+}
+
+TEST(RayDistance, RefusesBadAnglesAndCameras)
+{
+    const cv::Matx33d K = op::composeCameraMatrix(150, cv::Point2d(320, 240));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (const cv::Vec2d& range : {cv::Vec2d(95, 30), cv::Vec2d(-1, 30), cv::Vec2d(30, 181),
+                                  cv::Vec2d(nan, 95), cv::Vec2d(30, nan)})
+        EXPECT_THROW(op::rayDistance(K, cv::noArray(), 1, K, cv::noArray(), 1, range[0], range[1]),
+                     cv::Exception)
+                << range;
+    EXPECT_THROW(op::rayDistance(cv::Matx33d::zeros(), cv::noArray(), 1, K, cv::noArray(), 1),
+                 cv::Exception);
+    EXPECT_THROW(op::rayDistance(K, cv::Mat::zeros(1, 3, CV_64F), 1, K, cv::noArray(), 1),
+                 cv::Exception);
+    // xi = 0.5 projects no ray beyond acos(-1/2) = 120 degrees off the axis (z + xi |X| <= 0):
+    // none from 150 to 180.
+    EXPECT_THROW(op::rayDistance(K, cv::noArray(), 0.5, K, cv::noArray(), 0.5, 150, 180),
+                 cv::Exception);
+}
+
+// ---------------------------------------------------------------------------------------------
 // writeCameraFile and readCameraFile
 
 TEST(CameraFile, RoundTripsThroughYamlAndJson)

@@ -35,27 +35,6 @@ void expectRefusal(Fn fn, const std::string& what)
     }
 }
 
-/// The RMS distance in pixels between where two cameras put the rays 30 to 95 degrees off
-/// the axis (every degree, every 2 degrees of azimuth), as compare_to_reference.py measures.
-double rayDistance(const cv::Matx33d& Ka, const cv::Mat& Da, double xia, const cv::Matx33d& Kb,
-                   const cv::Mat& Db, double xib)
-{
-    std::vector<cv::Vec3d> rays;
-    for (int theta = 30; theta <= 95; ++theta)
-        for (int phi = 0; phi < 360; phi += 2)
-        {
-            const double t = theta * CV_PI / 180, p = phi * CV_PI / 180;
-            rays.emplace_back(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
-        }
-    std::vector<cv::Point2d> a, b;
-    op::projectPoints(rays, a, Ka, Da, xia);
-    op::projectPoints(rays, b, Kb, Db, xib);
-    double sum2 = 0;
-    for (size_t i = 0; i < rays.size(); ++i)
-        sum2 += std::pow(cv::norm(a[i] - b[i]), 2);
-    return std::sqrt(sum2 / rays.size());
-}
-
 op::PictureCalibrationParams fullModel()
 {
     op::PictureCalibrationParams params;
@@ -205,7 +184,7 @@ TEST(CalibrateFromPictures, TheDistortedRenderWithItsDistortion)
                                                                cv::noArray(), params);
     // Where the model is right, the stated deviation covers the error (omnipara_calibrate's
     // tests hold f, the center and the straightness of the unwarped edges on this render).
-    const double error = rayDistance(c.K, c.D, c.xi, cv::Matx33d(K), D, xi);
+    const double error = op::rayDistance(c.K, c.D, c.xi, K, D, xi);
     EXPECT_LT(error, 3 * c.rayDeviation) << "rays " << error << " px from the truth, stated "
                                          << c.rayDeviation;
     EXPECT_LT(c.rayDeviation, 0.01 * cv::Matx33d(K)(1, 1));  // 1 % of the horizon radius 2f
@@ -223,7 +202,7 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     fs["distortion_coefficients"] >> Dr;
     const double xir = static_cast<double>(fs["xi"]);
     const auto error = [&](const op::PictureCalibration& c) {
-        return rayDistance(c.K, c.D, c.xi, cv::Matx33d(Kr), Dr.reshape(1, 1), xir);
+        return op::rayDistance(c.K, c.D, c.xi, Kr, Dr, xir);
     };
     // Each picture alone and both pooled, with the radial model (which
     // docs/calibrating_real_devices.md recommends) and the full one. Measured: radial, the rays

@@ -451,6 +451,35 @@ TEST(OmniparaCalibrateImage, EdgeBlurReachesTheDetector)
     expectOneLineError(runCalibrate("--image=" + image + " --edge-blur=x --output=" + camera), "malformed");
 }
 
+TEST(OmniparaCalibrateImage, ReferenceSaysHowFarTheEstimateLandsFromIt)
+{
+    // The render's ground truth is a camera file: the line gives the center's distance and
+    // rayDistance between the written camera and it, as printed to two decimals.
+    const std::string image = kData + "/render/grid.png", truth = kData + "/render/grid.yml.gz";
+    const std::string camera = tempPath("reference_camera.yml");
+    const SampleRun run = runCalibrate("--image=" + image + " --output=" + camera +
+                                       " --reference=" + truth);
+    ASSERT_EQ(run.status, 0) << run.err;
+    cv::Mat K, D, Kt, Dt;
+    double xi, xit;
+    cv::Size size;
+    op::readCameraFile(camera, K, D, xi, size);
+    op::readCameraFile(truth, Kt, Dt, xit, size);
+    const double center = std::hypot(K.at<double>(0, 2) - Kt.at<double>(0, 2),
+                                     K.at<double>(1, 2) - Kt.at<double>(1, 2));
+    const std::string expected = cv::format(
+            "against %s: center off by %.2f px, rays 30 to 95 degrees off the axis land %.2f px "
+            "RMS from where it puts them", truth.c_str(), center,
+            op::rayDistance(K, D, xi, Kt, Dt, xit));
+    EXPECT_NE(run.out.find(expected), std::string::npos) << run.out << "\nexpected: " << expected;
+    std::remove(camera.c_str());
+    // A reference that cannot be read stops the program before any work: no camera written.
+    expectOneLineError(runCalibrate("--image=" + image + " --output=" + camera + " --reference=" +
+                                    tempPath("missing_reference.yml")),
+                       "cannot open camera file");
+    EXPECT_FALSE(std::ifstream(camera).good());
+}
+
 TEST(OmniparaCalibrateImage, AMaskOfTheOtherPolarityIsNamedWhenTheCalibrationFails)
 {
     // A disc mask of the render's mirror (radius 2f about the center) drawn with the disc

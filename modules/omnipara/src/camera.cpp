@@ -8,6 +8,7 @@
 #include "input_arrays.hpp"
 #include "intrinsics.hpp"
 #include "paracatadioptric_model.hpp"
+#include "ray_comparison.hpp"
 
 namespace cv {
 namespace omnipara {
@@ -120,6 +121,21 @@ double distortionMonotonicRadius(InputArray D)
     const detail::Intrinsics camera =
             detail::Intrinsics::fromCamera(Matx33d::eye(), D, 1.0, "distortionMonotonicRadius");
     return detail::monotonicRadius(camera.distortion[0], camera.distortion[1]);
+}
+
+double rayDistance(InputArray K1, InputArray D1, double xi1, InputArray K2, InputArray D2,
+                   double xi2, double minAngle, double maxAngle)
+{
+    const detail::Intrinsics a = detail::Intrinsics::fromCamera(K1, D1, xi1, "rayDistance");
+    const detail::Intrinsics b = detail::Intrinsics::fromCamera(K2, D2, xi2, "rayDistance");
+    if (!(minAngle >= 0 && minAngle <= maxAngle && maxAngle <= 180))
+        CV_Error(Error::StsOutOfRange, cv::format("rayDistance: need 0 <= minAngle <= maxAngle <= "
+                                                  "180 degrees, got %g and %g", minAngle, maxAngle));
+    const double distance = detail::rayDistance(a, b, detail::comparisonRays(minAngle, maxAngle));
+    if (std::isnan(distance))
+        CV_Error(Error::StsBadArg, cv::format("rayDistance: no direction %g to %g degrees off the "
+                                              "axis projects in both cameras", minAngle, maxAngle));
+    return distance;
 }
 
 }  // namespace omnipara

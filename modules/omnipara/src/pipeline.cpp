@@ -16,6 +16,7 @@
 #include "input_arrays.hpp"
 #include "intrinsics.hpp"
 #include "paracatadioptric_model.hpp"
+#include "ray_comparison.hpp"
 #include "refinement.hpp"
 #include "robust.hpp"
 
@@ -36,20 +37,11 @@ const int kDistortedPasses = 3;
 /// The sets, the longest, from which the ideal camera that starts a distorted one is found.
 const size_t kMaxStartSets = 200;
 
-/// The directions of PictureCalibration::rayDeviation: 30 to 95 degrees off the axis every
-/// degree, every 2 degrees of azimuth.
+/// The directions of PictureCalibration::rayDeviation and pictureRayDistance, those of
+/// rayDistance's defaults: 30 to 95 degrees off the axis.
 const std::vector<Eigen::Vector3d>& deviationRays()
 {
-    static const std::vector<Eigen::Vector3d> rays = [] {
-        std::vector<Eigen::Vector3d> out;
-        for (int theta = 30; theta <= 95; ++theta)
-            for (int phi = 0; phi < 360; phi += 2)
-            {
-                const double t = theta * CV_PI / 180, p = phi * CV_PI / 180;
-                out.emplace_back(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
-            }
-        return out;
-    }();
+    static const std::vector<Eigen::Vector3d> rays = detail::comparisonRays(30, 95);
     return rays;
 }
 
@@ -70,23 +62,6 @@ double rayDeviationOf(const detail::Intrinsics& camera, const detail::Covariance
         ++count;
     }
     return count ? std::sqrt(sum / count) : std::numeric_limits<double>::quiet_NaN();
-}
-
-/// The RMS distance in pixels between where two cameras put deviationRays.
-double rayDistance(const detail::Intrinsics& a, const detail::Intrinsics& b)
-{
-    const Model::Params pa = a.params(), pb = b.params();
-    double sum = 0;
-    int count = 0;
-    for (const Eigen::Vector3d& X : deviationRays())
-    {
-        Eigen::Vector2d qa, qb;
-        if (!Model::project(pa, X, qa) || !Model::project(pb, X, qb))
-            continue;
-        sum += (qa - qb).squaredNorm();
-        ++count;
-    }
-    return count ? std::sqrt(sum / count) : std::numeric_limits<double>::infinity();
 }
 
 void progress(const PictureCalibrationParams& params, const std::string& line)
@@ -488,7 +463,7 @@ void comparePictures(size_t pictures, const Detections& found,
             {
                 const detail::MaskedRefinement alone =
                         detail::refineMasked(sets, own, camera, free, kCriteria, huber);
-                distance = rayDistance(alone.bundle.intrinsics, camera);
+                distance = detail::rayDistance(alone.bundle.intrinsics, camera, deviationRays());
                 deviation = rayDeviationOf(alone.bundle.intrinsics, alone.result.lineCovariance);
             }
             catch (const cv::Exception&)

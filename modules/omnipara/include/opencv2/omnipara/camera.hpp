@@ -142,6 +142,31 @@ distortion, or a quadratic without a positive root).
  */
 CV_EXPORTS_W double distortionMonotonicRadius(InputArray D);
 
+/** @brief How far apart two cameras put the same rays: the RMS distance in pixels between
+their projections (projectPoints) of the directions from minAngle to maxAngle degrees off the
+mirror axis, every degree, every 2 degrees of azimuth.
+
+This compares calibrations as their users see them: two cameras whose parameters differ along
+a direction the data do not determine (f against k1, the center against p1 and p2) can put
+every ray within a fraction of a pixel of each other. The default range is the annulus that a
+real picture's line images cover and that the deviation of calibrateFromPictures'
+`rayDeviation` uses.
+
+@param K1 Camera matrix of the first camera (see composeCameraMatrix).
+@param D1 Its distortion (k1, k2, p1, p2), or empty for none.
+@param xi1 Its mirror parameter.
+@param K2 Camera matrix of the second camera.
+@param D2 Its distortion, or empty.
+@param xi2 Its mirror parameter.
+@param minAngle Smallest angle off the axis in degrees, in [0, 180].
+@param maxAngle Largest angle in degrees, in [minAngle, 180].
+@return The RMS distance in pixels over the directions that both cameras project. Throws when
+none does, and for bad cameras or angles.
+ */
+CV_EXPORTS_W double rayDistance(InputArray K1, InputArray D1, double xi1, InputArray K2,
+                                InputArray D2, double xi2, double minAngle = 30,
+                                double maxAngle = 95);
+
 /** @brief Writes a camera file with cv::FileStorage (YAML, JSON or XML by the extension).
 
 The file holds `camera_model: paracatadioptric`, `image_width` and `image_height` (when

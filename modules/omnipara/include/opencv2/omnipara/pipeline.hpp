@@ -76,9 +76,9 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibration
     /** @brief Per line image, 1 when the calibration kept it. With distortion or xi, every set
     of the last detection is kept (the detection with the camera returns only sets that fit it). */
     CV_PROP std::vector<uchar> inliers;
-    /** @brief With two or more pictures, per picture: the RMS distance in pixels, over the
-    directions of rayDeviation, between where the camera calibrated from that picture's kept
-    line images alone (refined from the pooled camera) and the pooled camera put the rays; NaN
+    /** @brief With two or more pictures, per picture: the rayDistance (camera.hpp, its default
+    directions, those of rayDeviation) between the camera calibrated from that picture's kept
+    line images alone (refined from the pooled camera) and the pooled camera; NaN
     for a picture whose kept line images do not refine a camera alone. Empty for one picture.
     The sets were detected with the pooled camera, so this shows disagreement that the
     detection has not already removed. */

@@ -128,9 +128,9 @@ class ModuleTest(unittest.TestCase):
 
     def test_every_function_is_wrapped(self):
         for name in ["composeCameraMatrix", "decomposeCameraMatrix", "projectPoints",
-                     "backprojectPoints", "writeCameraFile", "readCameraFile", "fitCircle",
-                     "fitLineImage", "lineImageConic", "lineImageNormal", "lineImageDistances",
-                     "calibrateParacatadioptric", "computeCramerRaoBound",
+                     "backprojectPoints", "rayDistance", "writeCameraFile", "readCameraFile",
+                     "fitCircle", "fitLineImage", "lineImageConic", "lineImageNormal",
+                     "lineImageDistances", "calibrateParacatadioptric", "computeCramerRaoBound",
                      "simulateLineImages", "initUnwarpMaps", "perspectiveViewMatrix",
                      "panoramaViewMatrix", "longLatViewMatrix", "longLatViewRotation",
                      "viewRotation", "detectMirrorBoundary",
@@ -170,6 +170,16 @@ class CameraTest(unittest.TestCase):
         pixels, _, _ = op.projectPoints(np.array([[0.0, 0, 1], [1, 0, 0], [0, 1, 0]]), K)
         np.testing.assert_allclose(pixels.reshape(-1, 2), [[10, 20], [210, 20], [10, 220]],
                                    atol=1e-12)
+
+    def test_ray_distance_of_a_moved_center_is_the_shift(self):
+        K1 = op.composeCameraMatrix(148.6, (643.9, 520.8))
+        K2 = op.composeCameraMatrix(148.6, (646.9, 524.8))
+        D = np.array([-0.064, 0.0042, 0.00076, -0.00047])
+        self.assertAlmostEqual(op.rayDistance(K1, D, 1.0, K2, D, 1.0), 5, places=9)
+        self.assertAlmostEqual(op.rayDistance(K1, None, 1.0, K2, None, 1.0, minAngle=0,
+                                              maxAngle=180), 5, places=9)
+        with self.assertRaisesRegex(cv.error, "minAngle <= maxAngle"):
+            op.rayDistance(K1, D, 1.0, K2, D, 1.0, minAngle=95, maxAngle=30)
 
     def test_a_point_behind_the_vertex_is_reported_not_raised(self):
         pixels, _, valid = op.projectPoints(np.array([[0.0, 0, -1], [0, 0, 1]]), self.K)
