@@ -8,7 +8,7 @@
 //                      [--distortion=none|radial|full] [--estimate-xi]
 //                      [--method=ml|mirror-boundary --fov=DEG] [--passes=2]
 //                      [--edge-blur=SIGMA] --output=camera.yml [--overlay=OUT.png]
-//                      [--overlay-width=PX]
+//                      [--overlay-width=PX] [--reference=CAMERA.yml]
 //
 // FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
 // matrices, one per line image, of any depth (opencv2/omnipara/detail/points_file.hpp reads
@@ -159,6 +159,9 @@ int run(const cv::CommandLineParser& parser)
         throw std::runtime_error("--points and --output are required (see --help)");
     if (method != "ml" && method != "closed-form")
         throw std::runtime_error("unknown --method '" + method + "' (known: ml, closed-form)");
+    if (parser.has("reference"))
+        throw std::runtime_error("--reference goes with --image (a points file's own truth is "
+                                 "printed beside the estimate)");
 
     const cv::FileStorage fs = cv::omnipara::detail::openStorage(pointsPath, "points file");
     const std::vector<cv::Mat> lines = cv::omnipara::detail::readLines(fs, pointsPath);

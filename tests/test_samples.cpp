@@ -177,6 +177,9 @@ TEST(OmniparaCalibrate, FailsWithOneLineOnBadInput)
     expectOneLineError(runSample("omnipara_calibrate",
                                  "--points=" + points + " --output=" + camera + " --method=magic"),
                        "unknown --method 'magic' (known: ml, closed-form)");
+    expectOneLineError(runSample("omnipara_calibrate", "--points=" + points + " --output=" + camera +
+                                                               " --reference=" + points),
+                       "--reference goes with --image");
 
     const std::string noLines = tempPath("no_lines.yml");
     {
