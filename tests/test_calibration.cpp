@@ -240,6 +240,37 @@ TEST(CalibrateParacatadioptric, ReturnsRmsDistanceNearTheNoiseLevel)
     EXPECT_NEAR(std::sqrt(cv::mean(perLine.mul(perLine))[0]), rms, 1e-12);
 }
 
+TEST(CalibrateParacatadioptric, ReturnsTheRmsOverThePointsNotOverTheLines)
+{
+    // Line images of 5 to 43 points: the returned RMS weighs each line's squared RMS by its
+    // points, sqrt(sum n_i e_i^2 / sum n_i). The mean over the lines would differ here, as the
+    // short lines fit their few points more closely.
+    op::SimulationParams p;
+    p.noiseSigma = 1;
+    p.seed = 5;
+    p.pointsPerLine = 43;
+    std::vector<cv::Mat> lines;
+    cv::Mat K, normals;
+    op::simulateLineImages(p, lines, K, normals);
+    for (size_t i = 0; i < lines.size(); ++i)
+        lines[i] = lines[i].rowRange(0, 5 + 2 * static_cast<int>(i)).clone();
+    cv::Mat perLine;
+    cv::Matx33d estimate;
+    const double rms = calibrateParacatadioptric(lines, estimate, kKnownAspect, cv::TermCriteria(),
+                                                 cv::noArray(), perLine);
+    double sum2 = 0, lineMean2 = 0;
+    int points = 0;
+    for (size_t i = 0; i < lines.size(); ++i)
+    {
+        const double e = perLine.at<double>(static_cast<int>(i));
+        sum2 += e * e * lines[i].rows;
+        lineMean2 += e * e / lines.size();
+        points += lines[i].rows;
+    }
+    EXPECT_NEAR(rms, std::sqrt(sum2 / points), 1e-12);
+    EXPECT_GT(std::abs(rms - std::sqrt(lineMean2)), 1e-3) << "the test cannot tell the two apart";
+}
+
 TEST(CalibrateParacatadioptric, AcceptsFloatAndTwoChannelPoints)
 {
     cv::Matx33d truth, reference;

@@ -504,6 +504,40 @@ TEST(RayDistance, IsTheRmsOverTheDirectionsOfItsRange)
     }
 }
 
+TEST(RayDistance, CoversEveryAzimuth)
+{
+    // Cameras whose centers and radial distortions differ put the rays apart by amounts that
+    // depend on the azimuth (the radial change points outwards, the center's shift one way):
+    // the distance is the RMS over the whole grid of its documentation, every degree off the
+    // axis from 30 to 95 and every 2 degrees of azimuth from 0 to 358, and half the azimuths
+    // give another number.
+    const cv::Matx33d Ka = op::composeCameraMatrix(148.6, cv::Point2d(643.9, 520.8));
+    const cv::Matx33d Kb = op::composeCameraMatrix(148.6, cv::Point2d(643.9, 522.8));
+    const cv::Vec4d Da(-0.064, 0.0042, 0.0, 0.0), Db(-0.054, 0.0042, 0.0, 0.0);
+    std::vector<cv::Vec3d> rays[2];  // azimuths below and above 180 degrees
+    for (int theta = 30; theta <= 95; ++theta)
+        for (int phi = 0; phi < 360; phi += 2)
+        {
+            const double t = theta * CV_PI / 180, p = phi * CV_PI / 180;
+            rays[phi >= 180].emplace_back(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p),
+                                          std::cos(t));
+        }
+    double half2[2];
+    for (int h = 0; h < 2; ++h)
+    {
+        std::vector<cv::Point2d> a, b;
+        op::projectPoints(rays[h], a, Ka, Da);
+        op::projectPoints(rays[h], b, Kb, Db);
+        half2[h] = 0;
+        for (size_t i = 0; i < a.size(); ++i)
+            half2[h] += std::pow(cv::norm(a[i] - b[i]), 2) / a.size();
+    }
+    ASSERT_EQ(rays[0].size(), rays[1].size());
+    const double whole = std::sqrt((half2[0] + half2[1]) / 2);
+    EXPECT_NEAR(op::rayDistance(Ka, Da, 1, Kb, Db, 1), whole, 1e-9);
+    EXPECT_GT(std::abs(std::sqrt(half2[0]) - whole), 1e-3) << "the halves must differ";
+}
+
 TEST(RayDistance, RefusesBadAnglesAndCameras)
 {
     const cv::Matx33d K = op::composeCameraMatrix(150, cv::Point2d(320, 240));
