@@ -206,10 +206,12 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     };
     // Each picture alone and both pooled, with the radial model (which
     // docs/calibrating_real_devices.md recommends) and the full one. Measured: radial, the rays
-    // 3.40 and 4.13 px from the chessboard's from one picture each and 2.20 px pooled, the
-    // centers 2.60, 2.55 and 2.06 px off; full, 3.67 and 4.01 px, centers 2.98 and 2.47 px.
-    // The bounds catch a collapse along the valley of f and k1 (rays 20 px off and more) and a
-    // center inherited from a wrong ideal camera (img_para_005 alone: 8.9 px off).
+    // 2.84 and 3.06 px from the chessboard's from one picture each and 1.02 px pooled, the
+    // centers 1.61, 2.59 and 1.06 px off; full, 2.90 and 3.18 px, centers 3.09 and 1.72 px.
+    // The bounds catch a collapse along the valley of f and k1 (rays 20 px off and more), a
+    // center inherited from a wrong ideal camera (img_para_005 alone: 8.9 px off) and, pooled,
+    // a center held by line images joined across the mirror axis (axisMergeAngle 0: the rays
+    // 2.20 px off, the center 2.06 px).
     op::PictureCalibrationParams radial;
     radial.flags |= op::CALIB_RADIAL_DISTORTION;
     const cv::Point2d reference(Kr.at<double>(0, 2), Kr.at<double>(1, 2));
@@ -232,8 +234,8 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     }
     const op::PictureCalibration pooled =
             op::calibrateFromPictures(std::vector<cv::Mat>{a, b}, cv::noArray(), radial);
-    EXPECT_LT(error(pooled), 3.5);
-    EXPECT_LT(centerError(pooled), 3.5);
+    EXPECT_LT(error(pooled), 2.0);
+    EXPECT_LT(centerError(pooled), 2.0);
     // Pooling helps: the two pictures together land no further than they do alone on average.
     EXPECT_LT(error(pooled), 0.5 * (errors[0] + errors[1]));
 }

@@ -125,10 +125,11 @@ cv::Vec3d flipY(const cv::Vec3d& X) { return {X[0], -X[1], X[2]}; }
 /// The pixels of `pixels` in the rectified view (R from the scene frame, newK), by the view's
 /// own model.
 std::vector<cv::Point2d> toRectified(const cv::Mat& pixels, const cv::Matx33d& K,
-                                     const cv::Matx33d& R, const cv::Matx33d& newK)
+                                     cv::InputArray D, double xi, const cv::Matx33d& R,
+                                     const cv::Matx33d& newK)
 {
     cv::Mat rays;
-    op::backprojectPoints(pixels, rays, K);
+    op::backprojectPoints(pixels, rays, K, D, xi);
     std::vector<cv::Point2d> out;
     for (int i = 0; i < static_cast<int>(rays.total()); ++i)
     {
@@ -144,7 +145,8 @@ std::vector<cv::Point2d> toRectified(const cv::Mat& pixels, const cv::Matx33d& K
 /// straight line. With a view size, only the points inside the view count, and only the lines
 /// with at least 10 of them.
 double rectifiedAngle(const std::vector<cv::Mat>& lines, const std::vector<int>& groups,
-                      int g0, int g1, const cv::Matx33d& K, const cv::Matx33d& R,
+                      int g0, int g1, const cv::Matx33d& K, cv::InputArray D, double xi,
+                      const cv::Matx33d& R,
                       const cv::Matx33d& newK, double* worstStraightness = nullptr,
                       const cv::Size& view = cv::Size())
 {
@@ -155,7 +157,7 @@ double rectifiedAngle(const std::vector<cv::Mat>& lines, const std::vector<int>&
         const int slot = groups[j] == g0 ? 0 : groups[j] == g1 ? 1 : -1;
         if (slot < 0)
             continue;
-        std::vector<cv::Point2d> q = toRectified(lines[j], K, R, newK);
+        std::vector<cv::Point2d> q = toRectified(lines[j], K, D, xi, R, newK);
         if (!view.empty())
         {
             const cv::Rect2d inside(0, 0, view.width, view.height);
@@ -858,8 +860,8 @@ void checkCeiling(const CeilingLines& c, const std::string& what)
     cv::Mat newK, R, map1, map2;
     op::initRectifyMaps(c.K, normal, cv::Size(400, 400), 100, CV_32FC1, map1, map2, 0,
                         cv::Point2d(), 360, newK, R);
-    const double angle = rectifiedAngle(lines, c.groups, 0, 1, c.K, cv::Matx33d(R),
-                                        cv::Matx33d(newK));
+    const double angle = rectifiedAngle(lines, c.groups, 0, 1, c.K, cv::noArray(), 1,
+                                        cv::Matx33d(R), cv::Matx33d(newK));
     EXPECT_NEAR(angle, 90, 0.5);
 
     // The same through the automatic grouping.
@@ -872,7 +874,8 @@ void checkCeiling(const CeilingLines& c, const std::string& what)
     std::vector<int> g(groups.begin<int>(), groups.end<int>());
     op::initRectifyMaps(c.K, autoNormal, cv::Size(400, 400), 100, CV_32FC1, map1, map2, 0,
                         cv::Point2d(), 360, newK, R);
-    const double autoAngle = rectifiedAngle(lines, g, 0, 1, c.K, cv::Matx33d(R), cv::Matx33d(newK));
+    const double autoAngle = rectifiedAngle(lines, g, 0, 1, c.K, cv::noArray(), 1,
+                                            cv::Matx33d(R), cv::Matx33d(newK));
     EXPECT_NEAR(autoAngle, 90, 0.5);
     measured("%s: %zu line images; labelled: normal error %.4f deg (predicted "
              "std %.4f deg), families at %.4f deg; grouped automatically into %d sets: normal "
@@ -1122,7 +1125,8 @@ TEST(RectifyCeiling, DetectedLineImagesOfTheTiltedRender)
     op::initRectifyMaps(truth.K, normal, cv::Size(400, 400), 100, CV_32FC1, map1, map2, 0,
                         cv::Point2d(), 360, newK, R);
     std::vector<int> g(groups.begin<int>(), groups.end<int>());
-    const double angle = rectifiedAngle(lines, g, 0, 1, truth.K, cv::Matx33d(R), cv::Matx33d(newK));
+    const double angle = rectifiedAngle(lines, g, 0, 1, truth.K, cv::noArray(), 1,
+                                        cv::Matx33d(R), cv::Matx33d(newK));
     EXPECT_NEAR(angle, 90, 0.5);
     measured("ceiling_tilted.png, %zu detected line images: normal error %.4f deg "
              "(predicted std %.4f deg), families at %.4f deg", lines.size(), error,
@@ -1142,13 +1146,19 @@ TEST(RectifyRealPictures, CorridorFloorTilesMeetAtRightAngles)
         if (gray.empty())
             GTEST_SKIP() << dir << "/" << name << " is not there";
         SCOPED_TRACE(name);
-        // The ideal camera and the line images of its last detection.
-        const op::PictureCalibration calibration = op::calibrateFromPictures(std::vector<cv::Mat>{gray});
+        // The camera with the radial distortion that a real lens has
+        // (docs/calibrating_real_devices.md), and the line images of its last detection.
+        op::PictureCalibrationParams params;
+        params.flags |= op::CALIB_RADIAL_DISTORTION;
+        const op::PictureCalibration calibration =
+                op::calibrateFromPictures(std::vector<cv::Mat>{gray}, cv::noArray(), params);
         const cv::Matx33d K = calibration.K;
+        const cv::Mat& D = calibration.D;
+        const double xi = calibration.xi;
         const std::vector<cv::Mat>& lines = calibration.lineImages;
 
         cv::Mat groups, directions;
-        const int count = op::groupParallelLineImages(lines, K, groups, directions);
+        const int count = op::groupParallelLineImages(lines, K, D, xi, groups, directions);
         ASSERT_GE(count, 2);
         // The floor's families: the two largest sets whose direction is across the mirror
         // axis (the camera stands upright; the largest set of all is the vertical edges).
@@ -1164,12 +1174,12 @@ TEST(RectifyRealPictures, CorridorFloorTilesMeetAtRightAngles)
                 label = -1;
         }
         cv::Mat normal, stdDev, vps;
-        op::estimatePlaneOrientation(lines, groups, K, normal, stdDev, vps);
+        op::estimatePlaneOrientation(lines, groups, K, D, xi, normal, stdDev, vps);
         // From the floor up towards the viewpoint: along -z.
         EXPECT_LT(normal.at<double>(2), -0.9);
         // The families' directions on the plane, from their vanishing points.
         cv::Mat rays;
-        op::backprojectPoints(vps, rays, K);
+        op::backprojectPoints(vps, rays, K, D, xi);
         const double angle = angleDeg(rays.at<cv::Vec3d>(0), rays.at<cv::Vec3d>(2));
         EXPECT_NEAR(std::min(angle, 180 - angle), 90, 0.5);
         // The same measured in the rectified view, from the line images' points that it shows
@@ -1177,10 +1187,10 @@ TEST(RectifyRealPictures, CorridorFloorTilesMeetAtRightAngles)
         // view's, and the joints seen there are no straighter than the ideal model is true).
         const cv::Size view(800, 800);
         cv::Mat newK, R, map1, map2;
-        op::initRectifyMaps(K, normal, view, 107, CV_32FC1, map1, map2, 0, cv::Point2d(), 360,
-                            newK, R);
+        op::initRectifyMaps(K, D, xi, normal, view, 107, CV_32FC1, map1, map2, 0, cv::Point2d(),
+                            360, newK, R);
         std::vector<int> g(groups.begin<int>(), groups.end<int>());
-        const double viewAngle = rectifiedAngle(lines, g, chosen[0], chosen[1], K,
+        const double viewAngle = rectifiedAngle(lines, g, chosen[0], chosen[1], K, D, xi,
                                                 cv::Matx33d(R), cv::Matx33d(newK), nullptr, view);
         EXPECT_NEAR(viewAngle, 90, 0.5);
         measured("%s: normal %.3f deg from the mirror axis (std %.3f deg), tile "

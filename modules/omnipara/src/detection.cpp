@@ -38,6 +38,8 @@ void checkParams(const LineImageDetectorParams& p)
         CV_Error(Error::StsOutOfRange, "LineImageDetectorParams::maxArcRms must be > 0");
     if (!(p.mergeThreshold > 0) || !std::isfinite(p.mergeThreshold))
         CV_Error(Error::StsOutOfRange, "LineImageDetectorParams::mergeThreshold must be > 0");
+    if (!(p.axisMergeAngle >= 0) || !(p.axisMergeAngle <= 90))
+        CV_Error(Error::StsOutOfRange, "LineImageDetectorParams::axisMergeAngle must be in [0, 90]");
     if (!(p.minRadius >= 0) || !std::isfinite(p.minRadius))
         CV_Error(Error::StsOutOfRange, "LineImageDetectorParams::minRadius must be >= 0");
     if (std::isnan(p.darkLevel))

@@ -10,8 +10,9 @@
 // arc obeys the invariant r^2 - d^2 = 4 f^2. On each chain RANSAC finds the longest run of
 // consecutive points near one curve, keeps it as an arc and goes on with the rest of the
 // chain on either side. Arcs are then merged greedily, longest first, when they lie on one
-// curve, with the same side dark (unless an arc's dark side changes along it); with intrinsics the line images also collect the short
-// pieces that lie on them.
+// curve, with the same side dark (unless an arc's dark side changes along it); with
+// intrinsics the line images also collect the short pieces that lie on them, and nothing
+// joins a line image across the mirror axis when its plane lies close to the axis.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -137,6 +138,29 @@ public:
             return false;
         }
         return c.allFinite();
+    }
+
+    /// True when the plane of the line image `c` lies within `maxAngle` (radians) of the
+    /// mirror axis and the points `a` and `b` lie on opposite sides of the axis in that plane
+    /// (LineImageDetectorParams::axisMergeAngle). Never for circles.
+    bool acrossAxis(const Curve& c, const std::vector<int>& a, const std::vector<int>& b,
+                    double maxAngle) const
+    {
+        if (!constrained())
+            return false;
+        const Eigen::Vector3d n = c.head<3>().normalized();
+        if (!(std::abs(n.z()) < std::sin(maxAngle)))
+            return false;
+        // In the plane: the direction closest to the axis, and the one across it.
+        const Eigen::Vector3d axis = (Eigen::Vector3d::UnitZ() - n.z() * n).normalized();
+        const Eigen::Vector3d across = n.cross(axis);
+        const auto side = [&](const std::vector<int>& idx) {
+            double sum = 0;
+            for (int i : idx)
+                sum += across.dot(rays_[i].normalized());
+            return sum;
+        };
+        return side(a) * side(b) < 0;
     }
 
     double rms(const Curve& c, const std::vector<int>& idx) const
@@ -454,14 +478,17 @@ std::vector<Arc> lineArcs(const EdgeMap& edges, const CurveModel& model, std::ve
 class GrowingLineImage
 {
 public:
-    GrowingLineImage(const CurveModel& model, const Arc& seed)
+    /// `axisAngle` in radians: LineImageDetectorParams::axisMergeAngle.
+    GrowingLineImage(const CurveModel& model, const Arc& seed, double axisAngle)
         : model_(model), group_(seed.idx), curve_(seed.curve),
-          polarity_(model.polarity(curve_, group_)), fittedSize_(group_.size())
+          polarity_(model.polarity(curve_, group_)), fittedSize_(group_.size()),
+          axisAngle_(axisAngle)
     {
     }
 
     /// Adds the points `idx` when they lie on the curve (their RMS distance within rmsLimit),
-    /// with the same side dark, and the joint fit's RMS stays within jointLimit.
+    /// with the same side dark, not across the axis close to it, and the joint fit's RMS stays
+    /// within jointLimit.
     bool tryJoin(const std::vector<int>& idx, double rmsLimit, double jointLimit)
     {
         // Cheap rejection on three points first.
@@ -469,6 +496,8 @@ public:
         for (int i : probes)
             if (model_.distance(curve_, i) > 3 * rmsLimit)
                 return false;
+        if (model_.acrossAxis(curve_, group_, idx, axisAngle_))
+            return false;
         // The two sides of a bar lie close: they must not merge. Arcs whose dark side
         // changes (a checkerboard's line across its corners) merge with either.
         const int other = model_.polarity(curve_, idx);
@@ -511,11 +540,13 @@ private:
     Curve curve_;
     int polarity_;
     size_t fittedSize_;  ///< the size of the group when the curve was last fitted
+    double axisAngle_;
 };
 
 /// Stage 4: the arcs merged, longest first, into line images: an arc joins a line image when
-/// it lies on its curve with the same side dark and the joint fit stays good. With intrinsics
-/// the leftover pieces that lie on a line image join it too, and are cleared.
+/// it lies on its curve with the same side dark, not across the axis close to it, and the
+/// joint fit stays good. With intrinsics the leftover pieces that lie on a line image join it
+/// too, and are cleared.
 std::vector<std::vector<int>> mergeArcs(const CurveModel& model, const std::vector<Arc>& kept,
                                         std::vector<std::vector<int>>& leftovers,
                                         const LineImageDetectorParams& params)
@@ -527,7 +558,7 @@ std::vector<std::vector<int>> mergeArcs(const CurveModel& model, const std::vect
         if (used[a])
             continue;
         used[a] = 1;
-        GrowingLineImage group(model, kept[a]);
+        GrowingLineImage group(model, kept[a], params.axisMergeAngle * CV_PI / 180);
         for (size_t b = a + 1; b < kept.size(); ++b)
             if (!used[b] && group.tryJoin(kept[b].idx, params.mergeThreshold, params.maxArcRms))
                 used[b] = 1;

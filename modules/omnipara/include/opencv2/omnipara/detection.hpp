@@ -28,6 +28,7 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
           ransacIterations(100),
           maxArcRms(0.5),
           mergeThreshold(1.5),
+          axisMergeAngle(10),
           minRadius(0),
           darkLevel(35),
           maxLineImages(100),
@@ -76,6 +77,16 @@ struct CV_EXPORTS_W_SIMPLE LineImageDetectorParams
     image's curve (a circle, or with K a line image, eq. 9) stays below this, in pixels, and the
     joint fit of all their points stays within maxArcRms. > 0. */
     CV_PROP_RW double mergeThreshold;
+    /** @brief With K, two pieces on opposite sides of the mirror axis do not join one line
+    image whose plane lies within this angle of the axis, in degrees (a line image passing
+    within 2f tan(axisMergeAngle / 2) px of the mirror center). The images of lines that nearly
+    meet the axis are nearly straight lines through the center, and those of two different
+    lines, on either side of it, line up with one another through any point near it: the
+    vertical lines of a room, seen by a camera tilted a few degrees, through the image of the
+    vertical direction. Joined, they would hold the mirror center at the camera given as K.
+    The images of a line that does pass close to the axis stay two line images. 0 joins them.
+    In [0, 90]. */
+    CV_PROP_RW double axisMergeAngle;
     /** @brief Circles of a smaller radius in pixels are dropped (small round objects, the
     camera's lens disc): every line image has radius at least 2f. 0 picks a tenth of the
     image's smaller side without K, and f with K. >= 0. */
@@ -123,7 +134,8 @@ over triples of points):
    sides agree (the two sides of a thin bar stay apart; an arc whose dark side changes along
    it, a checkerboard's line, joins either); with K, every line image then collects the edge
    points of short arcs and of other chains that lie within
-   inlierThreshold of it, so short pieces grow.
+   inlierThreshold of it, so short pieces grow; nothing joins it across the mirror axis when
+   its plane lies within axisMergeAngle of the axis.
 
 A picture calibrates in two passes: detectLineImages without K, calibrateParacatadioptric
 with CALIB_ROBUST for a rough K, then detectLineImages with that K and a second calibration.

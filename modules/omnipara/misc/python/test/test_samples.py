@@ -148,8 +148,8 @@ class UnwarpVideoTest(unittest.TestCase):
                      "--input=" + self.video_of(picture), "--output=" + self.path("out.avi"))
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertEqual(len(read_frames(self.path("out_1_panorama.avi"))), 3)
-        # The chessboard's comparison, as a user runs it. The library's call gives 2.60 and
-        # 3.40 px on this picture with this model; tests/test_picture_calibration.cpp holds the
+        # The chessboard's comparison, as a user runs it. The library's call gives 1.61 and
+        # 2.84 px on this picture with this model; tests/test_picture_calibration.cpp holds the
         # accuracy (5 px), this test that the program hands the model to it and writes its
         # camera: without the radial distortion k1 would be 0.
         compare = subprocess.run([sys.executable, os.path.join(REAL_DIR, "compare_to_reference.py"),
