@@ -148,18 +148,18 @@ class UnwarpVideoTest(unittest.TestCase):
                      "--input=" + self.video_of(picture), "--output=" + self.path("out.avi"))
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertEqual(len(read_frames(self.path("out_1_panorama.avi"))), 3)
-        # The chessboard's comparison, as a user runs it. The library's call gives 1.61 and
-        # 2.84 px on this picture with this model; tests/test_picture_calibration.cpp holds the
-        # accuracy (5 px), this test that the program hands the model to it and writes its
-        # camera: without the radial distortion k1 would be 0.
+        # The chessboard's comparison, as a user runs it: from one picture, the center within
+        # 2.5 px and the rays within 3 px of the chessboard's. The library's call gives 1.61
+        # and 2.84 px on this picture with this model (2.60 and 3.40 px with the detector's
+        # axisMergeAngle = 0). Without the radial distortion k1 would be 0.
         compare = subprocess.run([sys.executable, os.path.join(REAL_DIR, "compare_to_reference.py"),
                                   camera], capture_output=True, text=True, timeout=60)
         self.assertEqual(compare.returncode, 0, compare.stderr)
         found = re.search(r"center off by ([\d.]+) px.* land ([\d.]+) px", compare.stdout)
         self.assertIsNotNone(found, compare.stdout)
         center, rays = float(found.group(1)), float(found.group(2))
-        self.assertLess(center, 5.0, compare.stdout)
-        self.assertLess(rays, 5.0, compare.stdout)
+        self.assertLess(center, 2.5, compare.stdout)
+        self.assertLess(rays, 3.0, compare.stdout)
         _, D, _, _ = cv.omnipara.readCameraFile(camera, D=None)
         self.assertLess(np.asarray(D).ravel()[0], -0.01)
 
