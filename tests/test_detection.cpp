@@ -283,8 +283,8 @@ TEST_P(DetectOnRealPicture, CalibratesPlausiblyAndStably)
     EXPECT_LT(c.f, discRadius / (2 * std::tan(50.0 * CV_PI / 180))) << "disc radius " << discRadius;
 
     // Small changes of the detector's parameters and other seeds of its RANSAC move the
-    // estimate by little. The ideal model does not fit these lenses, and which line images
-    // the robust calibration keeps changes with the seed: some changes move the center far.
+    // estimate by little in the median. The ideal model does not fit these lenses, and which
+    // line images the robust calibration keeps changes with the seed, so a few move it far.
     // Measured over these 12: f within 1.8 %; the center's shifts have a median of 3.0 px on
     // img_para_002 (12.3 px at most, seed 2) and 1.1 px on paracat_1024x768_01 (6.5 px at most).
     std::vector<op::LineImageDetectorParams> variants(12);

@@ -122,8 +122,8 @@ cv::Vec3d toVec(const cv::Mat& m)
 /// The scene frame is the camera frame with y reversed (and back).
 cv::Vec3d flipY(const cv::Vec3d& X) { return {X[0], -X[1], X[2]}; }
 
-/// The pixels of `pixels` in the rectified view (R from the scene frame, newK), by the view's
-/// own model.
+/// The pixels of `pixels` of the camera K, D, xi in the rectified view (R from the scene
+/// frame, newK), by the view's own model.
 std::vector<cv::Point2d> toRectified(const cv::Mat& pixels, const cv::Matx33d& K,
                                      cv::InputArray D, double xi, const cv::Matx33d& R,
                                      const cv::Matx33d& newK)
@@ -146,9 +146,8 @@ std::vector<cv::Point2d> toRectified(const cv::Mat& pixels, const cv::Matx33d& K
 /// with at least 10 of them.
 double rectifiedAngle(const std::vector<cv::Mat>& lines, const std::vector<int>& groups,
                       int g0, int g1, const cv::Matx33d& K, cv::InputArray D, double xi,
-                      const cv::Matx33d& R,
-                      const cv::Matx33d& newK, double* worstStraightness = nullptr,
-                      const cv::Size& view = cv::Size())
+                      const cv::Matx33d& R, const cv::Matx33d& newK,
+                      double* worstStraightness = nullptr, const cv::Size& view = cv::Size())
 {
     double c[2] = {0, 0}, s[2] = {0, 0};
     double worst = 0;
