@@ -501,6 +501,57 @@ TEST(DetectLineImages, JoinsNoLineImageAcrossTheMirrorAxis)
     EXPECT_GT(found[0].second, 150);
 }
 
+/// The rule stops at axisMergeAngle: a line image whose plane lies 30 degrees from the axis
+/// (a circle passing 60 px from the center), broken by an occluder where it comes closest to
+/// the center, still joins its two pieces, which lie on either side of the axis in its plane.
+TEST(DetectLineImages, JoinsTheLineImagesOfPlanesFurtherFromTheAxis)
+{
+    const double f = 80;
+    const cv::Point2d center(200, 200);
+    // n = (cos 30, 0, sin 30): the circle of center 2 f (n_x, n_y) / n_z and radius 2 f / n_z.
+    const double radius = 2 * f / 0.5;
+    const double offset = std::sqrt(radius * radius - 4 * f * f);
+    cv::Mat image(400, 400, CV_8UC1, cv::Scalar(190));
+    const int shift = 4;  // 1/16 px
+    cv::circle(image, cv::Point(cvRound((center.x + offset) * 16), cvRound(center.y * 16)),
+               cvRound(radius * 16), cv::Scalar(80), cv::FILLED, cv::LINE_AA, shift);
+    const double nearest = center.x + offset - radius;  // x of the point nearest the center
+    cv::rectangle(image, cv::Rect(cvRound(nearest) - 12, 190, 24, 20), cv::Scalar(135), cv::FILLED);
+    const cv::Matx33d K = op::composeCameraMatrix(f, center);
+    const cv::Vec3d normal(std::cos(CV_PI / 6), 0, std::sin(CV_PI / 6));
+
+    // The sets on that line image: how many of their points lie above the center, and below.
+    const auto onCircle = [&](const op::LineImageDetectorParams& params) {
+        std::vector<cv::Mat> sets;
+        op::detectLineImages(image, cv::noArray(), sets, K, params);
+        std::vector<std::pair<int, int>> found;
+        for (const cv::Mat& set : sets)
+        {
+            cv::Mat distances;
+            op::lineImageDistances(set, normal, K, cv::noArray(), 1, distances);
+            double worst = 0;
+            cv::minMaxLoc(cv::abs(distances), nullptr, &worst);
+            if (worst > 2)  // within the drawing's antialiasing of the circle
+                continue;
+            std::pair<int, int> count(0, 0);
+            for (int j = 0; j < set.rows; ++j)
+                (set.at<cv::Vec2d>(j)[1] < center.y ? count.first : count.second) += 1;
+            found.push_back(count);
+        }
+        return found;
+    };
+    std::vector<std::pair<int, int>> found = onCircle(op::LineImageDetectorParams());
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_GT(found[0].first, 150);
+    EXPECT_GT(found[0].second, 150);
+
+    // An angle beyond the plane's splits it: the scene does test where the rule stops.
+    op::LineImageDetectorParams wide;
+    wide.axisMergeAngle = 40;
+    found = onCircle(wide);
+    ASSERT_EQ(found.size(), 2u);
+}
+
 // ---------------------------------------------------------------------------------------
 // Bad input.
 

@@ -157,7 +157,7 @@ public:
         const auto side = [&](const std::vector<int>& idx) {
             double sum = 0;
             for (int i : idx)
-                sum += across.dot(rays_[i].normalized());
+                sum += across.dot(rays_[i]);  // unit rays (the unit sphere of the model)
             return sum;
         };
         return side(a) * side(b) < 0;
