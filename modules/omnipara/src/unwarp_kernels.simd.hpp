@@ -452,20 +452,17 @@ struct PairWeights
 };
 constexpr PairWeights kPairWeights{};
 
-/// The 16-bit sums a[2k] w[2k] + a[2k+1] w[2k+1] of unsigned bytes a and small weights w
-/// (no sum here exceeds 8160).
-inline v_int16x8 dotprodBytes(const v_uint8x16& a, const short* w, const signed char* w8)
+/// The 16-bit sums a[2k] w[2k] + a[2k+1] w[2k+1] of unsigned bytes a and weights w of at
+/// most 32 (no sum exceeds 8160).
+inline v_int16x8 dotprodBytes(const v_uint8x16& a, const v_uint8x16& w)
 {
 #if CV_SSSE3
-    (void)w;
-    return v_int16x8(_mm_maddubs_epi16(a.val, _mm_load_si128(reinterpret_cast<const __m128i*>(w8))));
+    return v_int16x8(_mm_maddubs_epi16(a.val, w.val));
 #else
-    (void)w8;
-    v_uint16x8 lo, hi;
-    v_expand(a, lo, hi);
-    const v_int16x8 weights = v_load(w);
-    return v_pack(v_dotprod(v_reinterpret_as_s16(lo), weights),
-                  v_dotprod(v_reinterpret_as_s16(hi), weights));
+    const v_uint16x8 lowByte = v_setall_u16(0xff);
+    const v_uint16x8 a16 = v_reinterpret_as_u16(a), w16 = v_reinterpret_as_u16(w);
+    return v_reinterpret_as_s16(v_mul_wrap(a16 & lowByte, w16 & lowByte) +
+                                v_mul_wrap(a16 >> 8, w16 >> 8));
 #endif
 }
 
@@ -545,7 +542,7 @@ inline v_int32x4 bilinearSum(const uint8_t* p, int step, uint32_t weights)
     v_zip(top, bottom, pairs, unused);
     const int fy = weightFy(weights), fx = weightFx(weights);
     // Lanes: c0 .. c(cn-1) of column x0, then of column x0 + 1.
-    const v_int16x8 columns = dotprodBytes(pairs, kPairWeights.w[fy], kPairWeights.w8[fy]);
+    const v_int16x8 columns = dotprodBytes(pairs, v_reinterpret_as_u8(v_load(kPairWeights.w8[fy])));
     v_int16x8 sides;
     if (cn == 4)
         sides = v_interleave_quads(columns);
@@ -589,10 +586,9 @@ void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, co
 void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint32_t* fr,
                   int n, uint8_t* dst)
 {
-    const v_uint16x8 thirtyTwo = v_setall_u16(32);
-    const v_uint16x8 lowByte = v_setall_u16(0xff);
-    const v_uint32x4 byteMask = v_setall_u32(0xff);
+    const v_uint32x4 lowWord = v_setall_u32(0xffff);
     const v_int32x4 half = v_setall_s32(512);
+    const uint8_t* const below = src + L.step;  // read once: dst could alias L
     int i = 0;
     for (; i + 8 <= n; i += 8)
     {
@@ -605,27 +601,31 @@ void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, con
                 remapPixelScalar(src, L, ofs[i + k], fr[i + k], dst + i + k);
             continue;
         }
-        uint16_t top[8], bottom[8];
-        for (int k = 0; k < 8; ++k)
-        {
-            top[k] = load16(src + ofs[i + k]);
-            bottom[k] = load16(src + ofs[i + k] + L.step);
-        }
+        // Little-endian pairs: the left neighbour in the low byte.
+        const v_uint16x8 top(load16(src + ofs[i]), load16(src + ofs[i + 1]),
+                             load16(src + ofs[i + 2]), load16(src + ofs[i + 3]),
+                             load16(src + ofs[i + 4]), load16(src + ofs[i + 5]),
+                             load16(src + ofs[i + 6]), load16(src + ofs[i + 7]));
+        const v_uint16x8 bottom(load16(below + ofs[i]), load16(below + ofs[i + 1]),
+                                load16(below + ofs[i + 2]), load16(below + ofs[i + 3]),
+                                load16(below + ofs[i + 4]), load16(below + ofs[i + 5]),
+                                load16(below + ofs[i + 6]), load16(below + ofs[i + 7]));
+        // The weight words' byte pairs, (32 - fx, fx) in the low half and (32 - fy, fy) above,
+        // packed as words below 8192 (a signed pack: no saturation to guard against).
         const v_uint32x4 words0 = v_load(fr + i), words1 = v_load(fr + i + 4);
-        const v_uint16x8 fx = v_pack((words0 >> 8) & byteMask, (words1 >> 8) & byteMask);
-        const v_uint16x8 fy = v_pack(words0 >> 24, words1 >> 24);
-        const v_uint16x8 ax = thirtyTwo - fx, ay = thirtyTwo - fy;
-        // Little-endian pairs: the left neighbour in the low byte. Sums below 8161 fit 16 bits.
-        const v_uint16x8 t = v_load(top), b = v_load(bottom);
-        const v_uint16x8 ht = v_mul_wrap(t & lowByte, ax) + v_mul_wrap(t >> 8, fx);
-        const v_uint16x8 hb = v_mul_wrap(b & lowByte, ax) + v_mul_wrap(b >> 8, fx);
-        v_uint16x8 h0, h1, w0, w1;
-        v_zip(ht, hb, h0, h1);
-        v_zip(ay, fy, w0, w1);
-        const v_int32x4 s0 = (v_dotprod(v_reinterpret_as_s16(h0), v_reinterpret_as_s16(w0)) + half) >> 10;
-        const v_int32x4 s1 = (v_dotprod(v_reinterpret_as_s16(h1), v_reinterpret_as_s16(w1)) + half) >> 10;
-        const v_int16x8 s = v_pack(s0, s1);
-        v_pack_u_store(dst + i, s);
+        const v_uint8x16 across = v_reinterpret_as_u8(v_pack(v_reinterpret_as_s32(words0 & lowWord),
+                                                              v_reinterpret_as_s32(words1 & lowWord)));
+        const v_uint8x16 down = v_reinterpret_as_u8(v_pack(v_reinterpret_as_s32(words0 >> 16),
+                                                            v_reinterpret_as_s32(words1 >> 16)));
+        const v_int16x8 t = dotprodBytes(v_reinterpret_as_u8(top), across);
+        const v_int16x8 b = dotprodBytes(v_reinterpret_as_u8(bottom), across);
+        v_int16x8 tb0, tb1;
+        v_zip(t, b, tb0, tb1);
+        v_uint16x8 down0, down1;
+        v_expand(down, down0, down1);
+        const v_int32x4 s0 = (v_dotprod(tb0, v_reinterpret_as_s16(down0)) + half) >> 10;
+        const v_int32x4 s1 = (v_dotprod(tb1, v_reinterpret_as_s16(down1)) + half) >> 10;
+        v_pack_u_store(dst + i, v_pack(s0, s1));
     }
     for (; i < n; ++i)
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i);
