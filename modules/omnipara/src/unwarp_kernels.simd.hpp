@@ -529,20 +529,65 @@ inline void remapPixelScalar(const uint8_t* src, const SourceLayout& L, int offs
     }
 }
 
+/// The bilinear weights of one pixel: (32 - fy, fy) as eight byte pairs and (32 - fx, fx) as
+/// four word pairs.
+struct PixelWeights
+{
+    v_uint8x16 down;
+    v_int16x8 across;
+};
+
+#if CV_SSSE3
+/// Byte shuffles that spread the weight word k of four: its bytes (2, 3) eight times, and its
+/// bytes 0 and 1 as four word pairs (the high bytes zero).
+struct WeightShuffles
+{
+    alignas(16) signed char down[4][16];
+    alignas(16) signed char across[4][16];
+    constexpr WeightShuffles() : down{}, across{}
+    {
+        for (int k = 0; k < 4; ++k)
+            for (int b = 0; b < 16; ++b)
+            {
+                down[k][b] = static_cast<signed char>(4 * k + 2 + b % 2);
+                across[k][b] = static_cast<signed char>(b % 2 ? -128 : 4 * k + b / 2 % 2);
+            }
+    }
+};
+constexpr WeightShuffles kWeightShuffles{};
+#endif
+
+/// The weights of the pixel k of the four whose weight words are `words` (loaded from fr).
+template <int k>
+inline PixelWeights pixelWeights(const v_uint32x4& words, const uint32_t* fr)
+{
+#if CV_SSSE3
+    (void)fr;
+    const auto shuffle = [&](const signed char* mask) {
+        return _mm_shuffle_epi8(words.val, _mm_load_si128(reinterpret_cast<const __m128i*>(mask)));
+    };
+    return {v_uint8x16(shuffle(kWeightShuffles.down[k])),
+            v_int16x8(shuffle(kWeightShuffles.across[k]))};
+#else
+    (void)words;
+    return {v_reinterpret_as_u8(v_load(kPairWeights.w8[weightFy(fr[k])])),
+            v_load(kPairWeights.w[weightFx(fr[k])])};
+#endif
+}
+
 /// The weighted sums, scaled by 1024, of the channels of one pixel whose offset is >= 0.
 /// Vertical pairs first: the two rows' bytes zipped put (top, bottom) of every channel and
 /// column side by side for a dot product; then the columns x0 and x0 + 1 of each channel, cn
 /// lanes apart, are paired for the second.
 template <int cn>
-inline v_int32x4 bilinearSum(const uint8_t* p, int step, uint32_t weights)
+inline v_int32x4 bilinearSum(const uint8_t* p, int step, const PixelWeights& w)
 {
     const v_uint8x16 top = v_reinterpret_as_u8(v_uint64x2(load64(p), 0));
     const v_uint8x16 bottom = v_reinterpret_as_u8(v_uint64x2(load64(p + step), 0));
     v_uint8x16 pairs, unused;
     v_zip(top, bottom, pairs, unused);
-    const int fy = weightFy(weights), fx = weightFx(weights);
     // Lanes: c0 .. c(cn-1) of column x0, then of column x0 + 1.
-    const v_int16x8 columns = dotprodBytes(pairs, v_reinterpret_as_u8(v_load(kPairWeights.w8[fy])));
+    const v_int16x8 columns = dotprodBytes(pairs, w.down);
     v_int16x8 sides;
     if (cn == 4)
         sides = v_interleave_quads(columns);
@@ -551,7 +596,7 @@ inline v_int32x4 bilinearSum(const uint8_t* p, int step, uint32_t weights)
         v_int16x8 upper;
         v_zip(columns, v_rotate_right<3>(columns), sides, upper);
     }
-    return v_dotprod(sides, v_load(kPairWeights.w[fx]));
+    return v_dotprod(sides, w.across);
 }
 
 template <int cn>
@@ -559,6 +604,7 @@ void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, co
                    int n, uint8_t* dst)
 {
     const v_int32x4 half = v_setall_s32(512);
+    const int step = L.step;  // read once: dst could alias L
     int i = 0;
     // Groups of four pixels; a group with an entry that is not whole inside goes scalar. The
     // last group stores 16 bytes only if the row has room for them (3 channels: 12 are used).
@@ -570,10 +616,11 @@ void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, co
                 remapPixelScalar(src, L, ofs[i + k], fr[i + k], dst + (i + k) * cn);
             continue;
         }
-        v_int32x4 sums[4];
-        for (int k = 0; k < 4; ++k)
-            sums[k] = (bilinearSum<cn>(src + ofs[i + k], L.step, fr[i + k]) + half) >> 10;
-        const v_int32x4 &s0 = sums[0], &s1 = sums[1], &s2 = sums[2], &s3 = sums[3];
+        const v_uint32x4 words = v_load(fr + i);
+        const v_int32x4 s0 = (bilinearSum<cn>(src + ofs[i], step, pixelWeights<0>(words, fr + i)) + half) >> 10;
+        const v_int32x4 s1 = (bilinearSum<cn>(src + ofs[i + 1], step, pixelWeights<1>(words, fr + i)) + half) >> 10;
+        const v_int32x4 s2 = (bilinearSum<cn>(src + ofs[i + 2], step, pixelWeights<2>(words, fr + i)) + half) >> 10;
+        const v_int32x4 s3 = (bilinearSum<cn>(src + ofs[i + 3], step, pixelWeights<3>(words, fr + i)) + half) >> 10;
         v_uint8x16 out = v_pack_u(v_pack(s0, s1), v_pack(s2, s3));
         if (cn == 3)
             out = v_pack_triplets(out);
