@@ -630,6 +630,32 @@ void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, co
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i * cn);
 }
 
+/// The weights of four gray pixels from their weight words: (32 - fx, fx) twice per pixel as
+/// bytes, and (32 - fy, fy) as words.
+struct GrayWeights
+{
+    v_uint8x16 across;
+    v_int16x8 down;
+};
+
+inline GrayWeights grayWeights(const v_uint32x4& words)
+{
+#if CV_SSSE3
+    alignas(16) static constexpr signed char across[16] = {0, 1, 0, 1, 4, 5, 4, 5,
+                                                           8, 9, 8, 9, 12, 13, 12, 13};
+    alignas(16) static constexpr signed char down[16] = {2, -128, 3, -128, 6, -128, 7, -128,
+                                                         10, -128, 11, -128, 14, -128, 15, -128};
+    const auto shuffle = [&](const signed char* mask) {
+        return _mm_shuffle_epi8(words.val, _mm_load_si128(reinterpret_cast<const __m128i*>(mask)));
+    };
+    return {v_uint8x16(shuffle(across)), v_int16x8(shuffle(down))};
+#else
+    const v_uint32x4 low = words & v_setall_u32(0xffff);
+    const v_uint32x4 fy = words >> 24, ay = (words >> 16) & v_setall_u32(0xff);
+    return {v_reinterpret_as_u8(low | (low << 16)), v_reinterpret_as_s16(ay | (fy << 16))};
+#endif
+}
+
 void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint32_t* fr,
                   int n, uint8_t* dst)
 {
@@ -648,31 +674,22 @@ void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, con
                 remapPixelScalar(src, L, ofs[i + k], fr[i + k], dst + i + k);
             continue;
         }
-        // Little-endian pairs: the left neighbour in the low byte.
-        const v_uint16x8 top(load16(src + ofs[i]), load16(src + ofs[i + 1]),
-                             load16(src + ofs[i + 2]), load16(src + ofs[i + 3]),
-                             load16(src + ofs[i + 4]), load16(src + ofs[i + 5]),
-                             load16(src + ofs[i + 6]), load16(src + ofs[i + 7]));
-        const v_uint16x8 bottom(load16(below + ofs[i]), load16(below + ofs[i + 1]),
-                                load16(below + ofs[i + 2]), load16(below + ofs[i + 3]),
-                                load16(below + ofs[i + 4]), load16(below + ofs[i + 5]),
-                                load16(below + ofs[i + 6]), load16(below + ofs[i + 7]));
-        // The weight words' byte pairs, (32 - fx, fx) in the low half and (32 - fy, fy) above,
-        // packed as words below 8192 (a signed pack: no saturation to guard against).
-        const v_uint32x4 words0 = v_load(fr + i), words1 = v_load(fr + i + 4);
-        const v_uint8x16 across = v_reinterpret_as_u8(v_pack(v_reinterpret_as_s32(words0 & lowWord),
-                                                              v_reinterpret_as_s32(words1 & lowWord)));
-        const v_uint8x16 down = v_reinterpret_as_u8(v_pack(v_reinterpret_as_s32(words0 >> 16),
-                                                            v_reinterpret_as_s32(words1 >> 16)));
-        const v_int16x8 t = dotprodBytes(v_reinterpret_as_u8(top), across);
-        const v_int16x8 b = dotprodBytes(v_reinterpret_as_u8(bottom), across);
-        v_int16x8 tb0, tb1;
-        v_zip(t, b, tb0, tb1);
-        v_uint16x8 down0, down1;
-        v_expand(down, down0, down1);
-        const v_int32x4 s0 = (v_dotprod(tb0, v_reinterpret_as_s16(down0)) + half) >> 10;
-        const v_int32x4 s1 = (v_dotprod(tb1, v_reinterpret_as_s16(down1)) + half) >> 10;
-        v_pack_u_store(dst + i, v_pack(s0, s1));
+        v_int32x4 sums[2];
+        for (int h = 0; h < 2; ++h)
+        {
+            // 4 bytes from each neighbourhood's row (SourceLayout::lastWholeX), the left
+            // neighbour in the lowest: per pixel the bytes (top left, top right, bottom left,
+            // bottom right) once the rows are merged.
+            const int* o = ofs + i + 4 * h;
+            const v_uint32x4 top(load32(src + o[0]), load32(src + o[1]), load32(src + o[2]),
+                                 load32(src + o[3]));
+            const v_uint32x4 bottom(load32(below + o[0]), load32(below + o[1]),
+                                    load32(below + o[2]), load32(below + o[3]));
+            const v_uint8x16 square = v_reinterpret_as_u8((top & lowWord) | (bottom << 16));
+            const GrayWeights w = grayWeights(v_load(fr + i + 4 * h));
+            sums[h] = (v_dotprod(dotprodBytes(square, w.across), w.down) + half) >> 10;
+        }
+        v_pack_u_store(dst + i, v_pack(sums[0], sums[1]));
     }
     for (; i < n; ++i)
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i);
