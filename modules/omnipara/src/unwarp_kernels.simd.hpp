@@ -599,11 +599,20 @@ inline v_int32x4 bilinearSum(const uint8_t* p, int step, const PixelWeights& w)
     return v_dotprod(sides, w.across);
 }
 
+/// bilinearSum of the pixel k of a group of four (offsets ofs, weight words fr, loaded in
+/// `words`), rounded to an integer.
+template <int cn, int k>
+inline v_int32x4 groupPixel(const uint8_t* src, int step, const int* ofs, const uint32_t* fr,
+                            const v_uint32x4& words)
+{
+    const v_int32x4 half = v_setall_s32(512);
+    return (bilinearSum<cn>(src + ofs[k], step, pixelWeights<k>(words, fr)) + half) >> 10;
+}
+
 template <int cn>
 void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, const uint32_t* fr,
                    int n, uint8_t* dst)
 {
-    const v_int32x4 half = v_setall_s32(512);
     const int step = L.step;  // read once: dst could alias L
     int i = 0;
     // Groups of four pixels; a group with an entry that is not whole inside goes scalar. The
@@ -617,10 +626,10 @@ void remapRowColor(const uint8_t* src, const SourceLayout& L, const int* ofs, co
             continue;
         }
         const v_uint32x4 words = v_load(fr + i);
-        const v_int32x4 s0 = (bilinearSum<cn>(src + ofs[i], step, pixelWeights<0>(words, fr + i)) + half) >> 10;
-        const v_int32x4 s1 = (bilinearSum<cn>(src + ofs[i + 1], step, pixelWeights<1>(words, fr + i)) + half) >> 10;
-        const v_int32x4 s2 = (bilinearSum<cn>(src + ofs[i + 2], step, pixelWeights<2>(words, fr + i)) + half) >> 10;
-        const v_int32x4 s3 = (bilinearSum<cn>(src + ofs[i + 3], step, pixelWeights<3>(words, fr + i)) + half) >> 10;
+        const v_int32x4 s0 = groupPixel<cn, 0>(src, step, ofs + i, fr + i, words);
+        const v_int32x4 s1 = groupPixel<cn, 1>(src, step, ofs + i, fr + i, words);
+        const v_int32x4 s2 = groupPixel<cn, 2>(src, step, ofs + i, fr + i, words);
+        const v_int32x4 s3 = groupPixel<cn, 3>(src, step, ofs + i, fr + i, words);
         v_uint8x16 out = v_pack_u(v_pack(s0, s1), v_pack(s2, s3));
         if (cn == 3)
             out = v_pack_triplets(out);
