@@ -433,25 +433,6 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
     projectRaysOf(camera, ray, n, xOut, yOut);
 }
 
-/// (32 - f, f) repeated, as 16-bit and as 8-bit pairs: the weights of two neighbours at the
-/// fraction f / 32.
-struct PairWeights
-{
-    alignas(16) short w[32][8];
-    alignas(16) signed char w8[32][16];
-    constexpr PairWeights() : w{}, w8{}
-    {
-        for (int f = 0; f < 32; ++f)
-        {
-            for (int k = 0; k < 8; ++k)
-                w[f][k] = static_cast<short>(k % 2 ? f : 32 - f);
-            for (int k = 0; k < 16; ++k)
-                w8[f][k] = static_cast<signed char>(k % 2 ? f : 32 - f);
-        }
-    }
-};
-constexpr PairWeights kPairWeights{};
-
 /// The 16-bit sums a[2k] w[2k] + a[2k+1] w[2k+1] of unsigned bytes a and weights w of at
 /// most 32 (no sum exceeds 8160).
 inline v_int16x8 dotprodBytes(const v_uint8x16& a, const v_uint8x16& w)
@@ -476,12 +457,6 @@ inline uint64_t load64(const uint8_t* p)
 {
     uint64_t v;
     std::memcpy(&v, p, 8);
-    return v;
-}
-inline uint16_t load16(const uint8_t* p)
-{
-    uint16_t v;
-    std::memcpy(&v, p, 2);
     return v;
 }
 
@@ -570,8 +545,9 @@ inline PixelWeights pixelWeights(const v_uint32x4& words, const uint32_t* fr)
             v_int16x8(shuffle(kWeightShuffles.across[k]))};
 #else
     (void)words;
-    return {v_reinterpret_as_u8(v_load(kPairWeights.w8[weightFy(fr[k])])),
-            v_load(kPairWeights.w[weightFx(fr[k])])};
+    const uint32_t w = fr[k];
+    return {v_reinterpret_as_u8(v_setall_u16(static_cast<uint16_t>(w >> 16))),
+            v_reinterpret_as_s16(v_setall_u32((w & 0xff) | (w & 0xff00) << 8))};
 #endif
 }
 
