@@ -107,8 +107,8 @@ struct CameraConstants
 /// Newton step: a relative error near 2^-27, below half a unit in the last place of the float
 /// maps, where the square root and the division of a vector of doubles cost a dozen cycles or
 /// more each and these a few. The other instruction sets take the square root and divide. The
-/// zero ray (q = 0) gives NaN or 0 and a = 0 infinity or NaN: the callers select those lanes
-/// away.
+/// zero ray (q = 0) gives NaN or 0, and a = 0 or a < 0 infinity, NaN or a negative value: the
+/// callers select those lanes away.
 inline v_float64 squareRoot(const v_float64& q)
 {
 #if CV_AVX512_SKX
@@ -154,8 +154,11 @@ inline void storeAs(float* out, const v_float32& v) { v_store(out, v); }
 inline void storeAs(float* out, const v_float64& v) { v_store_low(out, v_cvt_f32(v)); }
 
 /// The unified projection of cv::omnidir of the camera-frame rays (X[k], Y[k], Z[k]), k < K,
-/// see unwarp.hpp, stored at xOut + k lanes. K vectors at once give the processor independent
-/// work to overlap the latencies of the reciprocal and square root estimates.
+/// see unwarp.hpp, stored at xOut + k lanes. The chain of dependent instructions from a ray
+/// through its square root and reciprocal to its coordinates bounds the time: K vectors at
+/// once give the processor independent work to overlap, and the reciprocal is taken of every
+/// lane (those not valid, NaN or infinite as they may be, become -1 at the end), so that the
+/// validity is not on the chain.
 template <int K, typename T, typename V, typename Out>
 inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, const V* Z, Out* xOut,
                         Out* yOut)
@@ -175,7 +178,7 @@ inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, con
         {
             num[k] = v_fma(c.xi, rho[k], Z[k]);
             valid[k] = (Z[k] >= rho[k] * c.cosHalfFov) & (num[k] > rho[k] * c.tiny);
-            inv[k] = reciprocal(v_select(valid[k], num[k], c.one));
+            inv[k] = reciprocal(num[k]);
         }
     }
     else
@@ -190,7 +193,7 @@ inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, con
                               v_fma(c.xi, rho[k], Z[k]));
             const V d = v_select(behind, c.xi * rho[k] - Z[k], c.one);
             valid[k] = (Z[k] >= rho[k] * c.cosHalfFov) & (num[k] > rho[k] * c.tiny * d);
-            inv[k] = d * reciprocal(v_select(valid[k], num[k], c.one));
+            inv[k] = d * reciprocal(num[k]);
         }
     }
     for (int k = 0; k < K; ++k)
