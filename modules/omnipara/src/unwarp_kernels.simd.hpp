@@ -154,22 +154,20 @@ inline void storeAs(float* out, const v_float32& v) { v_store(out, v); }
 inline void storeAs(float* out, const v_float64& v) { v_store_low(out, v_cvt_f32(v)); }
 
 /// The unified projection of cv::omnidir of the camera-frame rays (X[k], Y[k], Z[k]), k < K,
-/// see unwarp.hpp, stored at xOut + k lanes. The chain of dependent instructions from a ray
+/// of squared lengths Q[k], see unwarp.hpp, stored at xOut + k lanes. The chain of dependent instructions from a ray
 /// through its square root and reciprocal to its coordinates bounds the time: K vectors at
 /// once give the processor independent work to overlap, and the reciprocal is taken of every
 /// lane (those not valid, NaN or infinite as they may be, become -1 at the end), so that the
 /// validity is not on the chain.
 template <int K, typename T, typename V, typename Out>
-inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, const V* Z, Out* xOut,
-                        Out* yOut)
+inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, const V* Z,
+                        const V* Q, Out* xOut, Out* yOut)
 {
-    V r2[K], rho[K], num[K], inv[K], valid[K];  // inv: 1 / (z + xi rho)
+    V rho[K], num[K], inv[K], valid[K];  // inv: 1 / (z + xi rho)
     bool front = true;
     for (int k = 0; k < K; ++k)
     {
-        r2[k] = v_fma(X[k], X[k], Y[k] * Y[k]);
-        const V q = v_fma(Z[k], Z[k], r2[k]);
-        rho[k] = squareRoot(q);  // NaN or 0 for the zero ray, which the comparisons reject
+        rho[k] = squareRoot(Q[k]);  // NaN or 0 for the zero ray, which the comparisons reject
         front = front && v_check_all(Z[k] >= c.zero);
     }
     if (front)  // the common case, every ray in front of the mirror's horizon
@@ -189,7 +187,8 @@ inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, con
             // (xi^2 (x^2 + y^2) + (xi^2 - 1) z^2) / (xi rho - z), which does not. The
             // denominator is kept as a fraction num / den so that one reciprocal serves both.
             const V behind = Z[k] < c.zero;
-            num[k] = v_select(behind, v_fma(c.xi2, r2[k], (c.xi2 - c.one) * Z[k] * Z[k]),
+            const V r2 = v_fma(X[k], X[k], Y[k] * Y[k]);
+            num[k] = v_select(behind, v_fma(c.xi2, r2, (c.xi2 - c.one) * Z[k] * Z[k]),
                               v_fma(c.xi, rho[k], Z[k]));
             const V d = v_select(behind, c.xi * rho[k] - Z[k], c.one);
             valid[k] = (Z[k] >= rho[k] * c.cosHalfFov) & (num[k] > rho[k] * c.tiny * d);
@@ -198,41 +197,55 @@ inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, con
     }
     for (int k = 0; k < K; ++k)
     {
-        V mx = X[k] * inv[k], my = Y[k] * inv[k];
+        V x, y;
         if (c.distorted)
         {
+            const V mx = X[k] * inv[k], my = Y[k] * inv[k];
             const V m2 = v_fma(mx, mx, my * my);
             const V radial = v_fma(v_fma(c.k2, m2, c.k1), m2, c.one);
             const V mxy = mx * my;
             const V xd = v_fma(mx, radial, v_fma(c.two * c.p1, mxy, c.p2 * v_fma(c.two * mx, mx, m2)));
             const V yd = v_fma(my, radial, v_fma(c.two * c.p2, mxy, c.p1 * v_fma(c.two * my, my, m2)));
-            mx = xd, my = yd;
+            x = v_fma(c.fx, xd, v_fma(c.s, yd, c.cx)), y = v_fma(c.fy, yd, c.cy);
         }
-        storeAs(xOut + k * V::nlanes, v_select(valid[k], v_fma(c.fx, mx, v_fma(c.s, my, c.cx)), c.minusOne));
-        storeAs(yOut + k * V::nlanes, v_select(valid[k], v_fma(c.fy, my, c.cy), c.minusOne));
+        else  // (fx X + s Y) inv + cx: one instruction after the reciprocal
+        {
+            x = v_fma(v_fma(c.fx, X[k], c.s * Y[k]), inv[k], c.cx);
+            y = v_fma(c.fy * Y[k], inv[k], c.cy);
+        }
+        storeAs(xOut + k * V::nlanes, v_select(valid[k], x, c.minusOne));
+        storeAs(yOut + k * V::nlanes, v_select(valid[k], y, c.minusOne));
     }
 }
 
-/// Projects the rays ray(k, X, Y, Z) of the vectors k = 0, lanes, 2 lanes, ... < n, two at once.
+/// Projects the rays ray(k, vu, X, Y, Z, Q) of the vectors k = 0, lanes, 2 lanes, ... < n,
+/// four at once; vu holds their columns, u0 + k + (0, 1, ...): the first vu0, then counted up
+/// (exact integers), not converted from k, which would lengthen each vector's chain.
 template <typename T, typename Ray, typename Out>
-inline void projectRaysOf(const CameraConstants<T>& camera, const Ray& ray, int n, Out* xOut,
-                          Out* yOut)
+inline void projectRaysOf(const CameraConstants<T>& camera, const Ray& ray,
+                          typename Wide<T>::V vu0, int n, Out* xOut, Out* yOut)
 {
-    using V = typename Wide<T>::V;
+    using W = Wide<T>;
+    using V = typename W::V;
     const int lanes = V::nlanes;
+    const V step = W::all(lanes);
+    V vu = vu0;
     int k = 0;
-    for (; k + 2 * lanes <= n; k += 2 * lanes)
+    for (; k + 4 * lanes <= n; k += 4 * lanes)
     {
-        V X[2], Y[2], Z[2];
-        ray(k, X[0], Y[0], Z[0]);
-        ray(k + lanes, X[1], Y[1], Z[1]);
-        projectRays<2>(camera, X, Y, Z, xOut + k, yOut + k);
+        V X[4], Y[4], Z[4], Q[4];
+        for (int j = 0; j < 4; ++j)
+        {
+            ray(k + j * lanes, vu, X[j], Y[j], Z[j], Q[j]);
+            vu = vu + step;
+        }
+        projectRays<4>(camera, X, Y, Z, Q, xOut + k, yOut + k);
     }
-    for (; k < n; k += lanes)
+    for (; k < n; k += lanes, vu = vu + step)
     {
-        V X, Y, Z;
-        ray(k, X, Y, Z);
-        projectRays<1>(camera, &X, &Y, &Z, xOut + k, yOut + k);
+        V X, Y, Z, Q;
+        ray(k, vu, X, Y, Z, Q);
+        projectRays<1>(camera, &X, &Y, &Z, &Q, xOut + k, yOut + k);
     }
 }
 
@@ -379,12 +392,17 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
         perspectiveRowRay(g, row, a, b);
         const V at0[3] = {W::all(a[0]), W::all(a[1]), W::all(a[2])};
         const V perU[3] = {W::all(b[0]), W::all(b[1]), W::all(b[2])};
-        auto ray = [&](int k, V& X, V& Y, V& Z) {
-            const V vu = laneOffsets + W::all(u0 + k);
+        // The squared length |a + u b|^2 = a.a + u (2 a.b + u b.b): two instructions from u,
+        // where the ray's components then their squares would take four in a row.
+        const V qa = W::all(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        const V qb = W::all(2 * (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]));
+        const V qc = W::all(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+        auto ray = [&](int, const V& vu, V& X, V& Y, V& Z, V& Q) {
             X = v_fma(vu, perU[0], at0[0]), Y = v_fma(vu, perU[1], at0[1]);
             Z = v_fma(vu, perU[2], at0[2]);
+            Q = v_fma(v_fma(vu, qc, qb), vu, qa);
         };
-        projectRaysOf(camera, ray, n, xOut, yOut);
+        projectRaysOf(camera, ray, laneOffsets + W::all(u0), n, xOut, yOut);
         return;
     }
 
@@ -404,9 +422,8 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
         R[k] = W::all(Rinv[k]);
     const V pPerU = W::all(Ki[0]), qPerU = W::all(Ki[3]), pAt0 = W::all(pRow), qAt0 = W::all(qRow);
     const V four = W::all(4);
-    auto ray = [&](int k, V& X, V& Y, V& Z) {
+    auto ray = [&](int k, const V& vu, V& X, V& Y, V& Z, V& Q) {
         const int u = u0 + k;
-        const V vu = laneOffsets + W::all(u);
         V a, b, c;  // the ray in the view frame
         if (g.view == kCylindrical || g.view == kLongLat)
         {
@@ -432,8 +449,9 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
         X = v_fma(R[0], a, v_fma(R[1], b, R[2] * c));
         Y = v_fma(R[3], a, v_fma(R[4], b, R[5] * c));
         Z = v_fma(R[6], a, v_fma(R[7], b, R[8] * c));
+        Q = v_fma(X, X, v_fma(Y, Y, Z * Z));
     };
-    projectRaysOf(camera, ray, n, xOut, yOut);
+    projectRaysOf(camera, ray, laneOffsets + W::all(u0), n, xOut, yOut);
 }
 
 /// The 16-bit sums a[2k] w[2k] + a[2k+1] w[2k+1] of unsigned bytes a and weights w of at

@@ -118,8 +118,8 @@ public:
             }
             alignas(32) float bx[8], by[8];
             const v_float64 X(_mm512_fmadd_pd(vu, xu_, x0_)), Y(_mm512_fmadd_pd(vu, yu_, y0_));
-            const v_float64 Zv(Z);
-            projectRays<1>(camera_, &X, &Y, &Zv, bx, by);
+            const v_float64 Zv(Z), Q = v_fma(X, X, v_fma(Y, Y, Zv * Zv));
+            projectRays<1>(camera_, &X, &Y, &Zv, &Q, bx, by);
             xs[h] = _mm256_load_ps(bx), ys[h] = _mm256_load_ps(by);
         }
         store(k, xs, ys);
@@ -337,8 +337,9 @@ public:
             else
             {
                 const v_float32 X(affine(t, 0)), Y(affine(t, 1)), Z(affine(t, 2));
+                const v_float32 Q = v_fma(X, X, v_fma(Y, Y, Z * Z));
                 alignas(64) float bx[16], by[16];
-                projectRays<1>(camera, &X, &Y, &Z, bx, by);
+                projectRays<1>(camera, &X, &Y, &Z, &Q, bx, by);
                 xs = _mm512_load_ps(bx), ys = _mm512_load_ps(by);
             }
             const int at = k + 16 * h;
