@@ -579,6 +579,19 @@ inline PixelWeights pixelWeights(const v_uint32x4& words, const uint32_t* fr)
 template <int cn>
 inline v_int32x4 bilinearSum(const uint8_t* p, int step, const PixelWeights& w)
 {
+#if CV_SSSE3
+    // The two rows in one register, top then bottom; one byte shuffle pairs (top, bottom) of
+    // every channel c and column x in the order (c0 x0, c0 x1, c1 x0, ...) that the two dot
+    // products need (3 channels: the last two pairs zero).
+    alignas(16) static constexpr signed char pairs3[16] = {0, 8, 3, 11, 1, 9, 4, 12,
+                                                           2, 10, 5, 13, -128, -128, -128, -128};
+    alignas(16) static constexpr signed char pairs4[16] = {0, 8, 4, 12, 1, 9, 5, 13,
+                                                           2, 10, 6, 14, 3, 11, 7, 15};
+    const __m128i rows = v_uint64x2(load64(p), load64(p + step)).val;
+    const __m128i pairs = _mm_shuffle_epi8(
+            rows, _mm_load_si128(reinterpret_cast<const __m128i*>(cn == 4 ? pairs4 : pairs3)));
+    return v_dotprod(dotprodBytes(v_uint8x16(pairs), w.down), w.across);
+#else
     const v_uint8x16 top = v_reinterpret_as_u8(v_uint64x2(load64(p), 0));
     const v_uint8x16 bottom = v_reinterpret_as_u8(v_uint64x2(load64(p + step), 0));
     v_uint8x16 pairs, unused;
@@ -594,6 +607,7 @@ inline v_int32x4 bilinearSum(const uint8_t* p, int step, const PixelWeights& w)
         v_zip(columns, v_rotate_right<3>(columns), sides, upper);
     }
     return v_dotprod(sides, w.across);
+#endif
 }
 
 /// bilinearSum of the pixel k of a group of four (offsets ofs, weight words fr, loaded in
