@@ -2,8 +2,9 @@
 # Runs the benchmarks and writes docs/performance.md: the machine, the date, the commit, and
 # each benchmark program's output (Google Benchmark's table of the repetitions and the ratios
 # that the program computes from their medians). The unwarping runs with one thread and with
-# all of them; the video tool is timed beside ffmpeg decoding, encoding and remapping the same
-# video. Build first, in Release (build/bin/omnipara_perf*); the run takes minutes.
+# all of them, five times each: the first run's output is shown whole, and each of its ratios
+# as the median over the five runs. The video tool is timed beside ffmpeg decoding, encoding
+# and remapping the same video. Build first, in Release (build/bin/omnipara_perf*); the run takes minutes.
 #
 #   bash scripts/perf_report.sh [BIN_DIR] [OUTPUT]    (defaults: build/bin, docs/performance.md)
 #
@@ -24,20 +25,59 @@ done
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-# One program's output as a section of the report.
+# One program's output as a section of the report; the output is also left in $tmp/last.txt.
 section() {
   local title=$1 command=$2
   echo "perf_report.sh: $command" >&2
+  # Google Benchmark's lines of when it ran and how loaded the machine was then go: the
+  # commit says when, and the ratios, not one moment's load, are what the report is for.
+  $command --benchmark_color=false 2>&1 | grep -v -E '^[0-9]{4}-[0-9]{2}-[0-9]{2}T|^Load ' \
+      > "$tmp/last.txt"
   {
     echo "## $title"
     echo
     echo "\`$command\`"
     echo
     echo '```'
-    # Google Benchmark's lines of when it ran and how loaded the machine was then go: the
-    # commit says when, and the ratios, not one moment's load, are what the report is for.
-    $command --benchmark_color=false 2>&1 | grep -v -E '^[0-9]{4}-[0-9]{2}-[0-9]{2}T|^Load '
+    cat "$tmp/last.txt"
     echo '```'
+    echo
+  } >> "$tmp/body.md"
+}
+
+# The ratios of the unwarping benchmark (the lines after "Ratios from the runs above") over
+# five runs of `command`: the one that section just ran ($tmp/last.txt) and four more. Each
+# ratio of the median real times, as the median of the five runs and their range.
+ratio_medians() {
+  local command=$1 runs=5
+  grep -E '^  BM_' "$tmp/last.txt" > "$tmp/ratios.1"
+  for i in $(seq 2 "$runs"); do
+    echo "perf_report.sh: $command, run $i of $runs" >&2
+    $command --benchmark_color=false 2>/dev/null | grep -E '^  BM_' > "$tmp/ratios.$i"
+  done
+  {
+    echo "The ratios above (real time), each the median of $runs runs of \`$command\`, and their"
+    echo "range:"
+    echo
+    echo "| benchmark | against | median | range |"
+    echo "|---|---|---|---|"
+    # Each line: the benchmark, what it is against (words), the real and the CPU ratio.
+    awk -v runs="$runs" '
+      { against = $2; for (i = 3; i <= NF - 2; ++i) against = against " " $i
+        key = $1 " | " against
+        if (!(key in count)) order[++keys] = key
+        values[key, ++count[key]] = $(NF - 1) }
+      END {
+        for (k = 1; k <= keys; ++k) {
+          key = order[k]; n = count[key]
+          for (i = 1; i <= n; ++i) v[i] = values[key, i]
+          for (i = 2; i <= n; ++i)  # insertion sort of the n values
+            for (j = i; j > 1 && v[j - 1] + 0 > v[j] + 0; --j) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
+          median = n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
+          note = n < runs ? sprintf(" (%d runs)", n) : ""
+          printf "| %s | %.2f | %.2f to %.2f%s |\n", key, median, v[1], v[n], note
+        }
+      }' "$tmp"/ratios.*
     echo
   } >> "$tmp/body.md"
 }
@@ -45,7 +85,9 @@ section() {
 section "Calibration" "$bin/omnipara_perf"
 section "Line-image detection" "$bin/omnipara_perf_detect"
 section "Unwarping, one thread" "$bin/omnipara_perf_unwarp --threads=1"
+ratio_medians "$bin/omnipara_perf_unwarp --threads=1"
 section "Unwarping, all threads" "$bin/omnipara_perf_unwarp"
+ratio_medians "$bin/omnipara_perf_unwarp"
 section "Rendering" "$bin/omnipara_perf_render"
 
 # The median wall time, in seconds, of three runs of a command (its output discarded).
