@@ -1675,6 +1675,49 @@ TEST(UnwarperView, MatchesRemapOfInitUnwarpMaps)
              "%.5f %%, worst difference %g levels", 100 * worstFraction, worstMax);
 }
 
+// The same on a camera of video size, 2048 x 2048, and HD perspective views up to 178 degrees
+// wide: the coordinates are large and a row's rays spread far, where single precision has the
+// least to spare. The share of pixels off by more than one level grows with the coordinates'
+// rounding error: 0.07 % over the views and 0.12 % at worst here (the test prints them); a
+// projection that rounds a few units in the last place worse (a row's |ray|^2 taken as a
+// quadratic in the column, in single precision) gives 0.22 % over them and 0.80 % at worst.
+TEST(UnwarperView, MatchesRemapInWideViewsOfAVideoSizedSource)
+{
+    SourceCamera cam;
+    cam.srcSize = cv::Size(2048, 2048);
+    cam.K = op::composeCameraMatrix(500, cv::Point2d(1023.5, 1023.5));
+    cv::RNG rng(43);
+    const cv::Mat src = noiseImage(cam.srcSize, CV_8UC1, rng);
+    const cv::Size size(1920, 1080);
+    double worst = 0, sum = 0;
+    int views = 0;
+    for (double fov : {90., 150., 170., 178.})
+    {
+        const cv::Matx33d newK = op::perspectiveViewMatrix(size, fov);
+        const cv::Ptr<op::Unwarper> unwarper =
+                op::Unwarper::createView(cam.K, cam.D, cam.xi, op::VIEW_PERSPECTIVE, newK, size,
+                                         cam.srcSize, CV_8UC1, cam.fov);
+        for (double tilt : {0., 45., 80.})
+        {
+            SCOPED_TRACE(cv::format("%g degrees wide, tilted %g degrees", fov, tilt));
+            const cv::Matx33d R = op::viewRotation(10, tilt, 0);
+            unwarper->setRotation(R);
+            cv::Mat dst;
+            unwarper->apply(src, dst);
+            const DiffStats d =
+                    diffStats(dst, viewReference(cam, op::VIEW_PERSPECTIVE, newK, size,
+                                                 cv::Mat(R), src));
+            EXPECT_LE(d.over1Fraction(), 2e-3) << d.over1 << " of " << d.pixels << " pixels";
+            worst = std::max(worst, d.over1Fraction());
+            sum += d.over1Fraction();
+            ++views;
+        }
+    }
+    EXPECT_LE(sum / views, 1e-3);
+    measured("createView vs remap, HD views up to 178 degrees: pixels off by > 1: %.4f %% over "
+             "them all, %.4f %% at worst", 100 * sum / views, 100 * worst);
+}
+
 // Smooth source, 360-degree camera: where the reference samples well inside the source, a
 // 1/32-pixel flip costs a fraction of a level, so every such pixel is within one level.
 TEST(UnwarperView, MatchesRemapEverywhereOnSmoothImage)

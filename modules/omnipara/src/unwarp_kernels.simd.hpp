@@ -154,11 +154,11 @@ inline void storeAs(float* out, const v_float32& v) { v_store(out, v); }
 inline void storeAs(float* out, const v_float64& v) { v_store_low(out, v_cvt_f32(v)); }
 
 /// The unified projection of cv::omnidir of the camera-frame rays (X[k], Y[k], Z[k]), k < K,
-/// of squared lengths Q[k], see unwarp.hpp, stored at xOut + k lanes. The chain of dependent instructions from a ray
-/// through its square root and reciprocal to its coordinates bounds the time: K vectors at
-/// once give the processor independent work to overlap, and the reciprocal is taken of every
-/// lane (those not valid, NaN or infinite as they may be, become -1 at the end), so that the
-/// validity is not on the chain.
+/// of squared lengths Q[k], see unwarp.hpp, stored at xOut + k lanes. The chain of dependent
+/// instructions from a ray through its square root and reciprocal to its coordinates bounds the
+/// time: K vectors at once give the processor independent work to overlap, and the reciprocal
+/// is taken of every lane (those not valid, NaN or infinite as they may be, become -1 at the
+/// end), so that the validity is not on the chain.
 template <int K, typename T, typename V, typename Out>
 inline void projectRays(const CameraConstants<T>& c, const V* X, const V* Y, const V* Z,
                         const V* Q, Out* xOut, Out* yOut)
@@ -392,15 +392,27 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
         perspectiveRowRay(g, row, a, b);
         const V at0[3] = {W::all(a[0]), W::all(a[1]), W::all(a[2])};
         const V perU[3] = {W::all(b[0]), W::all(b[1]), W::all(b[2])};
-        // The squared length |a + u b|^2 = a.a + u (2 a.b + u b.b): two instructions from u,
-        // where the ray's components then their squares would take four in a row.
-        const V qa = W::all(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-        const V qb = W::all(2 * (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]));
-        const V qc = W::all(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+        // In double precision the squared length |a + u b|^2 = |a x b|^2 / b.b + b.b t^2 with
+        // t = u + a.b / b.b, about the row's shortest ray: three instructions from u, where the
+        // components and then their squares take four in a row, and both terms positive (a.a +
+        // 2 u a.b + u^2 b.b would cancel in a wide view). In single precision the rounding of t
+        // would cost more than the views' coordinates can afford: the squares of the components.
+        const double bb = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+        const double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        const double axb[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                               a[0] * b[1] - a[1] * b[0]};
+        const V qMin = W::all((axb[0] * axb[0] + axb[1] * axb[1] + axb[2] * axb[2]) / bb);
+        const V qPerT = W::all(bb), tAt0 = W::all(ab / bb);
         auto ray = [&](int, const V& vu, V& X, V& Y, V& Z, V& Q) {
             X = v_fma(vu, perU[0], at0[0]), Y = v_fma(vu, perU[1], at0[1]);
             Z = v_fma(vu, perU[2], at0[2]);
-            Q = v_fma(v_fma(vu, qc, qb), vu, qa);
+            if (sizeof(T) == 8)
+            {
+                const V t = vu + tAt0;
+                Q = v_fma(t, t * qPerT, qMin);
+            }
+            else
+                Q = v_fma(X, X, v_fma(Y, Y, Z * Z));
         };
         projectRaysOf(camera, ray, laneOffsets + W::all(u0), n, xOut, yOut);
         return;
