@@ -4,7 +4,8 @@
 # that the program computes from their medians). The unwarping runs with one thread and with
 # all of them, five times each: the first run's output is shown whole, and each of its ratios
 # as the median over the five runs. The video tool is timed beside ffmpeg decoding, encoding
-# and remapping the same video. Build first, in Release (build/bin/omnipara_perf*); the run takes minutes.
+# and remapping the same video. Build first, in Release (build/bin/omnipara_perf*); the run
+# takes about half an hour.
 #
 #   bash scripts/perf_report.sh [BIN_DIR] [OUTPUT]    (defaults: build/bin, docs/performance.md)
 #
