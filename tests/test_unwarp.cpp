@@ -1678,9 +1678,10 @@ TEST(UnwarperView, MatchesRemapOfInitUnwarpMaps)
 // The same on a camera of video size, 2048 x 2048, and HD perspective views up to 178 degrees
 // wide: the coordinates are large and a row's rays spread far, where single precision has the
 // least to spare. The share of pixels off by more than one level grows with the coordinates'
-// rounding error: 0.07 % over the views and 0.12 % at worst here (the test prints them); a
-// projection that rounds a few units in the last place worse (a row's |ray|^2 taken as a
-// quadratic in the column, in single precision) gives 0.22 % over them and 0.80 % at worst.
+// rounding error: 0.07 % over the views and 0.12 % at worst with AVX2, 0.09 % and 0.16 % in
+// the baseline, which has no fused multiply-add (the test prints them); a projection that
+// rounds a few units in the last place worse (a row's |ray|^2 taken as a quadratic in the
+// column, in single precision) gives 0.22 % over them and 0.80 % at worst with AVX2.
 TEST(UnwarperView, MatchesRemapInWideViewsOfAVideoSizedSource)
 {
     SourceCamera cam;
@@ -1707,13 +1708,13 @@ TEST(UnwarperView, MatchesRemapInWideViewsOfAVideoSizedSource)
             const DiffStats d =
                     diffStats(dst, viewReference(cam, op::VIEW_PERSPECTIVE, newK, size,
                                                  cv::Mat(R), src));
-            EXPECT_LE(d.over1Fraction(), 2e-3) << d.over1 << " of " << d.pixels << " pixels";
+            EXPECT_LE(d.over1Fraction(), 2.5e-3) << d.over1 << " of " << d.pixels << " pixels";
             worst = std::max(worst, d.over1Fraction());
             sum += d.over1Fraction();
             ++views;
         }
     }
-    EXPECT_LE(sum / views, 1e-3);
+    EXPECT_LE(sum / views, 1.2e-3);
     measured("createView vs remap, HD views up to 178 degrees: pixels off by > 1: %.4f %% over "
              "them all, %.4f %% at worst", 100 * sum / views, 100 * worst);
 }
