@@ -153,6 +153,13 @@ inline void storeAs(double* out, const v_float64& v) { v_store(out, v); }
 inline void storeAs(float* out, const v_float32& v) { v_store(out, v); }
 inline void storeAs(float* out, const v_float64& v) { v_store_low(out, v_cvt_f32(v)); }
 
+/// The squared length X^2 + Y^2 + Z^2 of rays, the Q that projectRays takes.
+template <typename V>
+inline V squaredLength(const V& X, const V& Y, const V& Z)
+{
+    return v_fma(X, X, v_fma(Y, Y, Z * Z));
+}
+
 /// The unified projection of cv::omnidir of the camera-frame rays (X[k], Y[k], Z[k]), k < K,
 /// of squared lengths Q[k], see unwarp.hpp, stored at xOut + k lanes. The chain of dependent
 /// instructions from a ray through its square root and reciprocal to its coordinates bounds the
@@ -412,7 +419,7 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
                 Q = v_fma(t, t * qPerT, qMin);
             }
             else
-                Q = v_fma(X, X, v_fma(Y, Y, Z * Z));
+                Q = squaredLength(X, Y, Z);
         };
         projectRaysOf(camera, ray, laneOffsets + W::all(u0), n, xOut, yOut);
         return;
@@ -461,7 +468,7 @@ void projectViewRowWhole(const ViewGeometry& g, int row, int u0, int n, Out* xOu
         X = v_fma(R[0], a, v_fma(R[1], b, R[2] * c));
         Y = v_fma(R[3], a, v_fma(R[4], b, R[5] * c));
         Z = v_fma(R[6], a, v_fma(R[7], b, R[8] * c));
-        Q = v_fma(X, X, v_fma(Y, Y, Z * Z));
+        Q = squaredLength(X, Y, Z);
     };
     projectRaysOf(camera, ray, laneOffsets + W::all(u0), n, xOut, yOut);
 }

@@ -118,7 +118,7 @@ public:
             }
             alignas(32) float bx[8], by[8];
             const v_float64 X(_mm512_fmadd_pd(vu, xu_, x0_)), Y(_mm512_fmadd_pd(vu, yu_, y0_));
-            const v_float64 Zv(Z), Q = v_fma(X, X, v_fma(Y, Y, Zv * Zv));
+            const v_float64 Zv(Z), Q = squaredLength(X, Y, Zv);
             projectRays<1>(camera_, &X, &Y, &Zv, &Q, bx, by);
             xs[h] = _mm256_load_ps(bx), ys[h] = _mm256_load_ps(by);
         }
@@ -337,7 +337,7 @@ public:
             else
             {
                 const v_float32 X(affine(t, 0)), Y(affine(t, 1)), Z(affine(t, 2));
-                const v_float32 Q = v_fma(X, X, v_fma(Y, Y, Z * Z));
+                const v_float32 Q = squaredLength(X, Y, Z);
                 alignas(64) float bx[16], by[16];
                 projectRays<1>(camera, &X, &Y, &Z, &Q, bx, by);
                 xs = _mm512_load_ps(bx), ys = _mm512_load_ps(by);
