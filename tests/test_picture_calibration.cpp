@@ -211,7 +211,11 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     // The bounds catch a collapse along the valley of f and k1 (rays 20 px off and more), a
     // center inherited from a wrong ideal camera (img_para_005 alone: 8.9 px off) and, pooled,
     // a center held by line images joined across the mirror axis (axisMergeAngle 0: the rays
-    // 2.20 px off, the center 2.06 px).
+    // 2.20 px off, the center 2.06 px). The stated ray deviation covers the error within 3
+    // deviations. Measured with radial: 1.47, 2.18 and 1.37 px (pooled), the errors 1.93, 1.40
+    // and 0.75 deviations; with full: 6.51 and 1.41 px, 0.44 and 2.25 deviations. From the
+    // line covariance alone, without the detection's hold, full's errors are 3.08 and 3.26
+    // deviations and radial's 2.97, 2.97 and 1.41.
     op::PictureCalibrationParams radial;
     radial.flags |= op::CALIB_RADIAL_DISTORTION;
     const cv::Point2d reference(Kr.at<double>(0, 2), Kr.at<double>(1, 2));
@@ -228,6 +232,8 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
                     op::calibrateFromPictures(std::vector<cv::Mat>{picture}, cv::noArray(), params);
             EXPECT_LT(error(c), 5.0) << "picture " << i << ", flags " << params.flags;
             EXPECT_LT(centerError(c), 5.0) << "picture " << i << ", flags " << params.flags;
+            EXPECT_LT(error(c), 3 * c.rayDeviation) << "picture " << i << ", flags "
+                                                     << params.flags;
             if (params.flags == radial.flags)
                 errors[i] = error(c);
         }
@@ -236,6 +242,7 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
             op::calibrateFromPictures(std::vector<cv::Mat>{a, b}, cv::noArray(), radial);
     EXPECT_LT(error(pooled), 2.0);
     EXPECT_LT(centerError(pooled), 2.0);
+    EXPECT_LT(error(pooled), 3 * pooled.rayDeviation);
     // Pooling helps: the two pictures together land no further than they do alone on average.
     EXPECT_LT(error(pooled), 0.5 * (errors[0] + errors[1]));
 }

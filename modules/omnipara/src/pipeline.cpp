@@ -36,6 +36,12 @@ const TermCriteria kCriteria(TermCriteria::COUNT + TermCriteria::EPS, 100, 1e-10
 const int kDistortedPasses = 3;
 /// The sets, the longest, from which the ideal camera that starts a distorted one is found.
 const size_t kMaxStartSets = 200;
+/// The detection's hold on a distorted camera (heldCovariance): along how many directions it
+/// is measured, by how many standard deviations the camera is moved to measure it, and the
+/// largest fraction of a move that it is taken to keep (a widening of 10).
+const int kHoldDirections = 3;
+const double kHoldProbe = 3;
+const double kMaxHold = 0.9;
 
 /// The directions of PictureCalibration::rayDeviation and pictureRayDistance, those of
 /// rayDistance's defaults: 30 to 95 degrees off the axis.
@@ -405,6 +411,119 @@ detail::MaskedRefinement refineCamera(const std::vector<Mat>& greys, const Mat& 
     return refined;
 }
 
+/// The free parameters `index` of a camera's params().
+Eigen::VectorXd freeParams(const detail::Intrinsics& camera, const std::vector<int>& index)
+{
+    const Eigen::Matrix<double, 10, 1> p = camera.params();
+    Eigen::VectorXd out(index.size());
+    for (size_t j = 0; j < index.size(); ++j)
+        out(j) = p(index[j]);
+    return out;
+}
+
+/// The values of the free parameters `index` in the order of params(), zero for the others.
+Eigen::Matrix<double, 10, 1> allParams(const Eigen::VectorXd& values, const std::vector<int>& index)
+{
+    Eigen::Matrix<double, 10, 1> out = Eigen::Matrix<double, 10, 1>::Zero();
+    for (size_t j = 0; j < index.size(); ++j)
+        out(index[j]) = values(j);
+    return out;
+}
+
+/// The line covariance of a distorted camera, widened by the detection's hold on it.
+///
+/// The detection with a camera keeps the sets that fit that camera, so the distorted passes
+/// are a map g from the camera that detects to the camera refined, and the result is near its
+/// fixed point K = g(K). A refinement's error e moves the fixed point by (I - G)^-1 e, G the
+/// derivative of g: along a direction of which g keeps a fraction s, 1 / (1 - s) times what the
+/// line covariance says. The directions are the kHoldDirections that move the deviation rays
+/// most per standard deviation: with L the Cholesky factor of the free parameters' line
+/// covariance, the eigenvectors w of L^T (sum of the rays' dP^T dP) L with the largest
+/// eigenvalues, each a move v = L w of one deviation. s is measured along each by one more
+/// detection and refinement from the camera moved kHoldProbe deviations to each side (in
+/// parallel: the probes are independent), and the component of v in the covariance is scaled by
+/// 1 / (1 - s), s clamped to [0, kMaxHold]. A direction whose probe finds too little to refine
+/// keeps the line covariance.
+detail::Covariance heldCovariance(const std::vector<Mat>& greys, const Mat& usable,
+                                  const PictureCalibrationParams& params,
+                                  const detail::FreeIntrinsics& free,
+                                  const detail::MaskedRefinement& refined)
+{
+    const detail::Covariance& covariance = refined.result.lineCovariance;
+    const detail::Intrinsics& camera = refined.bundle.intrinsics;
+    const std::vector<int> index = free.indices();
+    const int k = static_cast<int>(index.size());
+    Eigen::MatrixXd C(k, k);
+    for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j)
+            C(i, j) = covariance(index[i], index[j]);
+    const Eigen::LLT<Eigen::MatrixXd> root(C);
+    if (!C.allFinite() || root.info() != Eigen::Success)
+        return covariance;
+    const Eigen::MatrixXd L = root.matrixL();
+
+    Eigen::MatrixXd rays = Eigen::MatrixXd::Zero(k, k);  // sum over the rays of dP^T dP
+    for (const Eigen::Vector3d& X : deviationRays())
+    {
+        Eigen::Vector2d pixel;
+        Model::Mat23 dX;
+        Model::Mat2P dP;
+        if (!Model::project(camera.params(), X, pixel, &dX, &dP))
+            continue;
+        Eigen::MatrixXd J(2, k);
+        for (int j = 0; j < k; ++j)
+            J.col(j) = dP.col(index[j]);
+        rays += J.transpose() * J;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(L.transpose() * rays * L);
+    const int m = std::min(k, kHoldDirections);
+    std::vector<Eigen::VectorXd> w(m);  // whitened directions, strongest first, unit
+    for (int d = 0; d < m; ++d)
+        w[d] = eigen.eigenvectors().col(k - 1 - d);
+
+    progress(params, cv::format("the detection's hold: %d detections from the camera moved "
+                                "off the estimate", 2 * m));
+    PictureCalibrationParams quiet = params;
+    quiet.progress = false;
+    std::vector<Eigen::VectorXd> found(2 * m);  // probe 2d + side; empty where it failed
+    parallel_for_(Range(0, 2 * m), [&](const Range& probes) {
+        for (int probe = probes.start; probe < probes.end; ++probe)
+        {
+            const double side = probe % 2 == 0 ? kHoldProbe : -kHoldProbe;
+            detail::Intrinsics start = camera;
+            start.setParams(camera.params() + allParams(side * (L * w[probe / 2]), index));
+            try
+            {
+                const Detections sets = detectAll(greys, usable, &start, quiet, "");
+                const detail::MaskedRefinement again = detail::refineMasked(
+                        sets.sets, std::vector<bool>(sets.sets.size(), true), start, free,
+                        kCriteria, huberThreshold(sets.sets));
+                found[probe] = freeParams(again.bundle.intrinsics, index);
+            }
+            catch (const cv::Exception&)
+            {
+                // A camera so far off finds too little: no measure along this direction.
+            }
+        }
+    });
+
+    detail::Covariance held = covariance;
+    for (int d = 0; d < m; ++d)
+    {
+        if (found[2 * d].size() == 0 || found[2 * d + 1].size() == 0)
+            continue;
+        const Eigen::VectorXd apart =
+                L.triangularView<Eigen::Lower>().solve(found[2 * d] - found[2 * d + 1]);
+        const double s = std::clamp(w[d].dot(apart) / (2 * kHoldProbe), 0.0, kMaxHold);
+        const double widening = 1 / (1 - s);
+        progress(params, cv::format("the detection keeps %.2f of a move along direction %d: "
+                                    "its deviation widened %.2f times", s, d + 1, widening));
+        const Eigen::Matrix<double, 10, 1> v = allParams(L * w[d], index);
+        held += (widening * widening - 1) * v * v.transpose();
+    }
+    return held;
+}
+
 /// Throws when the line images do not determine a combination of the free parameters.
 void checkResolved(const detail::MaskedRefinement& refined, const detail::FreeIntrinsics& free)
 {
@@ -417,7 +536,8 @@ void checkResolved(const detail::MaskedRefinement& refined, const detail::FreeIn
 }
 
 /// The refined camera with its deviations, its RMS and the line images it was refined from.
-PictureCalibration resultOf(const detail::MaskedRefinement& refined, const Detections& found,
+PictureCalibration resultOf(const detail::MaskedRefinement& refined,
+                            const detail::Covariance& covariance, const Detections& found,
                             Size size)
 {
     const detail::Intrinsics& camera = refined.bundle.intrinsics;
@@ -428,9 +548,9 @@ PictureCalibration resultOf(const detail::MaskedRefinement& refined, const Detec
     result.imageSize = size;
     Mat sd(10, 1, CV_64F);
     for (int k = 0; k < 10; ++k)
-        sd.at<double>(k) = std::sqrt(std::max(refined.result.lineCovariance(k, k), 0.0));
+        sd.at<double>(k) = std::sqrt(std::max(covariance(k, k), 0.0));
     result.stdDeviations = sd;
-    result.rayDeviation = rayDeviationOf(camera, refined.result.lineCovariance);
+    result.rayDeviation = rayDeviationOf(camera, covariance);
     const std::vector<Points2d> used = detail::selected(found.sets, refined.inliers);
     result.rms = detail::pooledRms(used, detail::lineResidualRms(refined.bundle, used));
     result.lineImages = asMats(found.sets);
@@ -495,7 +615,10 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
     if (free.extended())
         checkResolved(refined, free);
 
-    PictureCalibration result = resultOf(refined, found, size);
+    const detail::Covariance covariance =
+            free.extended() ? heldCovariance(greys, usable, params, free, refined)
+                            : refined.result.lineCovariance;
+    PictureCalibration result = resultOf(refined, covariance, found, size);
     if (params.checkPlausibility)
         checkPlausible(refined, size, result.rayDeviation);
     if (greys.size() > 1)

@@ -61,7 +61,9 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibration
     /** @brief 10x1 CV_64F: standard deviations of (f, cx, cy, aspect, skew, xi, k1, k2, p1, p2),
     zero for fixed parameters. They treat the line images, not the points, as the independent
     measurements (a covariance from the spread of the lines' contributions), so that errors
-    shared along a detected edge and a model that fits some lines worse than others count. */
+    shared along a detected edge and a model that fits some lines worse than others count; with
+    distortion or xi they are widened by the detection's hold on the camera (see
+    calibrateFromPictures). */
     CV_PROP Mat stdDeviations;
     CV_PROP double rms;  //!< RMS distance in pixels of the kept points to their line images
     /** @brief The standard deviation in pixels of where the camera puts a ray, as the RMS over
@@ -106,11 +108,20 @@ The stages:
    camera's errors are self-consistent: the line images of one real picture move a center
    started a few pixels off by less than a pixel, and the ideal camera's center can be several
    pixels off where the rim's is not.
+4. With distortion or xi, the detection's hold on the camera is measured: the camera is moved
+   3 standard deviations to each side along the three directions that move the rays most, the
+   pictures are detected with each moved camera and refined once more (six detections, run in
+   parallel), and the fraction s of each move that the result keeps widens the deviation along
+   that direction 1 / (1 - s) times (at most 10).
 
 The deviations are those of a covariance that treats each line image as one measurement (see
-PictureCalibration::stdDeviations). They do not include what the start and the detection do to
-the estimate, and on real pictures they are several times smaller than its distance from a
-chessboard calibration (docs/calibrating_real_devices.md, "Real pictures").
+PictureCalibration::stdDeviations), widened in stage 4: an error of one refinement moves the
+camera that the detection returns to, the fixed point of the passes, by 1 / (1 - s) times as
+much, to first order. They do not include where the start puts that fixed point: on real
+pictures the rays' error against a chessboard calibration is about 1.5 times rayDeviation in
+RMS, the center's about 2 times its deviation, and on renders of a real camera's geometry
+some calibrations miss by several deviations (docs/calibrating_real_devices.md, "Real
+pictures").
 
 With checkPlausibility, a camera that is not believable throws cv::Exception
 (Error::StsNoConv) with one line that says why, rather than being returned: a mirror center
