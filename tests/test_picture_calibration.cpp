@@ -1,7 +1,8 @@
 // calibrateFromPictures, the one call from pictures to a camera: its refusals (bad input, a
 // blank picture, a flat photograph), the distorted render against its truth, the real pictures
-// of ../shared/real against their chessboard reference, and distortionMonotonicRadius, the
-// one definition of where a distortion stops being one-to-one.
+// of ../shared/real against their chessboard reference (and the other camera's, none refused),
+// and distortionMonotonicRadius, the one definition of where a distortion stops being
+// one-to-one.
 #include <cmath>
 #include <limits>
 #include <string>
@@ -245,6 +246,34 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     EXPECT_LT(error(pooled), 3 * pooled.rayDeviation);
     // Pooling helps: the two pictures together land no further than they do alone on average.
     EXPECT_LT(error(pooled), 0.5 * (errors[0] + errors[1]));
+}
+
+TEST(CalibrateFromPictures, RefusesNoRealPictureOfTheOtherCamera)
+{
+    // The 1024x768 camera's pictures, each alone, with the radial and the full model: every
+    // one is a believable camera and is returned, with its deviations. The plausibility check
+    // judges whether the line images determine the camera on their line covariance, not on the
+    // deviations that the detection's hold widens: paracat_1024x768_02 with full has the rays
+    // within 2.44 px by its line images and within 21.3 px widened (10, 2.5 and 3.5 times along
+    // the three directions), over the twentieth of the horizon's radius (16.1 px) that refuses.
+    for (const std::string name : {"paracat_1024x768_01", "paracat_1024x768_02"})
+    {
+        const cv::Mat image = cv::imread(kReal + "/" + name + ".jpg", cv::IMREAD_GRAYSCALE);
+        const cv::Mat pbm = cv::imread(kReal + "/" + name + ".pbm", cv::IMREAD_GRAYSCALE);
+        if (image.empty() || pbm.empty())
+            GTEST_SKIP() << "the real pictures are not in " << kReal;
+        const cv::Mat disc = pbm == 0;  // the PBM's black pixels are the mirror's disc
+        op::PictureCalibrationParams radial;
+        radial.flags |= op::CALIB_RADIAL_DISTORTION;
+        for (const op::PictureCalibrationParams& params : {radial, fullModel()})
+        {
+            SCOPED_TRACE(name + (params.flags == radial.flags ? ", radial" : ", full"));
+            op::PictureCalibration c;
+            ASSERT_NO_THROW(c = op::calibrateFromPictures(std::vector<cv::Mat>{image}, disc, params));
+            EXPECT_GT(c.rayDeviation, 0);
+            EXPECT_LT(c.rayDeviation, 0.1 * c.K(1, 1));  // a tenth of the horizon's radius 2f
+        }
+    }
 }
 
 TEST(DistortionMonotonicRadius, IsWhereTheRadialMapStopsIncreasing)

@@ -260,10 +260,14 @@ void checkCenterAndHorizon(const detail::Intrinsics& c, Size imageSize)
                           "picture's side", horizon));
 }
 
-/// Refuses a camera that is not believable, with one line.
-void checkPlausible(const detail::MaskedRefinement& refined, Size imageSize, double rayDeviation)
+/// Refuses a camera that is not believable, with one line. Whether its line images determine
+/// it is judged on the ray deviation of their line covariance, before the detection's hold
+/// widens it (heldCovariance): the hold says how far the detection lets the camera wander,
+/// which the caller is told, not whether the line images pin it down.
+void checkPlausible(const detail::MaskedRefinement& refined, Size imageSize)
 {
     const detail::Intrinsics& c = refined.bundle.intrinsics;
+    const double rayDeviation = rayDeviationOf(c, refined.result.lineCovariance);
     checkCenterAndHorizon(c, imageSize);
     const double horizon = 2 * c.f;
     const double limit = detail::monotonicRadius(c.distortion[0], c.distortion[1]);
@@ -615,12 +619,13 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
     if (free.extended())
         checkResolved(refined, free);
 
+    if (params.checkPlausibility)
+        checkPlausible(refined, size);
+
     const detail::Covariance covariance =
             free.extended() ? heldCovariance(greys, usable, params, free, refined)
                             : refined.result.lineCovariance;
     PictureCalibration result = resultOf(refined, covariance, found, size);
-    if (params.checkPlausibility)
-        checkPlausible(refined, size, result.rayDeviation);
     if (greys.size() > 1)
         comparePictures(greys.size(), found, refined, free, result);
     const detail::Intrinsics& camera = refined.bundle.intrinsics;

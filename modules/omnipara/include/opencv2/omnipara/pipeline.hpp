@@ -127,8 +127,9 @@ With checkPlausibility, a camera that is not believable throws cv::Exception
 (Error::StsNoConv) with one line that says why, rather than being returned: a mirror center
 outside the image, a horizon (the rays 90 degrees off the axis) larger than the picture's
 diagonal or smaller than a twentieth of its smaller side, a distortion that is not one-to-one
-over the rays of the kept points (see distortionMonotonicRadius), or a rayDeviation above a
-twentieth of the horizon's radius (the line images do not determine the camera). A flat photograph and a blank picture fail so.
+over the rays of the kept points (see distortionMonotonicRadius), or a ray deviation of the
+line images' covariance (before stage 4 widens it) above a twentieth of the horizon's radius
+(the line images do not determine the camera). A flat photograph and a blank picture fail so.
 
 @param images The pictures of one camera: a vector of 8-bit CV_8UC1 or CV_8UC3 (BGR) images of
 one size, at least one.
