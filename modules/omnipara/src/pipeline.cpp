@@ -485,8 +485,9 @@ detail::Covariance heldCovariance(const std::vector<Mat>& greys, const Mat& usab
     for (int d = 0; d < m; ++d)
         w[d] = eigen.eigenvectors().col(k - 1 - d);
 
-    progress(params, cv::format("the detection's hold: %d detections from the camera moved "
-                                "off the estimate", 2 * m));
+    progress(params, cv::format("the line images alone put the rays within %.2f px; the "
+                                "detection's hold: %d detections from the camera moved off the "
+                                "estimate", rayDeviationOf(camera, covariance), 2 * m));
     PictureCalibrationParams quiet = params;
     quiet.progress = false;
     std::vector<Eigen::VectorXd> found(2 * m);  // probe 2d + side; empty where it failed
@@ -518,8 +519,8 @@ detail::Covariance heldCovariance(const std::vector<Mat>& greys, const Mat& usab
             continue;
         const Eigen::VectorXd apart =
                 L.triangularView<Eigen::Lower>().solve(found[2 * d] - found[2 * d + 1]);
-        const double s = std::clamp(w[d].dot(apart) / (2 * kHoldProbe), 0.0, kMaxHold);
-        const double widening = 1 / (1 - s);
+        const double s = w[d].dot(apart) / (2 * kHoldProbe);
+        const double widening = 1 / (1 - std::clamp(s, 0.0, kMaxHold));
         progress(params, cv::format("the detection keeps %.2f of a move along direction %d: "
                                     "its deviation widened %.2f times", s, d + 1, widening));
         const Eigen::Matrix<double, 10, 1> v = allParams(L * w[d], index);
