@@ -292,7 +292,8 @@ TEST(CalibrateFromPictures, RefusesNoRealPictureOfTheOtherCamera)
         {
             SCOPED_TRACE(name + (params.flags == radial.flags ? ", radial" : ", full"));
             op::PictureCalibration c;
-            ASSERT_NO_THROW(c = op::calibrateFromPictures(std::vector<cv::Mat>{image}, disc, params));
+            ASSERT_NO_THROW(c = op::calibrateFromPictures(std::vector<cv::Mat>{image}, disc,
+                                                          params));
             EXPECT_GT(c.rayDeviation, 0);
             EXPECT_LT(c.rayDeviation, 0.1 * c.K(1, 1));  // a tenth of the horizon's radius 2f
         }
