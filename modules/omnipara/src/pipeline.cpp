@@ -51,11 +51,13 @@ const std::vector<Eigen::Vector3d>& deviationRays()
     return rays;
 }
 
-/// The RMS over deviationRays of the standard deviation of their pixels.
-double rayDeviationOf(const detail::Intrinsics& camera, const detail::Covariance& covariance)
+/// The mean over deviationRays of dP^T dP, dP the derivative of a ray's pixel with respect to
+/// the camera's parameters: the quadratic form whose value at a move of the parameters is the
+/// mean squared move of the rays' pixels; NaN when no ray projects.
+Eigen::Matrix<double, 10, 10> raysQuadraticForm(const detail::Intrinsics& camera)
 {
     const Model::Params params = camera.params();
-    double sum = 0;
+    Eigen::Matrix<double, 10, 10> sum = Eigen::Matrix<double, 10, 10>::Zero();
     int count = 0;
     for (const Eigen::Vector3d& X : deviationRays())
     {
@@ -64,10 +66,18 @@ double rayDeviationOf(const detail::Intrinsics& camera, const detail::Covariance
         Model::Mat2P dP;
         if (!Model::project(params, X, pixel, &dX, &dP))
             continue;
-        sum += (dP * covariance * dP.transpose()).trace();
+        sum += dP.transpose() * dP;
         ++count;
     }
-    return count ? std::sqrt(sum / count) : std::numeric_limits<double>::quiet_NaN();
+    return count ? Eigen::Matrix<double, 10, 10>(sum / count)
+                 : Eigen::Matrix<double, 10, 10>::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
+/// The RMS over deviationRays of the standard deviation of their pixels: sqrt(trace(C M)), M
+/// the rays' quadratic form.
+double rayDeviationOf(const detail::Intrinsics& camera, const detail::Covariance& covariance)
+{
+    return std::sqrt((covariance * raysQuadraticForm(camera)).trace());
 }
 
 void progress(const PictureCalibrationParams& params, const std::string& line)
@@ -357,6 +367,19 @@ detail::Intrinsics idealCamera(const std::vector<Mat>& greys, const Mat& usable,
     return camera;
 }
 
+/// One pass with a distorted camera: the pictures detected with it, and every set returned
+/// refining it (Huber's loss). `found` receives the detection.
+detail::MaskedRefinement distortedPass(const std::vector<Mat>& greys, const Mat& usable,
+                                       const detail::Intrinsics& camera,
+                                       const PictureCalibrationParams& params,
+                                       const detail::FreeIntrinsics& free, const std::string& stage,
+                                       Detections& found)
+{
+    found = detectAll(greys, usable, &camera, params, stage);
+    return detail::refineMasked(found.sets, std::vector<bool>(found.sets.size(), true), camera,
+                                free, kCriteria, huberThreshold(found.sets));
+}
+
 /// The distorted camera from its first refinement: its center moved to the mirror's rim where
 /// the pictures show it, then kDistortedPasses detections with the distorted camera, each
 /// refined over all its sets. `found` is the last detection's.
@@ -378,9 +401,8 @@ detail::MaskedRefinement distortedRefinement(const std::vector<Mat>& greys, cons
     }
     for (int pass = 0; pass < kDistortedPasses; ++pass)
     {
-        found = detectAll(greys, usable, &camera, params, "detection with the distorted camera");
-        refined = detail::refineMasked(found.sets, std::vector<bool>(found.sets.size(), true),
-                                       camera, free, kCriteria, huberThreshold(found.sets));
+        refined = distortedPass(greys, usable, camera, params, free,
+                                "detection with the distorted camera", found);
         camera = refined.bundle.intrinsics;
         progress(params, cv::format("distorted camera: f = %.2f, center (%.2f, %.2f), "
                                     "k1 = %.4f", camera.f, camera.center.x(),
@@ -415,25 +437,6 @@ detail::MaskedRefinement refineCamera(const std::vector<Mat>& greys, const Mat& 
     return refined;
 }
 
-/// The free parameters `index` of a camera's params().
-Eigen::VectorXd freeParams(const detail::Intrinsics& camera, const std::vector<int>& index)
-{
-    const Eigen::Matrix<double, 10, 1> p = camera.params();
-    Eigen::VectorXd out(index.size());
-    for (size_t j = 0; j < index.size(); ++j)
-        out(j) = p(index[j]);
-    return out;
-}
-
-/// The values of the free parameters `index` in the order of params(), zero for the others.
-Eigen::Matrix<double, 10, 1> allParams(const Eigen::VectorXd& values, const std::vector<int>& index)
-{
-    Eigen::Matrix<double, 10, 1> out = Eigen::Matrix<double, 10, 1>::Zero();
-    for (size_t j = 0; j < index.size(); ++j)
-        out(index[j]) = values(j);
-    return out;
-}
-
 /// The line covariance of a distorted camera, widened by the detection's hold on it.
 ///
 /// The detection with a camera keeps the sets that fit that camera, so the distorted passes
@@ -442,9 +445,9 @@ Eigen::Matrix<double, 10, 1> allParams(const Eigen::VectorXd& values, const std:
 /// derivative of g: along a direction of which g keeps a fraction s, 1 / (1 - s) times what the
 /// line covariance says. The directions are the kHoldDirections that move the deviation rays
 /// most per standard deviation: with L the Cholesky factor of the free parameters' line
-/// covariance, the eigenvectors w of L^T (sum of the rays' dP^T dP) L with the largest
-/// eigenvalues, each a move v = L w of one deviation. s is measured along each by one more
-/// detection and refinement from the camera moved kHoldProbe deviations to each side (in
+/// covariance, the eigenvectors w of L^T M L (M the rays' quadratic form, raysQuadraticForm)
+/// with the largest eigenvalues, each a move v = L w of one deviation. s is measured along each
+/// by one more distortedPass from the camera moved kHoldProbe deviations to each side (in
 /// parallel: the probes are independent), and the component of v in the covariance is scaled by
 /// 1 / (1 - s), s clamped to [0, kMaxHold]. A direction whose probe finds too little to refine
 /// keeps the line covariance.
@@ -457,28 +460,15 @@ detail::Covariance heldCovariance(const std::vector<Mat>& greys, const Mat& usab
     const detail::Intrinsics& camera = refined.bundle.intrinsics;
     const std::vector<int> index = free.indices();
     const int k = static_cast<int>(index.size());
-    Eigen::MatrixXd C(k, k);
-    for (int i = 0; i < k; ++i)
-        for (int j = 0; j < k; ++j)
-            C(i, j) = covariance(index[i], index[j]);
+    const Eigen::MatrixXd C = covariance(index, index);
     const Eigen::LLT<Eigen::MatrixXd> root(C);
     if (!C.allFinite() || root.info() != Eigen::Success)
         return covariance;
     const Eigen::MatrixXd L = root.matrixL();
 
-    Eigen::MatrixXd rays = Eigen::MatrixXd::Zero(k, k);  // sum over the rays of dP^T dP
-    for (const Eigen::Vector3d& X : deviationRays())
-    {
-        Eigen::Vector2d pixel;
-        Model::Mat23 dX;
-        Model::Mat2P dP;
-        if (!Model::project(camera.params(), X, pixel, &dX, &dP))
-            continue;
-        Eigen::MatrixXd J(2, k);
-        for (int j = 0; j < k; ++j)
-            J.col(j) = dP.col(index[j]);
-        rays += J.transpose() * J;
-    }
+    const Eigen::MatrixXd rays = raysQuadraticForm(camera)(index, index);
+    if (!rays.allFinite())
+        return covariance;
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(L.transpose() * rays * L);
     const int m = std::min(k, kHoldDirections);
     std::vector<Eigen::VectorXd> w(m);  // whitened directions, strongest first, unit
@@ -495,15 +485,16 @@ detail::Covariance heldCovariance(const std::vector<Mat>& greys, const Mat& usab
         for (int probe = probes.start; probe < probes.end; ++probe)
         {
             const double side = probe % 2 == 0 ? kHoldProbe : -kHoldProbe;
+            Eigen::Matrix<double, 10, 1> p = camera.params();
+            p(index) += side * (L * w[probe / 2]);
             detail::Intrinsics start = camera;
-            start.setParams(camera.params() + allParams(side * (L * w[probe / 2]), index));
+            start.setParams(p);
             try
             {
-                const Detections sets = detectAll(greys, usable, &start, quiet, "");
-                const detail::MaskedRefinement again = detail::refineMasked(
-                        sets.sets, std::vector<bool>(sets.sets.size(), true), start, free,
-                        kCriteria, huberThreshold(sets.sets));
-                found[probe] = freeParams(again.bundle.intrinsics, index);
+                Detections sets;
+                const detail::MaskedRefinement again =
+                        distortedPass(greys, usable, start, quiet, free, "", sets);
+                found[probe] = again.bundle.intrinsics.params()(index);
             }
             catch (const cv::Exception&)
             {
@@ -523,7 +514,8 @@ detail::Covariance heldCovariance(const std::vector<Mat>& greys, const Mat& usab
         const double widening = 1 / (1 - std::clamp(s, 0.0, kMaxHold));
         progress(params, cv::format("the detection keeps %.2f of a move along direction %d: "
                                     "its deviation widened %.2f times", s, d + 1, widening));
-        const Eigen::Matrix<double, 10, 1> v = allParams(L * w[d], index);
+        Eigen::Matrix<double, 10, 1> v = Eigen::Matrix<double, 10, 1>::Zero();
+        v(index) = L * w[d];
         held += (widening * widening - 1) * v * v.transpose();
     }
     return held;
