@@ -197,7 +197,9 @@ TEST(CalibrateFromPictures, TheDetectionsHoldWidensTheDeviationsOfADistortedMode
     // enough for the sanitizers' run. The detection keeps 0.62, 0.05 and 0.16 of a move of the
     // camera along the three directions, and the stated ray deviation, 2.31 px, covers the
     // error, 2.94 px (1.27 deviations); from the line images alone it is 0.98 px (3.0
-    // deviations). A widening that always took the largest (10 times) would state 9.8 px.
+    // deviations), and a widening of the deviation, not of the variance, by 1 / (1 - s) gives
+    // 1.47 px (2.0 deviations). A widening that always took the largest (10 times) would state
+    // 9.6 px.
     const std::string name = kData + "/render/room";
     const cv::Mat image = cv::imread(name + ".png", cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(image.empty());
@@ -209,8 +211,8 @@ TEST(CalibrateFromPictures, TheDetectionsHoldWidensTheDeviationsOfADistortedMode
     const op::PictureCalibration c = op::calibrateFromPictures(std::vector<cv::Mat>{image},
                                                                cv::noArray(), params);
     const double error = op::rayDistance(c.K, c.D, c.xi, K, cv::Mat::zeros(1, 4, CV_64F), 1.0);
-    EXPECT_LT(error, 2 * c.rayDeviation) << "rays " << error << " px from the truth, stated "
-                                         << c.rayDeviation;
+    EXPECT_LT(error, 1.6 * c.rayDeviation) << "rays " << error << " px from the truth, stated "
+                                           << c.rayDeviation;
     EXPECT_LT(c.rayDeviation, 0.05 * cv::Matx33d(K)(1, 1));  // a twentieth of the horizon 2f
 }
 
