@@ -475,9 +475,10 @@ detail::Covariance heldCovariance(const std::vector<Mat>& greys, const Mat& usab
     for (int d = 0; d < m; ++d)
         w[d] = eigen.eigenvectors().col(k - 1 - d);
 
+    // rayDeviationOf's sqrt(trace(C M)) over the free parameters, M already at hand.
     progress(params, cv::format("the line images alone put the rays within %.2f px; the "
                                 "detection's hold: %d detections from the camera moved off the "
-                                "estimate", rayDeviationOf(camera, covariance), 2 * m));
+                                "estimate", std::sqrt((C * rays).trace()), 2 * m));
     PictureCalibrationParams quiet = params;
     quiet.progress = false;
     std::vector<Eigen::VectorXd> found(2 * m);  // probe 2d + side; empty where it failed
