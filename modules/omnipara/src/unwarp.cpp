@@ -52,7 +52,7 @@ detail::SourceLayout layoutOf(Size size, int type, size_t step, bool rawIntrinsi
     L.height = size.height;
     L.channels = CV_MAT_CN(type);
     L.step = static_cast<int>(step);
-    // The kernels read 8 bytes from x0 (3 or 4 channels) or 4 (1 channel, AVX-512's gathers).
+    // The kernels read 8 bytes from x0 (3 or 4 channels) or 4 (1 channel).
     L.lastWholeX = size.width - (L.channels == 1 ? 4 : L.channels == 3 ? 3 : 2);
     return L;
 }

@@ -856,12 +856,12 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
     {
         switch (layout.channels)
         {
-        case 1: remapRowGrayAvx512(src, layout, offsets, weights, n, dst, ahead, nAhead); break;
-        case 3: remapRowColorAvx512<3>(src, layout, offsets, weights, n, dst, ahead, nAhead); break;
-        default: remapRowColorAvx512<4>(src, layout, offsets, weights, n, dst, ahead, nAhead);
-                 break;
+        case 3: remapRowColorAvx512<3>(src, layout, offsets, weights, n, dst, ahead, nAhead);
+                return;
+        case 4: remapRowColorAvx512<4>(src, layout, offsets, weights, n, dst, ahead, nAhead);
+                return;
+        default: break;  // gray: remapRowGray below (see unwarp_kernels_avx512.hpp)
         }
-        return;
     }
 #endif
     (void)ahead, (void)nAhead;  // the universal kernels leave the prefetching to the processor

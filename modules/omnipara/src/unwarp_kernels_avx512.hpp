@@ -2,8 +2,8 @@
 // LICENSE file found in the top-level directory of this distribution.
 
 // The unwarping kernels in raw AVX-512 intrinsics: the one place of the module where SIMD code
-// is not written in OpenCV's universal intrinsics, which have no gather of bytes at byte
-// offsets (v_lut indexes whole elements) and no 14-bit reciprocal estimates with mask
+// is not written in OpenCV's universal intrinsics, which have no gather of 64-bit elements at
+// byte offsets (v_lut indexes whole elements) and no 14-bit reciprocal estimates with mask
 // registers. Each kernel has a universal-intrinsics counterpart in unwarp_kernels.simd.hpp,
 // which runs instead on other CPUs and where OMNIPARA_UNIVERSAL_INTRINSICS=1 (see
 // useRawIntrinsics): the tests run both, and `omnipara_perf_unwarp` times both side by side
@@ -522,10 +522,12 @@ void entriesRowAvx512(const ViewGeometry& g, int row, int u0, int n, const Sourc
         entries.step(k);
 }
 
-// AVX-512: gathers fetch the neighbourhoods of 8 or 16 pixels at once (two rows, each pixel's
-// left and right neighbours in one 64- or 32-bit element), and each pixel's weights are
+// AVX-512, 3 and 4 channels: gathers fetch the neighbourhoods of 8 pixels at once (two rows,
+// each pixel's left and right neighbours in one 64-bit element), and each pixel's weights are
 // spread over its lanes by byte shuffles. Same sums as the kernels above, bit for bit: the
 // horizontal pairs first, t_l (32 - fx) + t_r fx, then the vertical pair with (32 - fy, fy).
+// One channel has no kernel here: gathering 16 pixels' 32-bit elements per row is slower than
+// remapRowGray's scalar loads, which the gray frames of AVX-512 CPUs run.
 
 /// Asks for the two source rows of a table entry ahead of their use: the gathers wait on every
 /// first touch of a source line otherwise.
@@ -606,41 +608,4 @@ void remapRowColorAvx512(const uint8_t* src, const SourceLayout& L, const int* o
     }
     for (; i < n; ++i)
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i * cn);
-}
-
-/// One channel, 16 pixels at a time: a 32-bit gather per row reads the left and right
-/// neighbours (and two bytes more, which lastWholeX leaves room for).
-void remapRowGrayAvx512(const uint8_t* src, const SourceLayout& L, const int* ofs,
-                        const uint32_t* fr, int n, uint8_t* dst, const int* ahead, int nAhead)
-{
-    const __m512i half = _mm512_set1_epi32(512), lowWord = _mm512_set1_epi32(0xffff);
-    // The 16-bit (32 - fy, fy) of each weight word (its bytes 2 and 3).
-    const __m512i verticalOrder = _mm512_set4_epi32(int(0x800f800eu), int(0x800b800au),
-                                                    int(0x80078006u), int(0x80038002u));
-    int i = 0;
-    for (; i + 16 <= n; i += 16)
-    {
-        if (i < nAhead)
-            prefetchNeighbourhood(src, L.step, ahead[i]);
-        const __m512i index = _mm512_loadu_si512(ofs + i);
-        if (_mm512_movepi32_mask(index))
-        {
-            for (int k = 0; k < 16; ++k)
-                remapPixelScalar(src, L, ofs[i + k], fr[i + k], dst + i + k);
-            continue;
-        }
-        const __m512i top = _mm512_i32gather_epi32(index, src, 1);
-        const __m512i bottom = _mm512_i32gather_epi32(index, src + L.step, 1);
-        const __m512i w = _mm512_loadu_si512(fr + i);
-        // (32 - fx, fx, 0, 0): the two spare bytes of each element weigh nothing.
-        const __m512i wx = _mm512_and_si512(w, lowWord);
-        const __m512i wy = _mm512_shuffle_epi8(w, verticalOrder);
-        const __m512i ht = _mm512_maddubs_epi16(top, wx), hb = _mm512_maddubs_epi16(bottom, wx);
-        const __m512i pairs = _mm512_or_si512(ht, _mm512_slli_epi32(hb, 16));
-        const __m512i sums =
-                _mm512_srai_epi32(_mm512_add_epi32(_mm512_madd_epi16(pairs, wy), half), 10);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + i), _mm512_cvtepi32_epi8(sums));
-    }
-    for (; i < n; ++i)
-        remapPixelScalar(src, L, ofs[i], fr[i], dst + i);
 }
