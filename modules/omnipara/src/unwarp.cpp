@@ -251,7 +251,7 @@ public:
         const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0], g.rawIntrinsics);
         // Tiles, as TableUnwarper's, each row of a tile projected, encoded and interpolated.
         // The entries of the tile's next column block are computed one block ahead, so that
-        // its source is prefetched while this one is interpolated (as TableUnwarper does).
+        // its source can be prefetched while this one is interpolated (as TableUnwarper's).
         const int tiles = (size.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             const int n = paddedLength(kTileColumns);

@@ -47,7 +47,8 @@ void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceL
 
 /// Bilinear interpolation of an 8-bit image with src.channels channels (1, 3 or 4) at n table
 /// entries, zero outside: dst receives n pixels. The first nAhead entries of `ahead` (those that
-/// the next call will read, or none) are prefetched on the way.
+/// the next call will read, or none) are prefetched on the way by the kernels of 3 and 4
+/// channels in raw AVX-512 intrinsics; the others leave the prefetching to the processor.
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
                 const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
 
