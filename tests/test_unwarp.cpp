@@ -1381,6 +1381,56 @@ TEST(Unwarper, MatchesRemapExactlyWhereEveryEntryIsInside)
     }
 }
 
+// Smooth maps, as a view's are, whose entries all lie whole inside the source: where the CPU
+// has AVX-512 VBMI a gray table takes most 8x8 tiles of them from one window of the source (16
+// columns of 8 rows, WindowTile), and the others from their entries. The maps' steps put tiles
+// on both sides of a window's limits (neighbourhoods 12, 14 and 15 columns apart, 6 and 7 rows);
+// their origins put tiles against the source's right and bottom edges, where a window would
+// reach past the image (which the sanitizers' run sees); the views' sides are no multiples of
+// the tiles'. The output is cv::remap's bit for bit, for every type (colour takes no windows).
+TEST(Unwarper, MatchesRemapExactlyOnSmoothMapsWhichTilesOfWindowsTake)
+{
+    cv::RNG rng(38);
+    const cv::Size srcSize(211, 97);
+    const cv::Size sizes[] = {{8, 8}, {15, 9}, {61, 23}, {263, 40}};
+    // x = x0 + a u + b v, y = y0 + c v + d u: (a, b, c, d).
+    const cv::Vec4d steps[] = {{12 / 7., 0, 6 / 7., 0}, {2, 0, 6 / 7., 0}, {15 / 7., 0, 6 / 7., 0},
+                               {2, 0, 1, 0}, {0.6, 0.2, 0.5, 0.15}, {0.05, 0, 0.04, 0}};
+    for (int type : kSourceTypes)
+        for (const cv::Size& size : sizes)
+            for (const cv::Vec4d& s : steps)
+            {
+                const double spanX = s[0] * (size.width - 1) + s[1] * (size.height - 1);
+                const double spanY = s[2] * (size.height - 1) + s[3] * (size.width - 1);
+                // The greatest whole neighbourhood starts at (width - 4, height - 2): 4 bytes
+                // a row are read from x0 (SourceLayout::lastWholeX).
+                const double roomX = srcSize.width - 3.5 - spanX - 0.3;
+                const double roomY = srcSize.height - 1.5 - spanY - 0.6;
+                if (roomX < 0 || roomY < 0)
+                    continue;
+                // At the top left, against the right and bottom edges, and in between.
+                for (double place : {0., 1., rng.uniform(0., 1.)})
+                {
+                    const double x0 = 0.3 + place * roomX, y0 = 0.6 + place * roomY;
+                    cv::Mat x(size, CV_32FC1), y(size, CV_32FC1);
+                    for (int v = 0; v < size.height; ++v)
+                        for (int u = 0; u < size.width; ++u)
+                        {
+                            x.at<float>(v, u) = float(x0 + s[0] * u + s[1] * v);
+                            y.at<float>(v, u) = float(y0 + s[2] * v + s[3] * u);
+                        }
+                    // In a buffer of its bytes and no more, so that a read past it is seen.
+                    std::vector<uchar> bytes(srcSize.area() * CV_MAT_CN(type));
+                    const cv::Mat src(srcSize, type, bytes.data());
+                    noiseImage(srcSize, type, rng).copyTo(src);
+                    cv::Mat dst;
+                    op::Unwarper::create(x, y, srcSize, type)->apply(src, dst);
+                    EXPECT_EQ(maxAbsDiff(dst, remapReference(src, x, y)), 0)
+                            << typeName(type) << " " << size << " steps " << s << " at " << place;
+                }
+            }
+}
+
 TEST(Unwarper, FromIntegerMapSamplesTheIntegerPositions)
 {
     cv::RNG rng(34);

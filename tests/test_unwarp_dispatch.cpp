@@ -13,8 +13,16 @@ TEST(UnwarpKernels, RunWithTheInstructionSetsTheirTestClaims)
     if (!disabled)
         GTEST_SKIP() << "the run of the widest instruction set";
     const std::string features(disabled);
+    if (features.find("AVX512VBMI") != std::string::npos)
+    {
+        EXPECT_FALSE(cv::checkHardwareSupport(CV_CPU_AVX_512VBMI));
+    }
     if (features.find("AVX512-SKX") != std::string::npos)
+    {
         EXPECT_FALSE(cv::checkHardwareSupport(CV_CPU_AVX512_SKX));
+    }
     if (features.find("AVX2") != std::string::npos)
+    {
         EXPECT_FALSE(cv::checkHardwareSupport(CV_CPU_AVX2));
+    }
 }

@@ -6,6 +6,8 @@
 // turn every frame. The row kernels are in unwarp_kernels.simd.hpp.
 #include "precomp.hpp"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -25,6 +27,11 @@ namespace {
 /// of kRowPadding): neighbouring output rows read neighbouring source pixels, which a tile keeps
 /// in the first-level cache.
 const int kTileRows = 16, kTileColumns = 256;
+static_assert(kTileRows % detail::kWindowTile == 0 && kTileColumns % detail::kWindowTile == 0,
+              "a tile's bands of windows fill it");
+/// A tile's bands of detail::kWindowTile rows, and a band's windows in one column block.
+const int kBands = kTileRows / detail::kWindowTile;
+const int kBandWindows = kTileColumns / detail::kWindowTile;
 
 /// Rows of work per stripe of parallel_for_: enough to pay for the buffers of a stripe.
 double stripesFor(int rows) { return std::max(1, rows / 16); }
@@ -88,11 +95,49 @@ inline int entryOffset(int x0, int y0, const detail::SourceLayout& L)
     return detail::kOutside;
 }
 
+/// The window of a gray table's tile (see WindowTile) whose entries start at `offsets` and
+/// `weights`, rows `stride` entries apart; false where a neighbourhood lies outside the source
+/// or outside one window.
+bool windowOf(const int* offsets, const uint32_t* weights, int stride,
+              const detail::SourceLayout& L, detail::WindowTile& tile)
+{
+    using detail::kWindowTile;
+    int left = INT_MAX, right = INT_MIN, top = INT_MAX, bottom = INT_MIN;
+    for (int k = 0; k < kWindowTile; ++k)
+        for (int j = 0; j < kWindowTile; ++j)
+        {
+            const int offset = offsets[k * stride + j];
+            if (offset < 0)
+                return false;
+            const int y = offset / L.step, x = offset % L.step;
+            left = std::min(left, x), right = std::max(right, x);
+            top = std::min(top, y), bottom = std::max(bottom, y);
+        }
+    // The neighbourhoods reach one row and column further; the window's rows are read whole.
+    if (right - left > detail::kWindowColumns - 2 || bottom - top > detail::kWindowRows - 2 ||
+        left + detail::kWindowColumns > L.width || top + detail::kWindowRows > L.height)
+        return false;
+    tile.base = top * L.step + left;
+    for (int k = 0; k < kWindowTile; ++k)
+        for (int j = 0; j < kWindowTile; ++j)
+        {
+            const int offset = offsets[k * stride + j] - tile.base;
+            const uint32_t word = weights[k * stride + j];
+            const int p = k * kWindowTile + j;
+            tile.index[p] = static_cast<uint8_t>(offset / L.step * detail::kWindowColumns +
+                                                 offset % L.step);
+            tile.fraction[p] = static_cast<uint16_t>(((word >> 8) & 0xff) | (word >> 24) << 8);
+        }
+    return true;
+}
+
 /// Applies a table of offsets and weight words stored tile by tile in the order apply() reads
 /// them: the tiles of kTileRows rows one after the other, in each its column blocks of
 /// kTileColumns, in each block its rows (kTileColumns entries each, the last block's padded).
 /// Read row by row instead, each tile's block would read kTileRows short runs of the table far
-/// apart, which the hardware prefetchers do not follow.
+/// apart, which the hardware prefetchers do not follow. A gray table where useByteWindows also
+/// holds the windows of its tiles of detail::kWindowTile pixels (detail::WindowTile), which
+/// apply() reads instead of the entries wherever a tile has one.
 class TableUnwarper CV_FINAL : public Unwarper
 {
 public:
@@ -170,6 +215,8 @@ public:
                 }
             }
         }, stripesFor(dstSize_.height));
+        if (L.channels == 1 && detail::useByteWindows())
+            buildWindows(L);
     }
 
     void apply(InputArray src, OutputArray dst) const CV_OVERRIDE
@@ -178,7 +225,8 @@ public:
         Mat s = readSource(src, srcSize_, srcType_, dst, dstSize_, d);
         if (!s.isContinuous())
             s = s.clone();
-        const detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0], rawIntrinsics_);
+        detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0], rawIntrinsics_);
+        L.byteWindows = !windows_.empty();
         const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             for (int tile = range.start; tile < range.end; ++tile)
@@ -187,7 +235,11 @@ public:
                 for (int u = 0; u < dstSize_.width; u += kTileColumns)
                 {
                     const int n = std::min(kTileColumns, dstSize_.width - u);
-                    for (int r = tile * kTileRows; r < rowEnd; ++r)
+                    int r = tile * kTileRows;
+                    for (; !windows_.empty() && r + detail::kWindowTile <= rowEnd;
+                         r += detail::kWindowTile)
+                        applyBand(s.data, L, r, u, n, d);
+                    for (; r < rowEnd; ++r)
                     {
                         const size_t at = entry(r, u);
                         // The same row of the next column block, read after this block.
@@ -221,12 +273,61 @@ private:
                u % kTileColumns;
     }
 
+    /// Where the window of the tile of output pixels from (u, r) is (r and u multiples of
+    /// detail::kWindowTile): a tile's bands one after the other, in each its windows in order.
+    size_t window(int r, int u) const
+    {
+        const int tile = r / kTileRows, block = u / kTileColumns;
+        const int band = r % kTileRows / detail::kWindowTile;
+        return ((static_cast<size_t>(tile) * blocks_ + block) * kBands + band) * kBandWindows +
+               u % kTileColumns / detail::kWindowTile;
+    }
+
+    /// The band of detail::kWindowTile rows from r of the column block from u, n columns wide:
+    /// its tiles by their windows, and the columns right of its last whole tile by their entries.
+    void applyBand(const uchar* src, const detail::SourceLayout& L, int r, int u, int n,
+                   Mat& d) const
+    {
+        const size_t at = entry(r, u);
+        const int tiles = n / detail::kWindowTile, whole = tiles * detail::kWindowTile;
+        detail::remapWindowBand8u(src, L, &windows_[window(r, u)], tiles, &offsets_[at],
+                                  &weights_[at], kTileColumns, d.ptr(r) + u, d.step[0]);
+        for (int k = 0; whole < n && k < detail::kWindowTile; ++k)
+        {
+            const size_t rest = at + k * kTileColumns + whole;
+            detail::remapRow8u(src, L, &offsets_[rest], &weights_[rest], n - whole,
+                               d.ptr(r + k) + u + whole, nullptr, 0);
+        }
+    }
+
+    /// The windows of every tile of pixels inside the view; kOutside where a tile has none.
+    void buildWindows(const detail::SourceLayout& L)
+    {
+        const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
+        windows_.resize(static_cast<size_t>(tiles) * blocks_ * kBands * kBandWindows);
+        parallel_for_(Range(0, tiles), [&](const Range& range) {
+            const int rowEnd = std::min(range.end * kTileRows, dstSize_.height);
+            for (int r = range.start * kTileRows; r < rowEnd; r += detail::kWindowTile)
+                for (int u = 0; u < dstSize_.width; u += detail::kWindowTile)
+                {
+                    detail::WindowTile& w = windows_[window(r, u)];
+                    const size_t at = entry(r, u);
+                    if (r + detail::kWindowTile > dstSize_.height ||
+                        u + detail::kWindowTile > dstSize_.width ||
+                        !windowOf(&offsets_[at], &weights_[at], kTileColumns, L, w))
+                        w.base = detail::kOutside;
+                }
+        });
+    }
+
     Size dstSize_, srcSize_;
     int srcType_;
     bool rawIntrinsics_ = detail::useRawIntrinsics();
     int blocks_ = 0;  ///< column blocks of a row
     std::vector<int> offsets_;
     std::vector<uint32_t> weights_;
+    /// Gray tables where useByteWindows, at window(r, u); otherwise empty.
+    std::vector<detail::WindowTile> windows_;
 };
 
 /// A view whose rows are projected, encoded and interpolated on the fly: no table to read or

@@ -52,6 +52,18 @@ void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceL
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
                 const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
 
+/// Bilinear interpolation of a gray image over a band of kWindowTile output rows, n tiles of
+/// kWindowTile columns: tile t writes the columns 8t to 8t + 7 of the rows dst + k dstStep,
+/// k < 8, from tiles[t] (see WindowTile) where layout.byteWindows and the tile has a window,
+/// and otherwise from the table entries offsets + k entryStride + 8t (the weights likewise),
+/// as remapRow8u.
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const WindowTile* tiles,
+                       int n, const int* offsets, const uint32_t* weights, int entryStride,
+                       uint8_t* dst, size_t dstStep);
+
+/// Whether remapWindowBand8u has its kernel in AVX-512 VBMI here (the AVX-512 compilation).
+bool byteWindowKernelCompiled();
+
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
 namespace {
@@ -872,6 +884,32 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
     case 3: remapRowColor<3>(src, layout, offsets, weights, n, dst); break;
     default: remapRowColor<4>(src, layout, offsets, weights, n, dst); break;
     }
+}
+
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const WindowTile* tiles,
+                       int n, const int* offsets, const uint32_t* weights, int entryStride,
+                       uint8_t* dst, size_t dstStep)
+{
+#if CV_AVX512_SKX
+    if (layout.byteWindows)
+    {
+        remapWindowBandVbmi(src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep);
+        return;
+    }
+#endif
+    (void)tiles;  // universal intrinsics have no permute of bytes across 128 of them
+    for (int k = 0; k < kWindowTile; ++k)
+        remapRowGray(src, layout, offsets + k * entryStride, weights + k * entryStride,
+                     n * kWindowTile, dst + k * dstStep);
+}
+
+bool byteWindowKernelCompiled()
+{
+#if CV_AVX512_SKX
+    return true;
+#else
+    return false;
+#endif
 }
 
 #endif  // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY

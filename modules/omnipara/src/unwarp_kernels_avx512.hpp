@@ -608,3 +608,80 @@ void remapRowColorAvx512(const uint8_t* src, const SourceLayout& L, const int* o
     for (; i < n; ++i)
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i * cn);
 }
+
+/// remapWindowBand8u in AVX-512 VBMI, which the AVX-512 compilation does not assume: the
+/// function enables it for itself, and runs only where useByteWindows found it. A tile with a
+/// window loads the window's rows 0 to 3 into one register and 4 to 7 into another, one row a
+/// 128-bit lane, so that byte 16 r + c of the pair is the window's row r, column c (c < 16).
+/// Four pixels' neighbourhoods a 128-bit lane are then picked out of the pair by one permute,
+/// and interpolated as remapRowGray does (cv::remap's rounding).
+__attribute__((target("avx512vbmi"))) void remapWindowBandVbmi(
+        const uint8_t* src, const SourceLayout& L, const WindowTile* tiles, int n,
+        const int* offsets, const uint32_t* weights, int entryStride, uint8_t* dst,
+        size_t dstStep)
+{
+    static_assert(kWindowTile == 8 && kWindowRows == 8 && kWindowColumns == 16,
+                  "a window fills two registers, a tile's row of pixels half of a lane's bytes");
+    // Per pixel (a 32-bit lane) the window bytes of its neighbours (top left, top right,
+    // bottom left, bottom right): its top-left's index in each byte, plus these.
+    const __m512i neighbours =
+            _mm512_set1_epi32((kWindowColumns + 1) << 24 | kWindowColumns << 16 | 1 << 8);
+    // The bytes of lane j (j < 16) take index byte 16 q + j: the permutes that spread the
+    // indices of the tile's rows 2q and 2q + 1 over the lanes of their pixels.
+    const __m512i lanes = _mm512_mullo_epi32(
+            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+            _mm512_set1_epi32(0x01010101));
+    __m512i spreadIndices[4];
+    for (int q = 0; q < 4; ++q)
+        spreadIndices[q] = _mm512_add_epi8(lanes, _mm512_set1_epi8(char(16 * q)));
+    // Shuffles within each 128-bit lane: a lane's 16-bit (fx, fy) as the bytes (0, fx, 0, fy);
+    // weightWord's bytes as (32 - fx, fx) twice and as the 16-bit (32 - fy, fy), as
+    // grayWeights spreads them.
+    const __m512i spread = _mm512_set4_epi32(0x0d800c80, 0x09800880, 0x05800480, 0x01800080);
+    const __m512i across = _mm512_set4_epi32(0x0d0c0d0c, 0x09080908, 0x05040504, 0x01000100);
+    const __m512i down = _mm512_set4_epi32(int(0x800f800eu), int(0x800b800au), int(0x80078006u),
+                                           int(0x80038002u));
+    const __m512i thirtyTwos = _mm512_set1_epi32(32 << 16 | 32), half = _mm512_set1_epi32(512);
+    for (int t = 0; t < n; ++t)
+    {
+        const WindowTile& tile = tiles[t];
+        uint8_t* const out = dst + t * kWindowTile;
+        if (tile.base == kOutside)
+        {
+            const int at = t * kWindowTile;
+            for (int k = 0; k < kWindowTile; ++k)
+                remapRowGray(src, L, offsets + k * entryStride + at, weights + k * entryStride + at,
+                             kWindowTile, out + k * dstStep);
+            continue;
+        }
+        const uint8_t* const w = src + tile.base;
+        auto row = [&](int r) {
+            return _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + r * L.step));
+        };
+        auto rows = [&](int r) {  // the window's rows r to r + 3 (the lane a constant)
+            const __m512i two = _mm512_inserti32x4(_mm512_zextsi128_si512(row(r)), row(r + 1), 1);
+            return _mm512_inserti32x4(_mm512_inserti32x4(two, row(r + 2), 2), row(r + 3), 3);
+        };
+        const __m512i upper = rows(0), lower = rows(4);
+        const __m512i indices = _mm512_loadu_si512(tile.index);
+        for (int q = 0; q < 4; ++q)  // the tile's rows 2q and 2q + 1: 16 pixels
+        {
+            const __m512i ofPixel = _mm512_permutexvar_epi8(spreadIndices[q], indices);
+            const __m512i square =
+                    _mm512_permutex2var_epi8(upper, _mm512_add_epi8(ofPixel, neighbours), lower);
+            const __m512i f = _mm512_cvtepu16_epi32(
+                    _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tile.fraction + 16 * q)));
+            const __m512i ends = _mm512_shuffle_epi8(f, spread);  // (0, fx, 0, fy)
+            const __m512i word = _mm512_add_epi32(
+                    ends, _mm512_sub_epi32(thirtyTwos, _mm512_srli_epi32(ends, 8)));
+            const __m512i sums = _mm512_madd_epi16(
+                    _mm512_maddubs_epi16(square, _mm512_shuffle_epi8(word, across)),
+                    _mm512_shuffle_epi8(word, down));
+            const __m128i pixels =
+                    _mm512_cvtepi32_epi8(_mm512_srli_epi32(_mm512_add_epi32(sums, half), 10));
+            _mm_storel_epi64(reinterpret_cast<__m128i*>(out + 2 * q * dstStep), pixels);
+            _mm_storeh_pd(reinterpret_cast<double*>(out + (2 * q + 1) * dstStep),
+                          _mm_castsi128_pd(pixels));
+        }
+    }
+}

@@ -170,6 +170,12 @@ bool useRawIntrinsics()
     return !(universal && std::string(universal) == "1");
 }
 
+bool useByteWindows()
+{
+    return useRawIntrinsics() && byteWindowKernelCompiled() &&
+           checkHardwareSupport(CV_CPU_AVX_512VBMI);
+}
+
 void checkViewSize(Size size, const char* caller, const char* what, double maxPixels)
 {
     if (size.width < 1 || size.height < 1 || size.width > kMaxViewSide ||
@@ -246,6 +252,20 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
 {
     CV_CPU_DISPATCH(remapRow8u, (src, layout, offsets, weights, n, dst, ahead, nAhead),
                     CV_CPU_DISPATCH_MODES_ALL);
+}
+
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const WindowTile* tiles,
+                       int n, const int* offsets, const uint32_t* weights, int entryStride,
+                       uint8_t* dst, size_t dstStep)
+{
+    CV_CPU_DISPATCH(remapWindowBand8u,
+                    (src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep),
+                    CV_CPU_DISPATCH_MODES_ALL);
+}
+
+bool byteWindowKernelCompiled()
+{
+    CV_CPU_DISPATCH(byteWindowKernelCompiled, (), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 }  // namespace detail
