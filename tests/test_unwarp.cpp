@@ -1382,12 +1382,14 @@ TEST(Unwarper, MatchesRemapExactlyWhereEveryEntryIsInside)
 }
 
 // Smooth maps, as a view's are, whose entries all lie whole inside the source: where the CPU
-// has AVX-512 VBMI a gray table takes most 8x8 tiles of them from one window of the source (16
-// columns of 8 rows, WindowTile), and the others from their entries. The maps' steps put tiles
-// on both sides of a window's limits (neighbourhoods 12, 14 and 15 columns apart, 6 and 7 rows);
-// their origins put tiles against the source's right and bottom edges, where a window would
-// reach past the image (which the sanitizers' run sees); the views' sides are no multiples of
-// the tiles'. The output is cv::remap's bit for bit, for every type (colour takes no windows).
+// has AVX-512 VBMI a table takes most tiles of them from one window of the source (WindowTile:
+// 8x8 gray pixels from 8 rows of 16 bytes, 4x2 pixels of 3 or 4 channels from 4 rows of 32
+// bytes), and the others from their entries. The maps' steps put tiles on both sides of each
+// limit of a window (gray neighbourhoods 12, 14 and 15 columns apart, 6 and 7 rows; colour ones
+// 6 and 7 columns of 4 channels, 8 and 9 of 3, 2 and 3 rows); their origins put tiles against
+// the source's right and bottom edges, where a window would reach past the image (which the
+// sanitizers' run sees); the views' sides are no multiples of the tiles'. The output is
+// cv::remap's bit for bit.
 TEST(Unwarper, MatchesRemapExactlyOnSmoothMapsWhichTilesOfWindowsTake)
 {
     cv::RNG rng(38);
@@ -1395,7 +1397,9 @@ TEST(Unwarper, MatchesRemapExactlyOnSmoothMapsWhichTilesOfWindowsTake)
     const cv::Size sizes[] = {{8, 8}, {15, 9}, {61, 23}, {263, 40}};
     // x = x0 + a u + b v, y = y0 + c v + d u: (a, b, c, d).
     const cv::Vec4d steps[] = {{12 / 7., 0, 6 / 7., 0}, {2, 0, 6 / 7., 0}, {15 / 7., 0, 6 / 7., 0},
-                               {2, 0, 1, 0}, {0.6, 0.2, 0.5, 0.15}, {0.05, 0, 0.04, 0}};
+                               {2, 0, 1, 0},          {7 / 3., 0, 2, 0},   {8 / 3., 0, 2, 0},
+                               {3, 0, 2, 0},          {2, 0, 3, 0},        {0.6, 0.2, 0.5, 0.15},
+                               {0.05, 0, 0.04, 0}};
     for (int type : kSourceTypes)
         for (const cv::Size& size : sizes)
             for (const cv::Vec4d& s : steps)

@@ -27,11 +27,11 @@ namespace {
 /// of kRowPadding): neighbouring output rows read neighbouring source pixels, which a tile keeps
 /// in the first-level cache.
 const int kTileRows = 16, kTileColumns = 256;
-static_assert(kTileRows % detail::kWindowTile == 0 && kTileColumns % detail::kWindowTile == 0,
+static_assert(kTileRows % detail::GrayWindowTile::kRows == 0 &&
+                      kTileColumns % detail::GrayWindowTile::kColumns == 0 &&
+                      kTileRows % detail::ColorWindowTile::kRows == 0 &&
+                      kTileColumns % detail::ColorWindowTile::kColumns == 0,
               "a tile's bands of windows fill it");
-/// A tile's bands of detail::kWindowTile rows, and a band's windows in one column block.
-const int kBands = kTileRows / detail::kWindowTile;
-const int kBandWindows = kTileColumns / detail::kWindowTile;
 
 /// Rows of work per stripe of parallel_for_: enough to pay for the buffers of a stripe.
 double stripesFor(int rows) { return std::max(1, rows / 16); }
@@ -95,37 +95,38 @@ inline int entryOffset(int x0, int y0, const detail::SourceLayout& L)
     return detail::kOutside;
 }
 
-/// The window of a gray table's tile (see WindowTile) whose entries start at `offsets` and
+/// The window of a table's tile (see detail::WindowTile) whose entries start at `offsets` and
 /// `weights`, rows `stride` entries apart; false where a neighbourhood lies outside the source
 /// or outside one window.
+template <class Tile>
 bool windowOf(const int* offsets, const uint32_t* weights, int stride,
-              const detail::SourceLayout& L, detail::WindowTile& tile)
+              const detail::SourceLayout& L, Tile& tile)
 {
-    using detail::kWindowTile;
+    const int cn = L.channels;
     int left = INT_MAX, right = INT_MIN, top = INT_MAX, bottom = INT_MIN;
-    for (int k = 0; k < kWindowTile; ++k)
-        for (int j = 0; j < kWindowTile; ++j)
+    for (int k = 0; k < Tile::kRows; ++k)
+        for (int j = 0; j < Tile::kColumns; ++j)
         {
             const int offset = offsets[k * stride + j];
             if (offset < 0)
                 return false;
-            const int y = offset / L.step, x = offset % L.step;
+            const int y = offset / L.step, x = offset % L.step / cn;
             left = std::min(left, x), right = std::max(right, x);
             top = std::min(top, y), bottom = std::max(bottom, y);
         }
     // The neighbourhoods reach one row and column further; the window's rows are read whole.
-    if (right - left > detail::kWindowColumns - 2 || bottom - top > detail::kWindowRows - 2 ||
-        left + detail::kWindowColumns > L.width || top + detail::kWindowRows > L.height)
+    if ((right - left + 2) * cn > Tile::kRowBytes || bottom - top + 2 > Tile::kWindowRows ||
+        left * cn + Tile::kRowBytes > L.width * cn || top + Tile::kWindowRows > L.height)
         return false;
-    tile.base = top * L.step + left;
-    for (int k = 0; k < kWindowTile; ++k)
-        for (int j = 0; j < kWindowTile; ++j)
+    tile.base = top * L.step + left * cn;
+    for (int k = 0; k < Tile::kRows; ++k)
+        for (int j = 0; j < Tile::kColumns; ++j)
         {
             const int offset = offsets[k * stride + j] - tile.base;
             const uint32_t word = weights[k * stride + j];
-            const int p = k * kWindowTile + j;
-            tile.index[p] = static_cast<uint8_t>(offset / L.step * detail::kWindowColumns +
-                                                 offset % L.step);
+            const int p = k * Tile::kColumns + j;
+            tile.index[p] =
+                    static_cast<uint8_t>(offset / L.step * Tile::kRowBytes + offset % L.step);
             tile.fraction[p] = static_cast<uint16_t>(((word >> 8) & 0xff) | (word >> 24) << 8);
         }
     return true;
@@ -135,9 +136,10 @@ bool windowOf(const int* offsets, const uint32_t* weights, int stride,
 /// them: the tiles of kTileRows rows one after the other, in each its column blocks of
 /// kTileColumns, in each block its rows (kTileColumns entries each, the last block's padded).
 /// Read row by row instead, each tile's block would read kTileRows short runs of the table far
-/// apart, which the hardware prefetchers do not follow. A gray table where useByteWindows also
-/// holds the windows of its tiles of detail::kWindowTile pixels (detail::WindowTile), which
-/// apply() reads instead of the entries wherever a tile has one.
+/// apart, which the hardware prefetchers do not follow. Where useByteWindows, a table also
+/// holds the windows of its tiles (detail::WindowTile: detail::GrayWindowTile for gray
+/// sources, detail::ColorWindowTile for the others), which apply() reads instead of the
+/// entries wherever a tile has one.
 class TableUnwarper CV_FINAL : public Unwarper
 {
 public:
@@ -215,8 +217,13 @@ public:
                 }
             }
         }, stripesFor(dstSize_.height));
-        if (L.channels == 1 && detail::useByteWindows())
-            buildWindows(L);
+        if (detail::useByteWindows())
+        {
+            if (L.channels == 1)
+                buildWindows(L, grayWindows_);
+            else
+                buildWindows(L, colorWindows_);
+        }
     }
 
     void apply(InputArray src, OutputArray dst) const CV_OVERRIDE
@@ -226,7 +233,7 @@ public:
         if (!s.isContinuous())
             s = s.clone();
         detail::SourceLayout L = layoutOf(srcSize_, srcType_, s.step[0], rawIntrinsics_);
-        L.byteWindows = !windows_.empty();
+        L.byteWindows = !grayWindows_.empty() || !colorWindows_.empty();
         const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             for (int tile = range.start; tile < range.end; ++tile)
@@ -236,9 +243,10 @@ public:
                 {
                     const int n = std::min(kTileColumns, dstSize_.width - u);
                     int r = tile * kTileRows;
-                    for (; !windows_.empty() && r + detail::kWindowTile <= rowEnd;
-                         r += detail::kWindowTile)
-                        applyBand(s.data, L, r, u, n, d);
+                    if (!grayWindows_.empty())
+                        r = applyBands(grayWindows_, s.data, L, r, rowEnd, u, n, d);
+                    else if (!colorWindows_.empty())
+                        r = applyBands(colorWindows_, s.data, L, r, rowEnd, u, n, d);
                     for (; r < rowEnd; ++r)
                     {
                         const size_t at = entry(r, u);
@@ -273,47 +281,58 @@ private:
                u % kTileColumns;
     }
 
-    /// Where the window of the tile of output pixels from (u, r) is (r and u multiples of
-    /// detail::kWindowTile): a tile's bands one after the other, in each its windows in order.
+    /// Where the window of the tile of output pixels from (u, r) is (r and u multiples of the
+    /// Tile's rows and columns): a tile's bands one after the other, in each its windows in
+    /// order.
+    template <class Tile>
     size_t window(int r, int u) const
     {
         const int tile = r / kTileRows, block = u / kTileColumns;
-        const int band = r % kTileRows / detail::kWindowTile;
-        return ((static_cast<size_t>(tile) * blocks_ + block) * kBands + band) * kBandWindows +
-               u % kTileColumns / detail::kWindowTile;
+        const int bands = kTileRows / Tile::kRows, bandWindows = kTileColumns / Tile::kColumns;
+        const int band = r % kTileRows / Tile::kRows;
+        return ((static_cast<size_t>(tile) * blocks_ + block) * bands + band) * bandWindows +
+               u % kTileColumns / Tile::kColumns;
     }
 
-    /// The band of detail::kWindowTile rows from r of the column block from u, n columns wide:
-    /// its tiles by their windows, and the columns right of its last whole tile by their entries.
-    void applyBand(const uchar* src, const detail::SourceLayout& L, int r, int u, int n,
-                   Mat& d) const
+    /// The bands of Tile::kRows rows from r to at most rowEnd of the column block from u, n
+    /// columns wide: their tiles by their windows, and the columns right of their last whole
+    /// tile by their entries. Returns the first row that they leave.
+    template <class Tile>
+    int applyBands(const std::vector<Tile>& windows, const uchar* src,
+                   const detail::SourceLayout& L, int r, int rowEnd, int u, int n, Mat& d) const
     {
-        const size_t at = entry(r, u);
-        const int tiles = n / detail::kWindowTile, whole = tiles * detail::kWindowTile;
-        detail::remapWindowBand8u(src, L, &windows_[window(r, u)], tiles, &offsets_[at],
-                                  &weights_[at], kTileColumns, d.ptr(r) + u, d.step[0]);
-        for (int k = 0; whole < n && k < detail::kWindowTile; ++k)
+        const int tiles = n / Tile::kColumns, whole = tiles * Tile::kColumns;
+        for (; r + Tile::kRows <= rowEnd; r += Tile::kRows)
         {
-            const size_t rest = at + k * kTileColumns + whole;
-            detail::remapRow8u(src, L, &offsets_[rest], &weights_[rest], n - whole,
-                               d.ptr(r + k) + u + whole, nullptr, 0);
+            const size_t at = entry(r, u);
+            detail::remapWindowBand8u(src, L, &windows[window<Tile>(r, u)], tiles, &offsets_[at],
+                                      &weights_[at], kTileColumns, d.ptr(r) + u * L.channels,
+                                      d.step[0]);
+            for (int k = 0; whole < n && k < Tile::kRows; ++k)
+            {
+                const size_t rest = at + k * kTileColumns + whole;
+                detail::remapRow8u(src, L, &offsets_[rest], &weights_[rest], n - whole,
+                                   d.ptr(r + k) + (u + whole) * L.channels, nullptr, 0);
+            }
         }
+        return r;
     }
 
     /// The windows of every tile of pixels inside the view; kOutside where a tile has none.
-    void buildWindows(const detail::SourceLayout& L)
+    template <class Tile>
+    void buildWindows(const detail::SourceLayout& L, std::vector<Tile>& windows)
     {
         const int tiles = (dstSize_.height + kTileRows - 1) / kTileRows;
-        windows_.resize(static_cast<size_t>(tiles) * blocks_ * kBands * kBandWindows);
+        windows.resize(static_cast<size_t>(tiles) * blocks_ * (kTileRows / Tile::kRows) *
+                       (kTileColumns / Tile::kColumns));
         parallel_for_(Range(0, tiles), [&](const Range& range) {
             const int rowEnd = std::min(range.end * kTileRows, dstSize_.height);
-            for (int r = range.start * kTileRows; r < rowEnd; r += detail::kWindowTile)
-                for (int u = 0; u < dstSize_.width; u += detail::kWindowTile)
+            for (int r = range.start * kTileRows; r < rowEnd; r += Tile::kRows)
+                for (int u = 0; u < dstSize_.width; u += Tile::kColumns)
                 {
-                    detail::WindowTile& w = windows_[window(r, u)];
+                    Tile& w = windows[window<Tile>(r, u)];
                     const size_t at = entry(r, u);
-                    if (r + detail::kWindowTile > dstSize_.height ||
-                        u + detail::kWindowTile > dstSize_.width ||
+                    if (r + Tile::kRows > dstSize_.height || u + Tile::kColumns > dstSize_.width ||
                         !windowOf(&offsets_[at], &weights_[at], kTileColumns, L, w))
                         w.base = detail::kOutside;
                 }
@@ -326,8 +345,10 @@ private:
     int blocks_ = 0;  ///< column blocks of a row
     std::vector<int> offsets_;
     std::vector<uint32_t> weights_;
-    /// Gray tables where useByteWindows, at window(r, u); otherwise empty.
-    std::vector<detail::WindowTile> windows_;
+    /// Where useByteWindows, the windows of a gray table or of another, at window(r, u); the
+    /// others empty.
+    std::vector<detail::GrayWindowTile> grayWindows_;
+    std::vector<detail::ColorWindowTile> colorWindows_;
 };
 
 /// A view whose rows are projected, encoded and interpolated on the fly: no table to read or

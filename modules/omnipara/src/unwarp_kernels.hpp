@@ -63,8 +63,8 @@ struct SourceLayout
 {
     int width = 0, height = 0, channels = 1;
     bool rawIntrinsics = true;  ///< as ViewGeometry::rawIntrinsics
-    /// The window tables' kernel in AVX-512 VBMI may run (see useByteWindows); false, the
-    /// tiles take their table entries.
+    /// The windows' kernels in AVX-512 VBMI may run (see useByteWindows); false, the tiles
+    /// take their table entries.
     bool byteWindows = false;
     int step = 0;  ///< bytes from one row to the next
     /// The last column x0 whose neighbourhood the kernels load whole: they read 4 bytes
@@ -88,25 +88,33 @@ inline uint32_t weightWord(int fx, int fy)
     return static_cast<uint32_t>((32 - fx) | (fx << 8) | ((32 - fy) << 16) | (fy << 24));
 }
 
-/// A gray table on a CPU with AVX-512 VBMI (see useByteWindows) also keeps the view in tiles of
-/// kWindowTile x kWindowTile pixels, each whose 2x2 neighbourhoods all lie in one window of the
-/// source, kWindowRows rows of kWindowColumns bytes. Such a tile loads its window into two
-/// 64-byte registers and picks its pixels' neighbourhoods out of them with byte permutes: it
-/// reads 3 bytes of table a pixel where the entries take 8, and one load a window row where the
-/// entries take two a pixel.
-const int kWindowTile = 8, kWindowRows = 8, kWindowColumns = 16;
-
+/// On a CPU with AVX-512 VBMI (see useByteWindows) a table also keeps the view in tiles of
+/// kColumns x kRows pixels, each whose 2x2 neighbourhoods all lie in one window of the source,
+/// kWindowRows rows of kRowBytes bytes. Such a tile loads its window into two 64-byte registers
+/// and picks its pixels' neighbourhoods out of them with byte permutes: it reads 3 bytes of
+/// table a pixel (and its offset) where the entries take 8, and one load a window row where
+/// the entries take two a pixel.
+template <int columns, int rows, int windowRows, int rowBytes>
 struct WindowTile
 {
+    static constexpr int kColumns = columns, kRows = rows, kPixels = columns * rows;
+    static constexpr int kWindowRows = windowRows, kRowBytes = rowBytes;
+    static_assert(windowRows * rowBytes == 128, "a window fills two 64-byte registers");
+
     /// Per pixel, row by row, the fractions fx | fy << 8 (0 to 31, as weightWord's).
-    uint16_t fraction[kWindowTile * kWindowTile];
-    /// Per pixel, row by row, the window byte of its top-left neighbour:
-    /// (y0 - window's top) kWindowColumns + (x0 - window's left).
-    uint8_t index[kWindowTile * kWindowTile];
+    uint16_t fraction[kPixels];
+    /// Per pixel, row by row, the window byte of its top-left neighbour's first channel:
+    /// (y0 - window's top) kRowBytes + (x0 - window's left) channels.
+    uint8_t index[kPixels];
     /// The byte offset of the window's top-left pixel (its rows start base + k step,
     /// k < kWindowRows); kOutside: the tile's pixels take their table entries.
     int base;
 };
+
+/// Gray tables' windows: 8x8 pixels from 8 rows of 16 bytes.
+using GrayWindowTile = WindowTile<8, 8, 8, 16>;
+/// Those of 3 and 4 channels: 4x2 pixels from 4 rows of 32 bytes (10 and 8 pixels).
+using ColorWindowTile = WindowTile<4, 2, 4, 32>;
 
 /// Every kernel works on rows padded to a multiple of this many elements.
 const int kRowPadding = 64;

@@ -52,14 +52,17 @@ void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceL
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
                 const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
 
-/// Bilinear interpolation of a gray image over a band of kWindowTile output rows, n tiles of
-/// kWindowTile columns: tile t writes the columns 8t to 8t + 7 of the rows dst + k dstStep,
-/// k < 8, from tiles[t] (see WindowTile) where layout.byteWindows and the tile has a window,
-/// and otherwise from the table entries offsets + k entryStride + 8t (the weights likewise),
-/// as remapRow8u.
-void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const WindowTile* tiles,
+/// Bilinear interpolation over a band of Tile::kRows output rows, n tiles of Tile::kColumns
+/// columns (gray images take GrayWindowTile, the others ColorWindowTile): tile t writes the
+/// columns Tile::kColumns t to Tile::kColumns (t + 1) - 1 of the rows dst + k dstStep, from
+/// tiles[t] where layout.byteWindows and the tile has a window, and otherwise from the table
+/// entries offsets + k entryStride + Tile::kColumns t (the weights likewise), as remapRow8u.
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const GrayWindowTile* tiles,
                        int n, const int* offsets, const uint32_t* weights, int entryStride,
                        uint8_t* dst, size_t dstStep);
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
+                       const ColorWindowTile* tiles, int n, const int* offsets,
+                       const uint32_t* weights, int entryStride, uint8_t* dst, size_t dstStep);
 
 /// Whether remapWindowBand8u has its kernel in AVX-512 VBMI here (the AVX-512 compilation).
 bool byteWindowKernelCompiled();
@@ -747,6 +750,18 @@ void remapRowGray(const uint8_t* src, const SourceLayout& L, const int* ofs, con
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i);
 }
 
+/// remapRow8u's kernels in universal intrinsics.
+void remapRowUniversal(const uint8_t* src, const SourceLayout& L, const int* offsets,
+                       const uint32_t* weights, int n, uint8_t* dst)
+{
+    switch (L.channels)
+    {
+    case 1: remapRowGray(src, L, offsets, weights, n, dst); break;
+    case 3: remapRowColor<3>(src, L, offsets, weights, n, dst); break;
+    default: remapRowColor<4>(src, L, offsets, weights, n, dst); break;
+    }
+}
+
 #if CV_AVX512_SKX
 #include "unwarp_kernels_avx512.hpp"
 #endif
@@ -878,17 +893,15 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
     }
 #endif
     (void)ahead, (void)nAhead;  // the universal kernels leave the prefetching to the processor
-    switch (layout.channels)
-    {
-    case 1: remapRowGray(src, layout, offsets, weights, n, dst); break;
-    case 3: remapRowColor<3>(src, layout, offsets, weights, n, dst); break;
-    default: remapRowColor<4>(src, layout, offsets, weights, n, dst); break;
-    }
+    remapRowUniversal(src, layout, offsets, weights, n, dst);
 }
 
-void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const WindowTile* tiles,
-                       int n, const int* offsets, const uint32_t* weights, int entryStride,
-                       uint8_t* dst, size_t dstStep)
+namespace {
+
+template <class Tile>
+void remapWindowBand(const uint8_t* src, const SourceLayout& layout, const Tile* tiles, int n,
+                     const int* offsets, const uint32_t* weights, int entryStride, uint8_t* dst,
+                     size_t dstStep)
 {
 #if CV_AVX512_SKX
     if (layout.byteWindows)
@@ -897,10 +910,26 @@ void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const Win
         return;
     }
 #endif
-    (void)tiles;  // universal intrinsics have no permute of bytes across 128 of them
-    for (int k = 0; k < kWindowTile; ++k)
-        remapRowGray(src, layout, offsets + k * entryStride, weights + k * entryStride,
-                     n * kWindowTile, dst + k * dstStep);
+    (void)tiles;  // universal intrinsics have no permute of bytes across two registers
+    for (int k = 0; k < Tile::kRows; ++k)
+        remapRowUniversal(src, layout, offsets + k * entryStride, weights + k * entryStride,
+                          n * Tile::kColumns, dst + k * dstStep);
+}
+
+}  // namespace
+
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const GrayWindowTile* tiles,
+                       int n, const int* offsets, const uint32_t* weights, int entryStride,
+                       uint8_t* dst, size_t dstStep)
+{
+    remapWindowBand(src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep);
+}
+
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
+                       const ColorWindowTile* tiles, int n, const int* offsets,
+                       const uint32_t* weights, int entryStride, uint8_t* dst, size_t dstStep)
+{
+    remapWindowBand(src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep);
 }
 
 bool byteWindowKernelCompiled()

@@ -3,8 +3,9 @@
 
 // The unwarping kernels in raw AVX-512 intrinsics: the one place of the module where SIMD code
 // is not written in OpenCV's universal intrinsics, which have no gather of 64-bit elements at
-// byte offsets (v_lut indexes whole elements) and no 14-bit reciprocal estimates with mask
-// registers. Each kernel has a universal-intrinsics counterpart in unwarp_kernels.simd.hpp,
+// byte offsets (v_lut indexes whole elements), no 14-bit reciprocal estimates with mask
+// registers and no byte permute across two registers (AVX-512 VBMI's, for the windows of
+// WindowTile). Each kernel has a universal-intrinsics counterpart in unwarp_kernels.simd.hpp,
 // which runs instead on other CPUs and where OMNIPARA_UNIVERSAL_INTRINSICS=1 (see
 // useRawIntrinsics): the tests run both, and `omnipara_perf_unwarp` times both side by side
 // (BM_Frame/universal and BM_Maps/universal against BM_Frame/omnipara and BM_Maps/omnipara;
@@ -609,79 +610,182 @@ void remapRowColorAvx512(const uint8_t* src, const SourceLayout& L, const int* o
         remapPixelScalar(src, L, ofs[i], fr[i], dst + i * cn);
 }
 
-/// remapWindowBand8u in AVX-512 VBMI, which the AVX-512 compilation does not assume: the
-/// function enables it for itself, and runs only where useByteWindows found it. A tile with a
-/// window loads the window's rows 0 to 3 into one register and 4 to 7 into another, one row a
-/// 128-bit lane, so that byte 16 r + c of the pair is the window's row r, column c (c < 16).
-/// Four pixels' neighbourhoods a 128-bit lane are then picked out of the pair by one permute,
-/// and interpolated as remapRowGray does (cv::remap's rounding).
-__attribute__((target("avx512vbmi"))) void remapWindowBandVbmi(
-        const uint8_t* src, const SourceLayout& L, const WindowTile* tiles, int n,
-        const int* offsets, const uint32_t* weights, int entryStride, uint8_t* dst,
-        size_t dstStep)
+// The windows' kernels (remapWindowBand8u) need AVX-512 VBMI, which the AVX-512 compilation
+// does not assume: these functions enable it for themselves, and run only where useByteWindows
+// found it (SourceLayout::byteWindows).
+#define OMNIPARA_TARGET_VBMI __attribute__((target("avx512vbmi")))
+
+/// The 16-bit fractions fx | fy << 8 of 16 pixels (zero-extended to their 32-bit lanes) as
+/// their weight words (weightWord).
+OMNIPARA_TARGET_VBMI inline __m512i weightWords(const __m512i& fractions)
 {
-    static_assert(kWindowTile == 8 && kWindowRows == 8 && kWindowColumns == 16,
-                  "a window fills two registers, a tile's row of pixels half of a lane's bytes");
-    // Per pixel (a 32-bit lane) the window bytes of its neighbours (top left, top right,
-    // bottom left, bottom right): its top-left's index in each byte, plus these.
-    const __m512i neighbours =
-            _mm512_set1_epi32((kWindowColumns + 1) << 24 | kWindowColumns << 16 | 1 << 8);
-    // The bytes of lane j (j < 16) take index byte 16 q + j: the permutes that spread the
-    // indices of the tile's rows 2q and 2q + 1 over the lanes of their pixels.
+    // (0, fx, 0, fy), then (32 - fx, 0, 32 - fy, 0) added.
+    const __m512i ends = _mm512_shuffle_epi8(
+            fractions, _mm512_set4_epi32(0x0d800c80, 0x09800880, 0x05800480, 0x01800080));
+    return _mm512_add_epi32(
+            ends, _mm512_sub_epi32(_mm512_set1_epi32(32 << 16 | 32), _mm512_srli_epi32(ends, 8)));
+}
+
+/// Per 32-bit lane, the bytes (a, b, c, d) of a pixel's neighbourhood (top left, top right,
+/// bottom left, bottom right) of one channel interpolated with the lane's weight word, as
+/// remapRowGray does (cv::remap's rounding).
+OMNIPARA_TARGET_VBMI inline __m512i interpolate(const __m512i& squares, const __m512i& words)
+{
+    // weightWord's bytes as (32 - fx, fx) twice, and as the 16-bit (32 - fy, fy).
+    const __m512i across = _mm512_shuffle_epi8(
+            words, _mm512_set4_epi32(0x0d0c0d0c, 0x09080908, 0x05040504, 0x01000100));
+    const __m512i down = _mm512_shuffle_epi8(
+            words, _mm512_set4_epi32(int(0x800f800eu), int(0x800b800au), int(0x80078006u),
+                                     int(0x80038002u)));
+    const __m512i sums = _mm512_madd_epi16(_mm512_maddubs_epi16(squares, across), down);
+    return _mm512_srli_epi32(_mm512_add_epi32(sums, _mm512_set1_epi32(512)), 10);
+}
+
+/// A gray tile with a window. Its rows 0 to 3 go into one register and 4 to 7 into another,
+/// one row a 128-bit lane, so that byte 16 r + c of the pair is the window's row r, column c;
+/// one permute picks 16 pixels' neighbourhoods (a 32-bit lane each) out of the pair.
+OMNIPARA_TARGET_VBMI inline void windowTile(const uint8_t* src, const SourceLayout& L,
+                                            const GrayWindowTile& tile, uint8_t* out,
+                                            size_t dstStep)
+{
+    static_assert(GrayWindowTile::kColumns == 8 && GrayWindowTile::kRows == 8 &&
+                          GrayWindowTile::kRowBytes == 16,
+                  "a window row a 128-bit lane, two tile rows of pixels a register");
+    const uint8_t* const w = src + tile.base;
+    auto row = [&](int r) {
+        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + r * L.step));
+    };
+    auto rows = [&](int r) {  // the window's rows r to r + 3 (the lanes constants)
+        const __m512i two = _mm512_inserti32x4(_mm512_zextsi128_si512(row(r)), row(r + 1), 1);
+        return _mm512_inserti32x4(_mm512_inserti32x4(two, row(r + 2), 2), row(r + 3), 3);
+    };
+    const __m512i upper = rows(0), lower = rows(4);
+    const __m512i indices = _mm512_loadu_si512(tile.index);
+    // Lane j takes index byte j of its 16 pixels in all four bytes, plus (0, 1, 16, 17).
     const __m512i lanes = _mm512_mullo_epi32(
             _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
             _mm512_set1_epi32(0x01010101));
-    __m512i spreadIndices[4];
-    for (int q = 0; q < 4; ++q)
-        spreadIndices[q] = _mm512_add_epi8(lanes, _mm512_set1_epi8(char(16 * q)));
-    // Shuffles within each 128-bit lane: a lane's 16-bit (fx, fy) as the bytes (0, fx, 0, fy);
-    // weightWord's bytes as (32 - fx, fx) twice and as the 16-bit (32 - fy, fy), as
-    // grayWeights spreads them.
-    const __m512i spread = _mm512_set4_epi32(0x0d800c80, 0x09800880, 0x05800480, 0x01800080);
-    const __m512i across = _mm512_set4_epi32(0x0d0c0d0c, 0x09080908, 0x05040504, 0x01000100);
-    const __m512i down = _mm512_set4_epi32(int(0x800f800eu), int(0x800b800au), int(0x80078006u),
-                                           int(0x80038002u));
-    const __m512i thirtyTwos = _mm512_set1_epi32(32 << 16 | 32), half = _mm512_set1_epi32(512);
-    for (int t = 0; t < n; ++t)
+    const __m512i neighbours = _mm512_set1_epi32(17 << 24 | 16 << 16 | 1 << 8);
+    for (int q = 0; q < 4; ++q)  // the tile's rows 2q and 2q + 1
     {
-        const WindowTile& tile = tiles[t];
-        uint8_t* const out = dst + t * kWindowTile;
-        if (tile.base == kOutside)
-        {
-            const int at = t * kWindowTile;
-            for (int k = 0; k < kWindowTile; ++k)
-                remapRowGray(src, L, offsets + k * entryStride + at, weights + k * entryStride + at,
-                             kWindowTile, out + k * dstStep);
-            continue;
-        }
-        const uint8_t* const w = src + tile.base;
-        auto row = [&](int r) {
-            return _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + r * L.step));
-        };
-        auto rows = [&](int r) {  // the window's rows r to r + 3 (the lane a constant)
-            const __m512i two = _mm512_inserti32x4(_mm512_zextsi128_si512(row(r)), row(r + 1), 1);
-            return _mm512_inserti32x4(_mm512_inserti32x4(two, row(r + 2), 2), row(r + 3), 3);
-        };
-        const __m512i upper = rows(0), lower = rows(4);
-        const __m512i indices = _mm512_loadu_si512(tile.index);
-        for (int q = 0; q < 4; ++q)  // the tile's rows 2q and 2q + 1: 16 pixels
-        {
-            const __m512i ofPixel = _mm512_permutexvar_epi8(spreadIndices[q], indices);
-            const __m512i square =
-                    _mm512_permutex2var_epi8(upper, _mm512_add_epi8(ofPixel, neighbours), lower);
-            const __m512i f = _mm512_cvtepu16_epi32(
-                    _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tile.fraction + 16 * q)));
-            const __m512i ends = _mm512_shuffle_epi8(f, spread);  // (0, fx, 0, fy)
-            const __m512i word = _mm512_add_epi32(
-                    ends, _mm512_sub_epi32(thirtyTwos, _mm512_srli_epi32(ends, 8)));
-            const __m512i sums = _mm512_madd_epi16(
-                    _mm512_maddubs_epi16(square, _mm512_shuffle_epi8(word, across)),
-                    _mm512_shuffle_epi8(word, down));
-            const __m128i pixels =
-                    _mm512_cvtepi32_epi8(_mm512_srli_epi32(_mm512_add_epi32(sums, half), 10));
-            _mm_storel_epi64(reinterpret_cast<__m128i*>(out + 2 * q * dstStep), pixels);
-            _mm_storeh_pd(reinterpret_cast<double*>(out + (2 * q + 1) * dstStep),
-                          _mm_castsi128_pd(pixels));
-        }
+        const __m512i ofPixel = _mm512_permutexvar_epi8(
+                _mm512_add_epi8(lanes, _mm512_set1_epi8(char(16 * q))), indices);
+        const __m512i squares =
+                _mm512_permutex2var_epi8(upper, _mm512_add_epi8(ofPixel, neighbours), lower);
+        const __m512i words = weightWords(_mm512_cvtepu16_epi32(
+                _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tile.fraction + 16 * q))));
+        const __m128i pixels = _mm512_cvtepi32_epi8(interpolate(squares, words));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + 2 * q * dstStep), pixels);
+        _mm_storeh_pd(reinterpret_cast<double*>(out + (2 * q + 1) * dstStep),
+                      _mm_castsi128_pd(pixels));
     }
 }
+
+/// A tile of 3 or 4 channels with a window. Its rows 0 and 1 go into one register and 2 and 3
+/// into another, so that byte 32 r + c of the pair is the window's row r, byte c; one permute
+/// picks 4 pixels' neighbourhoods (a 128-bit lane each, a 32-bit lane a channel) out of the
+/// pair.
+template <int cn>
+OMNIPARA_TARGET_VBMI inline void colorWindowTile(const uint8_t* src, const SourceLayout& L,
+                                                 const ColorWindowTile& tile, uint8_t* out,
+                                                 size_t dstStep)
+{
+    static_assert(ColorWindowTile::kColumns == 4 && ColorWindowTile::kRowBytes == 32,
+                  "a tile row of pixels a register, two window rows a register");
+    const uint8_t* const w = src + tile.base;
+    auto rows = [&](int r) {  // the window's rows r and r + 1
+        const __m256i first = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + r * L.step));
+        const __m256i second =
+                _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + (r + 1) * L.step));
+        return _mm512_inserti64x4(_mm512_zextsi256_si512(first), second, 1);
+    };
+    const __m512i upper = rows(0), lower = rows(2);
+    const __m512i indices =
+            _mm512_zextsi128_si512(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(tile.index)));
+    // Channel c of a lane's pixel takes the bytes (c, c + cn, 32 + c, 32 + c + cn) from its
+    // top-left (the fourth channel of 3 repeats the third, and is dropped).
+    auto quad = [](int c) {
+        c = std::min(c, cn - 1);
+        return (32 + c + cn) << 24 | (32 + c) << 16 | (c + cn) << 8 | c;
+    };
+    const __m512i neighbours = _mm512_set4_epi32(quad(3), quad(2), quad(1), quad(0));
+    // Each 128-bit lane p takes pixel p of a tile row: in each of its bytes (of the indices),
+    // and in each of its 32-bit lanes (of the weight words).
+    const __m512i byteOfLane = _mm512_setr_epi32(0, 0, 0, 0, 0x01010101, 0x01010101, 0x01010101,
+                                                 0x01010101, 0x02020202, 0x02020202, 0x02020202,
+                                                 0x02020202, 0x03030303, 0x03030303, 0x03030303,
+                                                 0x03030303);
+    const __m512i wordOfLane = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    const __m512i words = weightWords(_mm512_zextsi256_si512(_mm256_cvtepu16_epi32(
+            _mm_loadu_si128(reinterpret_cast<const __m128i*>(tile.fraction)))));
+    for (int k = 0; k < ColorWindowTile::kRows; ++k)
+    {
+        const int first = k * ColorWindowTile::kColumns;  // the row's first pixel
+        const __m512i ofPixel = _mm512_permutexvar_epi8(
+                _mm512_add_epi8(byteOfLane, _mm512_set1_epi8(char(first))), indices);
+        const __m512i squares =
+                _mm512_permutex2var_epi8(upper, _mm512_add_epi8(ofPixel, neighbours), lower);
+        const __m512i pixelWords = _mm512_permutexvar_epi32(
+                _mm512_add_epi32(wordOfLane, _mm512_set1_epi32(first)), words);
+        const __m128i pixels = _mm512_cvtepi32_epi8(interpolate(squares, pixelWords));
+        uint8_t* const row = out + k * dstStep;
+        if (cn == 4)
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(row), pixels);
+        else  // the three channels of each pixel, 12 bytes
+            _mm_mask_storeu_epi8(row, 0x0fff,
+                                 _mm_shuffle_epi8(pixels, _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9,
+                                                                        10, 12, 13, 14, -1, -1,
+                                                                        -1, -1)));
+    }
+}
+
+OMNIPARA_TARGET_VBMI inline void windowTile(const uint8_t* src, const SourceLayout& L,
+                                            const ColorWindowTile& tile, uint8_t* out,
+                                            size_t dstStep)
+{
+    if (L.channels == 3)
+        colorWindowTile<3>(src, L, tile, out, dstStep);
+    else
+        colorWindowTile<4>(src, L, tile, out, dstStep);
+}
+
+/// remapRow8u's kernels in raw AVX-512 intrinsics, without prefetching.
+inline void remapRowAvx512(const uint8_t* src, const SourceLayout& L, const int* offsets,
+                           const uint32_t* weights, int n, uint8_t* dst)
+{
+    switch (L.channels)
+    {
+    case 1: remapRowGray(src, L, offsets, weights, n, dst); break;
+    case 3: remapRowColorAvx512<3>(src, L, offsets, weights, n, dst, nullptr, 0); break;
+    default: remapRowColorAvx512<4>(src, L, offsets, weights, n, dst, nullptr, 0); break;
+    }
+}
+
+/// remapWindowBand8u where the CPU has AVX-512 VBMI: the tiles with a window by windowTile,
+/// each run of tiles without one by the row kernels over the run's entries.
+template <class Tile>
+OMNIPARA_TARGET_VBMI void remapWindowBandVbmi(const uint8_t* src, const SourceLayout& L,
+                                              const Tile* tiles, int n, const int* offsets,
+                                              const uint32_t* weights, int entryStride,
+                                              uint8_t* dst, size_t dstStep)
+{
+    const int cn = L.channels;
+    auto byEntries = [&](int begin, int end) {  // the tiles [begin, end)
+        const int at = begin * Tile::kColumns, count = (end - begin) * Tile::kColumns;
+        for (int k = 0; count > 0 && k < Tile::kRows; ++k)
+            remapRowAvx512(src, L, offsets + k * entryStride + at, weights + k * entryStride + at,
+                           count, dst + k * dstStep + at * cn);
+    };
+    int run = 0;  // the first tile of the run without windows
+    for (int t = 0; t < n; ++t)
+    {
+        if (tiles[t].base == kOutside)
+            continue;
+        byEntries(run, t);
+        windowTile(src, L, tiles[t], dst + t * Tile::kColumns * cn, dstStep);
+        run = t + 1;
+    }
+    byEntries(run, n);
+}
+
+#undef OMNIPARA_TARGET_VBMI

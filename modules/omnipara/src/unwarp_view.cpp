@@ -254,9 +254,18 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
-void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const WindowTile* tiles,
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const GrayWindowTile* tiles,
                        int n, const int* offsets, const uint32_t* weights, int entryStride,
                        uint8_t* dst, size_t dstStep)
+{
+    CV_CPU_DISPATCH(remapWindowBand8u,
+                    (src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep),
+                    CV_CPU_DISPATCH_MODES_ALL);
+}
+
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
+                       const ColorWindowTile* tiles, int n, const int* offsets,
+                       const uint32_t* weights, int entryStride, uint8_t* dst, size_t dstStep)
 {
     CV_CPU_DISPATCH(remapWindowBand8u,
                     (src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep),

@@ -60,8 +60,8 @@ void checkViewSize(Size size, const char* caller, const char* what,
 /// two. Read by each initUnwarpMaps and at the creation of each Unwarper.
 bool useRawIntrinsics();
 
-/// Whether gray tables take windows (WindowTile) and their kernel in AVX-512 VBMI: where the
-/// CPU has it and useRawIntrinsics. Read at the creation of each Unwarper made from maps.
+/// Whether tables take windows (WindowTile) and their kernels in AVX-512 VBMI: where the CPU
+/// has it and useRawIntrinsics. Read at the creation of each Unwarper made from maps.
 bool useByteWindows();
 
 /// Reads R as initUnwarpMaps takes it: 3x3 or a Rodrigues 3-vector, CV_32F or CV_64F, or empty
@@ -78,9 +78,12 @@ void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceL
                     float* x, float* y, int* offsets, uint32_t* weights);
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
                 const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
-void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const WindowTile* tiles,
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const GrayWindowTile* tiles,
                        int n, const int* offsets, const uint32_t* weights, int entryStride,
                        uint8_t* dst, size_t dstStep);
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
+                       const ColorWindowTile* tiles, int n, const int* offsets,
+                       const uint32_t* weights, int entryStride, uint8_t* dst, size_t dstStep);
 bool byteWindowKernelCompiled();
 
 }  // namespace detail
