@@ -1382,14 +1382,14 @@ TEST(Unwarper, MatchesRemapExactlyWhereEveryEntryIsInside)
 }
 
 // Smooth maps, as a view's are, whose entries all lie whole inside the source: where the CPU
-// has AVX-512 VBMI a table takes most tiles of them from one window of the source (WindowTile:
+// has AVX-512 VBMI a table takes its bands of tiles from windows of the source (WindowTile:
 // 8x8 gray pixels from 8 rows of 16 bytes, 4x2 pixels of 3 or 4 channels from 4 rows of 32
-// bytes), and the others from their entries. The maps' steps put tiles on both sides of each
-// limit of a window (gray neighbourhoods 12, 14 and 15 columns apart, 6 and 7 rows; colour ones
-// 6 and 7 columns of 4 channels, 8 and 9 of 3, 2 and 3 rows); their origins put tiles against
-// the source's right and bottom edges, where a window would reach past the image (which the
-// sanitizers' run sees); the views' sides are no multiples of the tiles'. The output is
-// cv::remap's bit for bit.
+// bytes) where every tile of the band has one, and the other bands from their entries. The
+// maps' steps put tiles on both sides of each limit of a window (gray neighbourhoods 12, 14
+// and 15 columns apart, 6 and 7 rows; colour ones 6 and 7 columns of 4 channels, 8 and 9 of 3,
+// 2 and 3 rows); their origins put tiles against the source's right and bottom edges, where a
+// window would reach past the image (which the sanitizers' run sees); the views' sides are no
+// multiples of the tiles'. The output is cv::remap's bit for bit.
 TEST(Unwarper, MatchesRemapExactlyOnSmoothMapsWhichTilesOfWindowsTake)
 {
     cv::RNG rng(38);

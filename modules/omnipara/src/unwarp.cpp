@@ -295,24 +295,37 @@ private:
     }
 
     /// The bands of Tile::kRows rows from r to at most rowEnd of the column block from u, n
-    /// columns wide: their tiles by their windows, and the columns right of their last whole
-    /// tile by their entries. Returns the first row that they leave.
+    /// columns wide: a band whose every tile has a window by the windows, and the columns
+    /// right of its last whole tile by their entries; any other band by its entries, as apply()
+    /// takes rows. Returns the first row that they leave.
     template <class Tile>
     int applyBands(const std::vector<Tile>& windows, const uchar* src,
                    const detail::SourceLayout& L, int r, int rowEnd, int u, int n, Mat& d) const
     {
         const int tiles = n / Tile::kColumns, whole = tiles * Tile::kColumns;
+        const int next = u + kTileColumns;  // the next column block, read after this one
+        const int nAhead = std::max(0, std::min(kTileColumns, dstSize_.width - next));
         for (; r + Tile::kRows <= rowEnd; r += Tile::kRows)
         {
-            const size_t at = entry(r, u);
-            detail::remapWindowBand8u(src, L, &windows[window<Tile>(r, u)], tiles, &offsets_[at],
-                                      &weights_[at], kTileColumns, d.ptr(r) + u * L.channels,
-                                      d.step[0]);
-            for (int k = 0; whole < n && k < Tile::kRows; ++k)
+            const size_t at = entry(r, u), first = window<Tile>(r, u);
+            int k = 0, rest = 0;  // the rows, and the columns from which they take their entries
+            if (bandHasWindows_[first / (kTileColumns / Tile::kColumns)])
             {
-                const size_t rest = at + k * kTileColumns + whole;
-                detail::remapRow8u(src, L, &offsets_[rest], &weights_[rest], n - whole,
-                                   d.ptr(r + k) + (u + whole) * L.channels, nullptr, 0);
+                detail::WindowBand<Tile> band;
+                band.tiles = &windows[first];
+                band.offsets = &offsets_[at];
+                band.weights = &weights_[at];
+                band.n = tiles;
+                band.entryStride = kTileColumns;
+                detail::remapWindowBand8u(src, L, band, d.ptr(r) + u * L.channels, d.step[0]);
+                rest = whole;
+            }
+            for (; rest < n && k < Tile::kRows; ++k)
+            {
+                const size_t row = at + k * kTileColumns + rest;
+                detail::remapRow8u(src, L, &offsets_[row], &weights_[row], n - rest,
+                                   d.ptr(r + k) + (u + rest) * L.channels,
+                                   nAhead > 0 ? &offsets_[entry(r + k, next)] : nullptr, nAhead);
             }
         }
         return r;
@@ -337,6 +350,21 @@ private:
                         w.base = detail::kOutside;
                 }
         });
+        // A band whose every tile has a window takes them; one with a tile without takes its
+        // entries: windows beside tiles without would leave short runs of entries between
+        // them, read besides the windows.
+        const int bandWindows = kTileColumns / Tile::kColumns;
+        bandHasWindows_.assign(windows.size() / bandWindows, 0);
+        for (int r = 0; r + Tile::kRows <= dstSize_.height; r += Tile::kRows)
+            for (int u = 0; u < dstSize_.width; u += kTileColumns)
+            {
+                const int tiles = std::min(kTileColumns, dstSize_.width - u) / Tile::kColumns;
+                const size_t first = window<Tile>(r, u);
+                bool all = true;
+                for (int t = 0; t < tiles; ++t)
+                    all = all && windows[first + t].base != detail::kOutside;
+                bandHasWindows_[first / bandWindows] = all;
+            }
     }
 
     Size dstSize_, srcSize_;
@@ -349,6 +377,7 @@ private:
     /// others empty.
     std::vector<detail::GrayWindowTile> grayWindows_;
     std::vector<detail::ColorWindowTile> colorWindows_;
+    std::vector<uint8_t> bandHasWindows_;
 };
 
 /// A view whose rows are projected, encoded and interpolated on the fly: no table to read or

@@ -116,6 +116,18 @@ using GrayWindowTile = WindowTile<8, 8, 8, 16>;
 /// Those of 3 and 4 channels: 4x2 pixels from 4 rows of 32 bytes (10 and 8 pixels).
 using ColorWindowTile = WindowTile<4, 2, 4, 32>;
 
+/// A band of Tile::kRows rows of a table, n tiles of Tile::kColumns columns wide: their windows,
+/// and their entries (offsets, weights), rows entryStride entries apart.
+template <class Tile>
+struct WindowBand
+{
+    const Tile* tiles = nullptr;
+    const int* offsets = nullptr;
+    const uint32_t* weights = nullptr;
+    int n = 0;
+    int entryStride = 0;
+};
+
 /// Every kernel works on rows padded to a multiple of this many elements.
 const int kRowPadding = 64;
 

@@ -52,17 +52,14 @@ void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceL
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
                 const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
 
-/// Bilinear interpolation over a band of Tile::kRows output rows, n tiles of Tile::kColumns
-/// columns (gray images take GrayWindowTile, the others ColorWindowTile): tile t writes the
-/// columns Tile::kColumns t to Tile::kColumns (t + 1) - 1 of the rows dst + k dstStep, from
-/// tiles[t] where layout.byteWindows and the tile has a window, and otherwise from the table
-/// entries offsets + k entryStride + Tile::kColumns t (the weights likewise), as remapRow8u.
-void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const GrayWindowTile* tiles,
-                       int n, const int* offsets, const uint32_t* weights, int entryStride,
-                       uint8_t* dst, size_t dstStep);
+/// Bilinear interpolation over a band of a table whose every tile has a window (gray images
+/// take GrayWindowTile, the others ColorWindowTile): tile t writes the columns
+/// Tile::kColumns t to Tile::kColumns (t + 1) - 1 of the rows dst + k dstStep, k < Tile::kRows,
+/// from band.tiles[t] where layout.byteWindows, and otherwise from its entries, as remapRow8u.
 void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
-                       const ColorWindowTile* tiles, int n, const int* offsets,
-                       const uint32_t* weights, int entryStride, uint8_t* dst, size_t dstStep);
+                       const WindowBand<GrayWindowTile>& band, uint8_t* dst, size_t dstStep);
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
+                       const WindowBand<ColorWindowTile>& band, uint8_t* dst, size_t dstStep);
 
 /// Whether remapWindowBand8u has its kernel in AVX-512 VBMI here (the AVX-512 compilation).
 bool byteWindowKernelCompiled();
@@ -899,37 +896,35 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
 namespace {
 
 template <class Tile>
-void remapWindowBand(const uint8_t* src, const SourceLayout& layout, const Tile* tiles, int n,
-                     const int* offsets, const uint32_t* weights, int entryStride, uint8_t* dst,
-                     size_t dstStep)
+void remapWindowBand(const uint8_t* src, const SourceLayout& layout, const WindowBand<Tile>& band,
+                     uint8_t* dst, size_t dstStep)
 {
 #if CV_AVX512_SKX
     if (layout.byteWindows)
     {
-        remapWindowBandVbmi(src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep);
+        remapWindowBandVbmi(src, layout, band, dst, dstStep);
         return;
     }
 #endif
-    (void)tiles;  // universal intrinsics have no permute of bytes across two registers
+    // Universal intrinsics have no permute of bytes across two registers.
     for (int k = 0; k < Tile::kRows; ++k)
-        remapRowUniversal(src, layout, offsets + k * entryStride, weights + k * entryStride,
-                          n * Tile::kColumns, dst + k * dstStep);
+        remapRowUniversal(src, layout, band.offsets + k * band.entryStride,
+                          band.weights + k * band.entryStride, band.n * Tile::kColumns,
+                          dst + k * dstStep);
 }
 
 }  // namespace
 
-void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const GrayWindowTile* tiles,
-                       int n, const int* offsets, const uint32_t* weights, int entryStride,
-                       uint8_t* dst, size_t dstStep)
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
+                       const WindowBand<GrayWindowTile>& band, uint8_t* dst, size_t dstStep)
 {
-    remapWindowBand(src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep);
+    remapWindowBand(src, layout, band, dst, dstStep);
 }
 
 void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
-                       const ColorWindowTile* tiles, int n, const int* offsets,
-                       const uint32_t* weights, int entryStride, uint8_t* dst, size_t dstStep)
+                       const WindowBand<ColorWindowTile>& band, uint8_t* dst, size_t dstStep)
 {
-    remapWindowBand(src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep);
+    remapWindowBand(src, layout, band, dst, dstStep);
 }
 
 bool byteWindowKernelCompiled()

@@ -749,43 +749,14 @@ OMNIPARA_TARGET_VBMI inline void windowTile(const uint8_t* src, const SourceLayo
         colorWindowTile<4>(src, L, tile, out, dstStep);
 }
 
-/// remapRow8u's kernels in raw AVX-512 intrinsics, without prefetching.
-inline void remapRowAvx512(const uint8_t* src, const SourceLayout& L, const int* offsets,
-                           const uint32_t* weights, int n, uint8_t* dst)
-{
-    switch (L.channels)
-    {
-    case 1: remapRowGray(src, L, offsets, weights, n, dst); break;
-    case 3: remapRowColorAvx512<3>(src, L, offsets, weights, n, dst, nullptr, 0); break;
-    default: remapRowColorAvx512<4>(src, L, offsets, weights, n, dst, nullptr, 0); break;
-    }
-}
-
-/// remapWindowBand8u where the CPU has AVX-512 VBMI: the tiles with a window by windowTile,
-/// each run of tiles without one by the row kernels over the run's entries.
+/// remapWindowBand8u where the CPU has AVX-512 VBMI, for a band whose every tile has a window.
 template <class Tile>
 OMNIPARA_TARGET_VBMI void remapWindowBandVbmi(const uint8_t* src, const SourceLayout& L,
-                                              const Tile* tiles, int n, const int* offsets,
-                                              const uint32_t* weights, int entryStride,
-                                              uint8_t* dst, size_t dstStep)
+                                              const WindowBand<Tile>& band, uint8_t* dst,
+                                              size_t dstStep)
 {
-    const int cn = L.channels;
-    auto byEntries = [&](int begin, int end) {  // the tiles [begin, end)
-        const int at = begin * Tile::kColumns, count = (end - begin) * Tile::kColumns;
-        for (int k = 0; count > 0 && k < Tile::kRows; ++k)
-            remapRowAvx512(src, L, offsets + k * entryStride + at, weights + k * entryStride + at,
-                           count, dst + k * dstStep + at * cn);
-    };
-    int run = 0;  // the first tile of the run without windows
-    for (int t = 0; t < n; ++t)
-    {
-        if (tiles[t].base == kOutside)
-            continue;
-        byEntries(run, t);
-        windowTile(src, L, tiles[t], dst + t * Tile::kColumns * cn, dstStep);
-        run = t + 1;
-    }
-    byEntries(run, n);
+    for (int t = 0; t < band.n; ++t)
+        windowTile(src, L, band.tiles[t], dst + t * Tile::kColumns * L.channels, dstStep);
 }
 
 #undef OMNIPARA_TARGET_VBMI

@@ -254,21 +254,17 @@ void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offse
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
-void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const GrayWindowTile* tiles,
-                       int n, const int* offsets, const uint32_t* weights, int entryStride,
-                       uint8_t* dst, size_t dstStep)
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
+                       const WindowBand<GrayWindowTile>& band, uint8_t* dst, size_t dstStep)
 {
-    CV_CPU_DISPATCH(remapWindowBand8u,
-                    (src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep),
+    CV_CPU_DISPATCH(remapWindowBand8u, (src, layout, band, dst, dstStep),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
 void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
-                       const ColorWindowTile* tiles, int n, const int* offsets,
-                       const uint32_t* weights, int entryStride, uint8_t* dst, size_t dstStep)
+                       const WindowBand<ColorWindowTile>& band, uint8_t* dst, size_t dstStep)
 {
-    CV_CPU_DISPATCH(remapWindowBand8u,
-                    (src, layout, tiles, n, offsets, weights, entryStride, dst, dstStep),
+    CV_CPU_DISPATCH(remapWindowBand8u, (src, layout, band, dst, dstStep),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 

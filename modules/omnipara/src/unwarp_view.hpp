@@ -78,12 +78,10 @@ void viewEntriesRow(const ViewGeometry& g, int row, int u0, int n, const SourceL
                     float* x, float* y, int* offsets, uint32_t* weights);
 void remapRow8u(const uint8_t* src, const SourceLayout& layout, const int* offsets,
                 const uint32_t* weights, int n, uint8_t* dst, const int* ahead, int nAhead);
-void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout, const GrayWindowTile* tiles,
-                       int n, const int* offsets, const uint32_t* weights, int entryStride,
-                       uint8_t* dst, size_t dstStep);
 void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
-                       const ColorWindowTile* tiles, int n, const int* offsets,
-                       const uint32_t* weights, int entryStride, uint8_t* dst, size_t dstStep);
+                       const WindowBand<GrayWindowTile>& band, uint8_t* dst, size_t dstStep);
+void remapWindowBand8u(const uint8_t* src, const SourceLayout& layout,
+                       const WindowBand<ColorWindowTile>& band, uint8_t* dst, size_t dstStep);
 bool byteWindowKernelCompiled();
 
 }  // namespace detail
