@@ -320,12 +320,14 @@ private:
                 detail::remapWindowBand8u(src, L, band, d.ptr(r) + u * L.channels, d.step[0]);
                 rest = whole;
             }
+            // Whole rows prefetch the same row of the next column block, as apply()'s.
+            const int ahead = rest == 0 ? nAhead : 0;
             for (; rest < n && k < Tile::kRows; ++k)
             {
                 const size_t row = at + k * kTileColumns + rest;
                 detail::remapRow8u(src, L, &offsets_[row], &weights_[row], n - rest,
                                    d.ptr(r + k) + (u + rest) * L.channels,
-                                   nAhead > 0 ? &offsets_[entry(r + k, next)] : nullptr, nAhead);
+                                   ahead > 0 ? &offsets_[entry(r + k, next)] : nullptr, ahead);
             }
         }
         return r;
@@ -377,6 +379,7 @@ private:
     /// others empty.
     std::vector<detail::GrayWindowTile> grayWindows_;
     std::vector<detail::ColorWindowTile> colorWindows_;
+    /// Per band of those, window(r, u) / (its windows): whether apply() takes its windows.
     std::vector<uint8_t> bandHasWindows_;
 };
 
