@@ -26,7 +26,7 @@ gtest_discover_tests(omnipara_tests)
 # The unwarping kernels are compiled for several instruction sets and the widest that the CPU
 # has runs. Run their tests once more for each narrower one: OPENCV_CPU_DISABLE makes
 # cv::checkHardwareSupport deny the features it names. Without AVX-512 VBMI, the raw AVX-512
-# kernels run and gray tables take no windows (useByteWindows).
+# kernels run and tables take no windows (useByteWindows).
 set(omnipara_unwarp_tests "UnwarpKernels.*:InitUnwarpMaps.*:Unwarper.*:UnwarperView.*")
 add_test(NAME UnwarpKernels.NoVBMI COMMAND omnipara_tests --gtest_filter=${omnipara_unwarp_tests})
 set_tests_properties(UnwarpKernels.NoVBMI PROPERTIES ENVIRONMENT "OPENCV_CPU_DISABLE=AVX512VBMI")

@@ -107,7 +107,7 @@ struct WindowTile
     /// (y0 - window's top) kRowBytes + (x0 - window's left) channels.
     uint8_t index[kPixels];
     /// The byte offset of the window's top-left pixel (its rows start base + k step,
-    /// k < kWindowRows); kOutside: the tile's pixels take their table entries.
+    /// k < kWindowRows); kOutside: the tile has none, and its band takes its table entries.
     int base;
 };
 
