@@ -527,7 +527,8 @@ void entriesRowAvx512(const ViewGeometry& g, int row, int u0, int n, const Sourc
 // each pixel's left and right neighbours in one 64-bit element), and each pixel's weights are
 // spread over its lanes by byte shuffles. Same sums as the kernels above, bit for bit: the
 // horizontal pairs first, t_l (32 - fx) + t_r fx, then the vertical pair with (32 - fy, fy).
-// One channel has no kernel here: gray frames take remapRowGray's scalar loads.
+// One channel has no gather kernel: gray frames take the windows below where the CPU has
+// AVX-512 VBMI, and remapRowGray's scalar loads otherwise.
 
 /// Asks for the two source rows of a table entry ahead of their use: the gathers wait on every
 /// first touch of a source line otherwise.
