@@ -127,6 +127,27 @@ void checkImageOptions(const ImageCalibrationOptions& options)
         throw std::runtime_error("--method=mirror-boundary needs --fov=DEG, the field of view in (0, 360)");
     if (options.passes < 1 || options.passes > 2)
         throw std::runtime_error("--passes must be 1 or 2");
+    if (boundary && !options.guess.empty())
+        throw std::runtime_error("--guess goes with --method=ml: the mirror boundary starts from "
+                                 "no camera");
+}
+
+/// The camera of --guess, for pictures of `size` (a file without a size is taken as theirs).
+struct Guess
+{
+    cv::Mat K, D;
+    double xi = 1;
+};
+
+Guess readGuess(const std::string& path, cv::Size size)
+{
+    Guess guess;
+    cv::Size guessSize;
+    op::readCameraFile(path, guess.K, guess.D, guess.xi, guessSize);
+    if (!guessSize.empty() && guessSize != size)
+        throw std::runtime_error(path + " is the camera of " + sizeText(guessSize) +
+                                 " pictures, these are " + sizeText(size));
+    return guess;
 }
 
 /// The pictures in grey, all of one size, with an empty PictureResult for each.
@@ -197,6 +218,14 @@ op::PictureCalibration calibrateFromLineImages(const std::vector<cv::Mat>& greys
     params.passes = options.passes;
     params.detector = options.detector;
     params.progress = options.progress;
+    if (!options.guess.empty())
+    {
+        const Guess guess = readGuess(options.guess, greys.front().size());
+        params.flags |= op::CALIB_USE_INTRINSIC_GUESS;
+        params.K = guess.K;
+        params.D = guess.D;
+        params.xi = guess.xi;
+    }
     try
     {
         return op::calibrateFromPictures(greys, mask, params);
@@ -454,8 +483,9 @@ int runImageCalibration(const ImageCalibrationOptions& options)
     std::printf("method %s%s\n", options.method.c_str(),
                 boundary ? (" (field of view " + std::to_string(options.fov) + " degrees)").c_str() : "");
     printIntrinsics("estimate", result.K, result.stdDeviations);
-    if (options.flags & (op::CALIB_RADIAL_DISTORTION | op::CALIB_TANGENTIAL_DISTORTION |
-                         op::CALIB_ESTIMATE_XI))
+    // A guess's distortion and xi are the camera's, estimated or not.
+    if ((options.flags & (op::CALIB_RADIAL_DISTORTION | op::CALIB_TANGENTIAL_DISTORTION |
+                          op::CALIB_ESTIMATE_XI)) || !options.guess.empty())
         printModel(result.D, result.xi, result.stdDeviations);
     if (result.rayDeviation >= 0)
         std::printf("rays 30 to 95 degrees off the axis land within %.2f px (one standard "

@@ -28,6 +28,9 @@ struct ImageCalibrationOptions
     std::string overlay;              ///< overlay image, "" for none
     int overlayWidth = 0;             ///< width of the overlay in pixels, 0 for the image's
     std::string reference;            ///< camera file to compare the estimate with, "" for none
+    /// camera file to start from (CALIB_USE_INTRINSIC_GUESS), "" for none: a chessboard
+    /// calibration or an earlier one of the same camera
+    std::string guess;
     cv::omnipara::LineImageDetectorParams detector;
     bool progress = false;            ///< one line on stderr per stage and picture
 };

@@ -8,7 +8,7 @@
 //                      [--distortion=none|radial|full] [--estimate-xi]
 //                      [--method=ml|mirror-boundary --fov=DEG] [--passes=2]
 //                      [--edge-blur=SIGMA] --output=camera.yml [--overlay=OUT.png]
-//                      [--overlay-width=PX] [--reference=CAMERA.yml]
+//                      [--overlay-width=PX] [--reference=CAMERA.yml] [--guess=CAMERA.yml]
 //
 // FILE is a cv::FileStorage file (YAML or JSON) whose key `lines` is a sequence of Nx2
 // matrices, one per line image, of any depth (opencv2/omnipara/detail/points_file.hpp reads
@@ -58,7 +58,9 @@ const char* const kKeys =
         "before the edges in pixels (negative: the detector's default) }"
         "{reference      |             | with --image: a camera file to hold the estimate against "
         "(a chessboard calibration, a render's ground truth): prints how far the mirror center "
-        "and the rays 30 to 95 degrees off the axis land from it }";
+        "and the rays 30 to 95 degrees off the axis land from it }"
+        "{guess          |             | with --image: a camera file to start from instead of the "
+        "pictures' ideal camera (a chessboard calibration, an earlier one of the same camera) }";
 
 int gArgc = 0;
 char** gArgv = nullptr;
@@ -115,6 +117,7 @@ int runImages(const cv::CommandLineParser& parser)
     options.overlay = parser.get<std::string>("overlay");
     options.overlayWidth = parser.get<int>("overlay-width");
     options.reference = parser.get<std::string>("reference");
+    options.guess = parser.get<std::string>("guess");
     const double edgeBlur = parser.get<double>("edge-blur");
     if (edgeBlur >= 0)
         options.detector.blurSigma = edgeBlur;
@@ -162,6 +165,8 @@ int run(const cv::CommandLineParser& parser)
     if (parser.has("reference"))
         throw std::runtime_error("--reference goes with --image (a points file's own truth is "
                                  "printed beside the estimate)");
+    if (parser.has("guess"))
+        throw std::runtime_error("--guess goes with --image");
 
     const cv::FileStorage fs = cv::omnipara::detail::openStorage(pointsPath, "points file");
     const std::vector<cv::Mat> lines = cv::omnipara::detail::readLines(fs, pointsPath);

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/core/utils/filesystem.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/omnipara.hpp>
 
@@ -67,6 +68,20 @@ TEST(CalibrateFromPictures, RefusesBadInputWithOneLine)
     params.passes = 3;
     expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey}, cv::noArray(), params); },
                   "passes");
+    // A guess is checked before any work: no camera (K left zero), 3 coefficients, and a
+    // mirror center outside the picture.
+    params = op::PictureCalibrationParams();
+    params.flags |= op::CALIB_USE_INTRINSIC_GUESS;
+    expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey}, cv::noArray(), params); },
+                  "the guess: camera matrix K");
+    params.K = cv::Matx33d(100, 0, 32, 0, 100, 32, 0, 0, 1);
+    params.D = cv::Mat::zeros(1, 3, CV_64F);
+    expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey}, cv::noArray(), params); },
+                  "the guess: distortion D must hold 4 values");
+    params.D = cv::Mat();
+    params.K = cv::Matx33d(100, 0, 500, 0, 100, 32, 0, 0, 1);
+    expectRefusal([&] { op::calibrateFromPictures(std::vector<cv::Mat>{grey}, cv::noArray(), params); },
+                  "mirror center (500.0, 32.0) is outside the 64x64 picture");
 }
 
 TEST(CalibrateFromPictures, RefusesABlankPicture)
@@ -174,11 +189,10 @@ TEST(CalibrateFromPictures, TheDistortedRenderWithItsDistortion)
     const std::string name = kData + "/render/detect_room_distorted";
     const cv::Mat image = cv::imread(name + ".png", cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(image.empty());
-    cv::FileStorage fs(name + ".yml.gz", cv::FileStorage::READ);
     cv::Mat K, D;
-    fs["camera_matrix"] >> K;
-    fs["distortion_coefficients"] >> D;
-    const double xi = static_cast<double>(fs["xi"]);
+    double xi;
+    cv::Size size;
+    op::readCameraFile(name + ".yml.gz", K, D, xi, size);
     op::PictureCalibrationParams params;
     params.flags |= op::CALIB_RADIAL_DISTORTION;
     const op::PictureCalibration c = op::calibrateFromPictures(std::vector<cv::Mat>{image},
@@ -189,6 +203,31 @@ TEST(CalibrateFromPictures, TheDistortedRenderWithItsDistortion)
     EXPECT_LT(error, 3 * c.rayDeviation) << "rays " << error << " px from the truth, stated "
                                          << c.rayDeviation;
     EXPECT_LT(c.rayDeviation, 0.01 * cv::Matx33d(K)(1, 1));  // 1 % of the horizon radius 2f
+}
+
+TEST(CalibrateFromPictures, StartsFromTheGuessAndKeepsWhatTheFlagsFix)
+{
+    // The distorted room with the ideal model's flags and its true camera as the guess: the
+    // distortion and xi, which the flags fix, are the guess's to the bit, and f and the center
+    // refined from there land near the truth. Measured: f 0.017 px and the center 0.038 px
+    // off. Without the guess the distortion is zero, and the ideal model lands f 7.6 px low.
+    const std::string name = kData + "/render/detect_room_distorted";
+    const cv::Mat image = cv::imread(name + ".png", cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(image.empty());
+    cv::Mat K, D;
+    cv::Size size;
+    op::PictureCalibrationParams params;
+    op::readCameraFile(name + ".yml.gz", K, D, params.xi, size);
+    params.flags |= op::CALIB_USE_INTRINSIC_GUESS;
+    params.K = cv::Matx33d(K);
+    params.D = D;
+    const op::PictureCalibration c = op::calibrateFromPictures(std::vector<cv::Mat>{image},
+                                                               cv::noArray(), params);
+    EXPECT_EQ(cv::norm(c.D.reshape(1, 1), D.reshape(1, 1), cv::NORM_INF), 0.0);
+    EXPECT_EQ(c.xi, params.xi);
+    const cv::Matx33d truth(K);
+    EXPECT_LT(std::abs(c.K(0, 0) - truth(0, 0)) / 2, 0.5);  // K(0, 0) is 2f
+    EXPECT_LT(cv::norm(cv::Point2d(c.K(0, 2) - truth(0, 2), c.K(1, 2) - truth(1, 2))), 0.5);
 }
 
 TEST(CalibrateFromPictures, TheDetectionsHoldWidensTheDeviationsOfADistortedModel)
@@ -271,6 +310,38 @@ TEST(CalibrateFromPictures, TheRealPicturesAgainstTheirChessboard)
     EXPECT_LT(error(pooled), 3 * pooled.rayDeviation);
     // Pooling helps: the two pictures together land no further than they do alone on average.
     EXPECT_LT(error(pooled), 0.5 * (errors[0] + errors[1]));
+}
+
+TEST(CalibrateFromPictures, FromItsChessboardCalibrationARealPictureStaysNearIt)
+{
+    // Each real picture alone with the full model, started from the chessboard calibration
+    // (CALIB_USE_INTRINSIC_GUESS): its camera stays within the targets of one picture against
+    // that calibration, the center within 2.5 px and the rays within 3 px. Measured: centers
+    // 1.89 and 1.58 px, rays 1.62 and 2.54 px. Started from the pictures' ideal camera instead
+    // (the guess ignored), img_para_002's center is 3.09 px off.
+    cv::Mat K, D;
+    double xi = 1;
+    cv::Size size;
+    const std::string reference = kReal + "/img_para_chessboard_reference.yml";
+    if (!cv::utils::fs::exists(reference))
+        GTEST_SKIP() << "the real pictures are not in " << kReal;
+    op::readCameraFile(reference, K, D, xi, size);
+    op::PictureCalibrationParams params = fullModel();
+    params.flags |= op::CALIB_USE_INTRINSIC_GUESS;
+    params.K = cv::Matx33d(K);
+    params.D = D;
+    params.xi = xi;
+    for (const std::string name : {"img_para_002", "img_para_005"})
+    {
+        SCOPED_TRACE(name);
+        const cv::Mat picture = cv::imread(kReal + "/" + name + ".png", cv::IMREAD_GRAYSCALE);
+        ASSERT_FALSE(picture.empty());
+        const op::PictureCalibration c =
+                op::calibrateFromPictures(std::vector<cv::Mat>{picture}, cv::noArray(), params);
+        EXPECT_LT(cv::norm(cv::Point2d(c.K(0, 2) - K.at<double>(0, 2),
+                                       c.K(1, 2) - K.at<double>(1, 2))), 2.5);
+        EXPECT_LT(op::rayDistance(c.K, c.D, c.xi, K, D, xi), 3.0);
+    }
 }
 
 TEST(CalibrateFromPictures, RefusesNoRealPictureOfTheOtherCamera)

@@ -245,6 +245,28 @@ SampleRun runCalibrate(const std::string& args)
     return runSample("omnipara_calibrate", args);
 }
 
+/// A camera file's K, D and xi.
+struct CameraFile
+{
+    cv::Mat K, D;
+    double xi = 1;
+};
+
+CameraFile readCamera(const std::string& path)
+{
+    CameraFile camera;
+    cv::Size size;
+    op::readCameraFile(path, camera.K, camera.D, camera.xi, size);
+    return camera;
+}
+
+/// The distance in pixels between the mirror centers of two camera files.
+double centerDistance(const CameraFile& a, const CameraFile& b)
+{
+    return std::hypot(a.K.at<double>(0, 2) - b.K.at<double>(0, 2),
+                      a.K.at<double>(1, 2) - b.K.at<double>(1, 2));
+}
+
 /// The ideal camera from pictures (calibrateFromPictures): two detection passes, each with a
 /// robust calibration.
 struct PipelineResult
@@ -460,17 +482,12 @@ TEST(OmniparaCalibrateImage, ReferenceSaysHowFarTheEstimateLandsFromIt)
     const SampleRun run = runCalibrate("--image=" + image + " --output=" + camera +
                                        " --reference=" + truth);
     ASSERT_EQ(run.status, 0) << run.err;
-    cv::Mat K, D, Kt, Dt;
-    double xi, xit;
-    cv::Size size;
-    op::readCameraFile(camera, K, D, xi, size);
-    op::readCameraFile(truth, Kt, Dt, xit, size);
-    const double center = std::hypot(K.at<double>(0, 2) - Kt.at<double>(0, 2),
-                                     K.at<double>(1, 2) - Kt.at<double>(1, 2));
+    const CameraFile estimate = readCamera(camera), reference = readCamera(truth);
     const std::string expected = cv::format(
             "against %s: center off by %.2f px, rays 30 to 95 degrees off the axis land %.2f px "
-            "RMS from where it puts them", truth.c_str(), center,
-            op::rayDistance(K, D, xi, Kt, Dt, xit));
+            "RMS from where it puts them", truth.c_str(), centerDistance(estimate, reference),
+            op::rayDistance(estimate.K, estimate.D, estimate.xi, reference.K, reference.D,
+                            reference.xi));
     EXPECT_NE(run.out.find(expected), std::string::npos) << run.out << "\nexpected: " << expected;
     std::remove(camera.c_str());
     // A reference that cannot be read stops the program before any work: no camera written.
@@ -478,6 +495,23 @@ TEST(OmniparaCalibrateImage, ReferenceSaysHowFarTheEstimateLandsFromIt)
                                     tempPath("missing_reference.yml")),
                        "cannot open camera file");
     EXPECT_FALSE(std::ifstream(camera).good());
+}
+
+TEST(OmniparaCalibrateImage, GuessIsTheStartAndItsFixedDistortionIsKept)
+{
+    // The distorted room with the ideal model and its ground truth as --guess: the written
+    // camera has the guess's distortion, which the model does not estimate (without --guess
+    // it would be zero), and f and the center refined from there.
+    const std::string image = kData + "/render/detect_room_distorted.png";
+    const std::string truth = kData + "/render/detect_room_distorted.yml.gz";
+    const std::string camera = tempPath("guess_camera.yml");
+    const SampleRun run = runCalibrate("--image=" + image + " --guess=" + truth + " --output=" + camera);
+    ASSERT_EQ(run.status, 0) << run.err;
+    const CameraFile estimate = readCamera(camera), guess = readCamera(truth);
+    EXPECT_EQ(cv::norm(estimate.D.reshape(1, 1), guess.D.reshape(1, 1), cv::NORM_INF), 0.0);
+    EXPECT_NE(run.out.find("k1 = -0.060000"), std::string::npos) << run.out;  // printed too
+    EXPECT_LT(centerDistance(estimate, guess), 0.5);
+    std::remove(camera.c_str());
 }
 
 TEST(OmniparaCalibrateImage, AMaskOfTheOtherPolarityIsNamedWhenTheCalibrationFails)
@@ -522,6 +556,18 @@ TEST(OmniparaCalibrateImage, FailsWithOneLineOnBadInput)
     expectOneLineError(runCalibrate("--image=" + image + " --points=x.yml --output=" + camera), "exclude");
     expectOneLineError(runCalibrate("--image=" + image + " --method=closed-form --output=" + camera),
                        "unknown --method");
+    // A guess that cannot be read, of pictures of another size, with the mirror boundary
+    // (which starts from no camera) or with --points.
+    expectOneLineError(runCalibrate("--image=" + image + " --guess=" + tempPath("missing_guess.yml") +
+                                    " --output=" + camera), "cannot open camera file");
+    const std::string other = kData + "/render/detect_room_distorted.yml.gz";
+    expectOneLineError(runCalibrate("--image=" + image + " --guess=" + other + " --output=" + camera),
+                       "is the camera of 1024x1024 pictures, these are 256x256");
+    expectOneLineError(runCalibrate("--image=" + image + " --guess=" + other +
+                                    " --method=mirror-boundary --fov=180 --output=" + camera),
+                       "--guess goes with --method=ml");
+    expectOneLineError(runCalibrate("--points=x.yml --guess=" + other + " --output=" + camera),
+                       "--guess goes with --image");
     // A picture with no line images: a uniform grey image.
     const std::string grey = tempPath("grey.png");
     ASSERT_TRUE(cv::imwrite(grey, cv::Mat(64, 64, CV_8U, cv::Scalar(128))));

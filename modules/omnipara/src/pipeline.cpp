@@ -2,8 +2,8 @@
 // LICENSE file found in the top-level directory of this distribution.
 
 // calibrateFromPictures: detection, the robust ideal calibration, detection again, and the
-// staged refinement of a distorted camera; the deviations, the pictures' agreement and the
-// plausibility of the result.
+// staged refinement of a distorted camera (or detections from a guess); the deviations, the
+// pictures' agreement and the plausibility of the result.
 #include "precomp.hpp"
 
 #include <algorithm>
@@ -29,11 +29,13 @@ using detail::Points2d;
 using Model = detail::ParacatadioptricModel<double>;
 
 const int kModelFlags = CALIB_FIX_ASPECT_RATIO | CALIB_FIX_SKEW | CALIB_ESTIMATE_XI |
-                        CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION;
+                        CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION |
+                        CALIB_USE_INTRINSIC_GUESS;
 const char* const kFunction = "calibrateFromPictures";
 const TermCriteria kCriteria(TermCriteria::COUNT + TermCriteria::EPS, 100, 1e-10);
-/// Detections with the distorted camera, each followed by its refinement over every set.
-const int kDistortedPasses = 3;
+/// Detections with the camera (the distorted one, or the guess), each followed by its
+/// refinement over every set.
+const int kDetectionPasses = 3;
 /// The sets, the longest, from which the ideal camera that starts a distorted one is found.
 const size_t kMaxStartSets = 200;
 /// The detection's hold on a distorted camera (heldCovariance): along how many directions it
@@ -307,8 +309,9 @@ void checkParams(const PictureCalibrationParams& params)
     if (params.flags & ~kModelFlags)
         CV_Error(Error::StsBadFlag, cv::format("%s: flags may hold only CALIB_FIX_ASPECT_RATIO, "
                                                "CALIB_FIX_SKEW, CALIB_ESTIMATE_XI, "
-                                               "CALIB_RADIAL_DISTORTION and "
-                                               "CALIB_TANGENTIAL_DISTORTION; got 0x%x", kFunction,
+                                               "CALIB_RADIAL_DISTORTION, "
+                                               "CALIB_TANGENTIAL_DISTORTION and "
+                                               "CALIB_USE_INTRINSIC_GUESS; got 0x%x", kFunction,
                                                params.flags & ~kModelFlags));
     if ((params.flags & CALIB_ESTIMATE_XI) && (params.flags & CALIB_RADIAL_DISTORTION))
         CV_Error(Error::StsBadFlag, cv::format("%s: line images do not determine xi together with "
@@ -331,6 +334,18 @@ Mat readMask(InputArray mask, Size size)
                                                   "size %dx%d", kFunction, size.width, size.height));
     }
     return usable;
+}
+
+/// The camera that params.K, params.D and params.xi give, checked like any camera argument
+/// and, with checkPlausibility, for its mirror center and horizon.
+detail::Intrinsics guessOf(const PictureCalibrationParams& params, Size size)
+{
+    const detail::Intrinsics guess =
+            detail::Intrinsics::fromCamera(params.K, params.D, params.xi,
+                                           std::string(kFunction) + ": the guess");
+    if (params.checkPlausibility)
+        checkCenterAndHorizon(guess, size);
+    return guess;
 }
 
 /// One line of progress: the ideal camera and how many of the sets it kept.
@@ -380,18 +395,35 @@ detail::MaskedRefinement distortedPass(const std::vector<Mat>& greys, const Mat&
                                 free, kCriteria, huberThreshold(found.sets));
 }
 
-/// The distorted camera from its first refinement: its center moved to the mirror's rim where
-/// the pictures show it, then kDistortedPasses detections with the distorted camera, each
-/// refined over all its sets. `found` is the last detection's.
-detail::MaskedRefinement distortedRefinement(const std::vector<Mat>& greys, const Mat& usable,
-                                             const PictureCalibrationParams& params,
-                                             const detail::FreeIntrinsics& free,
-                                             detail::MaskedRefinement refined, Detections& found)
+/// kDetectionPasses detections with the camera, each refined over all its sets. `found` is
+/// the last detection's.
+detail::MaskedRefinement detectionPasses(const std::vector<Mat>& greys, const Mat& usable,
+                                         const PictureCalibrationParams& params,
+                                         const detail::FreeIntrinsics& free,
+                                         detail::Intrinsics camera, Detections& found)
 {
-    progress(params, cv::format("distorted camera from the ideal one: f = %.2f, k1 = %.4f",
-                                refined.bundle.intrinsics.f,
-                                refined.bundle.intrinsics.distortion[0]));
+    detail::MaskedRefinement refined;
+    for (int pass = 0; pass < kDetectionPasses; ++pass)
+    {
+        refined = distortedPass(greys, usable, camera, params, free, "detection with the camera",
+                                found);
+        camera = refined.bundle.intrinsics;
+        progress(params, cv::format("refined camera: f = %.2f, center (%.2f, %.2f), k1 = %.4f",
+                                    camera.f, camera.center.x(), camera.center.y(),
+                                    camera.distortion[0]));
+    }
+    return refined;
+}
+
+/// The start of the distorted camera: its first refinement, from the ideal camera, with the
+/// center moved to the mirror's rim where the pictures show it.
+detail::Intrinsics distortedStart(const std::vector<Mat>& greys, const Mat& usable,
+                                  const PictureCalibrationParams& params,
+                                  const detail::MaskedRefinement& refined)
+{
     detail::Intrinsics camera = refined.bundle.intrinsics;
+    progress(params, cv::format("distorted camera from the ideal one: f = %.2f, k1 = %.4f",
+                                camera.f, camera.distortion[0]));
     const Eigen::Vector2d rim = rimCenter(greys, usable, camera);
     if (rim.allFinite())
     {
@@ -399,34 +431,29 @@ detail::MaskedRefinement distortedRefinement(const std::vector<Mat>& greys, cons
                                     "of the center", rim.x(), rim.y()));
         camera.center = rim;
     }
-    for (int pass = 0; pass < kDistortedPasses; ++pass)
-    {
-        refined = distortedPass(greys, usable, camera, params, free,
-                                "detection with the distorted camera", found);
-        camera = refined.bundle.intrinsics;
-        progress(params, cv::format("distorted camera: f = %.2f, center (%.2f, %.2f), "
-                                    "k1 = %.4f", camera.f, camera.center.x(),
-                                    camera.center.y(), camera.distortion[0]));
-    }
-    return refined;
+    return camera;
 }
 
-/// Stage 3: the free parameters from the ideal camera over the sets that it kept; for a
-/// distorted model, from there the detections with the distorted camera. A failure other
-/// than StsNoConv is reported as the refinement's.
+/// Stage 3 from `start`: with CALIB_USE_INTRINSIC_GUESS (start is the guess), the detection
+/// passes from it; otherwise (start is the ideal camera) the free parameters refined over the
+/// sets that it kept and, for a distorted model, the detection passes from there. A failure
+/// other than StsNoConv is reported as the refinement's.
 detail::MaskedRefinement refineCamera(const std::vector<Mat>& greys, const Mat& usable,
                                       const PictureCalibrationParams& params,
                                       const detail::FreeIntrinsics& free,
-                                      const detail::Intrinsics& ideal,
+                                      const detail::Intrinsics& start,
                                       const std::vector<bool>& inliers, Detections& found)
 {
-    detail::MaskedRefinement refined;
     try
     {
-        refined = detail::refineMasked(found.sets, inliers, ideal, free, kCriteria,
-                                       huberThreshold(found.sets));
-        if (free.extended())
-            refined = distortedRefinement(greys, usable, params, free, refined, found);
+        if (params.flags & CALIB_USE_INTRINSIC_GUESS)
+            return detectionPasses(greys, usable, params, free, start, found);
+        const detail::MaskedRefinement refined = detail::refineMasked(
+                found.sets, inliers, start, free, kCriteria, huberThreshold(found.sets));
+        if (!free.extended())
+            return refined;
+        return detectionPasses(greys, usable, params, free,
+                               distortedStart(greys, usable, params, refined), found);
     }
     catch (const cv::Exception& e)
     {
@@ -434,7 +461,6 @@ detail::MaskedRefinement refineCamera(const std::vector<Mat>& greys, const Mat& 
             throw;
         CV_Error(Error::StsNoConv, cv::format("%s: the refinement failed: %s", kFunction, e.err.c_str()));
     }
-    return refined;
 }
 
 /// The line covariance of a distorted camera, widened by the detection's hold on it.
@@ -607,9 +633,12 @@ PictureCalibration calibrateFromPictures(InputArrayOfArrays images, InputArray m
 
     Detections found;
     std::vector<bool> inliers;
-    const detail::Intrinsics ideal = idealCamera(greys, usable, params, free, found, inliers);
+    const detail::Intrinsics start = (params.flags & CALIB_USE_INTRINSIC_GUESS)
+                                             ? guessOf(params, size)
+                                             : idealCamera(greys, usable, params, free, found,
+                                                           inliers);
     const detail::MaskedRefinement refined =
-            refineCamera(greys, usable, params, free, ideal, inliers, found);
+            refineCamera(greys, usable, params, free, start, inliers, found);
     if (free.extended())
         checkResolved(refined, free);
 

@@ -26,7 +26,8 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibrationParams
                                                           omnipara::CALIB_FIX_SKEW,
                                               int passes = 2, bool progress = false,
                                               bool checkPlausibility = true)
-        : flags(flags), passes(passes), progress(progress), checkPlausibility(checkPlausibility)
+        : flags(flags), passes(passes), progress(progress), checkPlausibility(checkPlausibility),
+          xi(1)
     {
     }
 
@@ -35,11 +36,14 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibrationParams
     CALIB_ESTIMATE_XI (not xi with the radial distortion, which line images cannot tell apart;
     see calibrateParacatadioptric). CALIB_RADIAL_DISTORTION | CALIB_TANGENTIAL_DISTORTION, all
     four coefficients of cv::omnidir's model, or CALIB_RADIAL_DISTORTION alone suit real
-    devices (docs/calibrating_real_devices.md, "When you need them"). Other flags throw. */
+    devices (docs/calibrating_real_devices.md, "When you need them"). With
+    CALIB_USE_INTRINSIC_GUESS the calibration starts from the camera of K, D and xi instead of
+    the ideal camera of the pictures' line images (see calibrateFromPictures). Other flags
+    throw. */
     CV_PROP_RW int flags;
     /** @brief Detection passes of the ideal camera: 1 (without a camera only) or 2 (the
     default: again with the rough camera). A model with distortion or xi adds three with the
-    distorted camera. */
+    distorted camera. Without effect with CALIB_USE_INTRINSIC_GUESS. */
     CV_PROP_RW int passes;
     /** @brief Print one line on stderr per stage and picture (the work takes seconds per
     picture). */
@@ -48,6 +52,15 @@ struct CV_EXPORTS_W_SIMPLE PictureCalibrationParams
     CV_PROP_RW bool checkPlausibility;
     /** @brief The detector's parameters for every pass. */
     CV_PROP_RW LineImageDetectorParams detector;
+    /** @brief With CALIB_USE_INTRINSIC_GUESS: the camera matrix to start from (see
+    composeCameraMatrix), its aspect ratio and skew kept where the flags fix them. */
+    CV_PROP_RW Matx33d K;
+    /** @brief With CALIB_USE_INTRINSIC_GUESS: the distortion (k1, k2, p1, p2) to start from, 4
+    values or empty for none; the coefficients that the flags do not free are kept. */
+    CV_PROP_RW Mat D;
+    /** @brief With CALIB_USE_INTRINSIC_GUESS: xi to start from, kept unless CALIB_ESTIMATE_XI
+    (1 by default). */
+    CV_PROP_RW double xi;
 };
 
 /** @brief What calibrateFromPictures estimated, and from what. */
@@ -114,6 +127,11 @@ The stages:
    parallel), and the fraction s of each move that the result keeps widens the deviation along
    that direction 1 / (1 - s) times (at most 10).
 
+With CALIB_USE_INTRINSIC_GUESS in params.flags, stages 1 and 2 and the rim are skipped: the
+three detections and refinements of stage 3 start from the camera of params.K, params.D and
+params.xi, for any model, as when that camera comes from a chessboard or an earlier
+calibration.
+
 The deviations are those of a covariance that treats each line image as one measurement (see
 PictureCalibration::stdDeviations), widened in stage 4: an error of one refinement moves the
 camera that the detection returns to, the fixed point of the passes, by 1 / (1 - s) times as
@@ -138,7 +156,8 @@ one size, at least one.
 @return The camera and what it was estimated from.
 
 Throws cv::Exception with one line on bad input (no picture, different sizes, another type,
-bad flags), when fewer than three line images are found, and when the calibration fails.
+bad flags, with CALIB_USE_INTRINSIC_GUESS a guess that is no camera or, with
+checkPlausibility, one whose mirror center or horizon fails the checks above), when fewer than three line images are found, and when the calibration fails.
  */
 CV_EXPORTS_W PictureCalibration calibrateFromPictures(
         InputArrayOfArrays images, InputArray mask = noArray(),

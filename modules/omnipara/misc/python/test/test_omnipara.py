@@ -1336,12 +1336,28 @@ class PipelineTest(unittest.TestCase):
         self.assertEqual(sorted(set(np.asarray(c.pictureOf).ravel().tolist())), [0, 1])
         self.assertEqual(len(c.pictureRayDistance), 2)
 
+    def test_the_guess_is_the_start(self):
+        # The distorted room with the ideal model and its truth as the guess: the distortion,
+        # which the model fixes, is the guess's, and the center is refined from there.
+        name = os.path.join(DATA_DIR, "render", "detect_room_distorted")
+        K, D, xi, _ = op.readCameraFile(name + ".yml.gz", None, None)
+        p = op.PictureCalibrationParams()
+        self.assertEqual(p.xi, 1.0)
+        p.flags |= op.CALIB_USE_INTRINSIC_GUESS
+        p.K, p.D, p.xi = K, D, xi
+        c = op.calibrateFromPictures([read_grey_png(name + ".png")], None, p)
+        np.testing.assert_array_equal(np.asarray(c.D).ravel(), np.asarray(D).ravel())
+        self.assertLess(np.hypot(*(np.asarray(c.K)[:2, 2] - np.asarray(K)[:2, 2])), 0.5)
+
     def test_refusals_are_raised_with_their_reason(self):
         assert_raises_cv(self, "line images found", op.calibrateFromPictures,
                          [np.full((240, 320), 128, np.uint8)])
         p = op.PictureCalibrationParams()
         p.flags = op.CALIB_ESTIMATE_XI | op.CALIB_RADIAL_DISTORTION
         assert_raises_cv(self, "not both", op.calibrateFromPictures,
+                         [np.zeros((64, 64), np.uint8)], None, p)
+        p = op.PictureCalibrationParams(flags=KNOWN_ASPECT | op.CALIB_USE_INTRINSIC_GUESS)
+        assert_raises_cv(self, "the guess: camera matrix K", op.calibrateFromPictures,
                          [np.zeros((64, 64), np.uint8)], None, p)
 
 
