@@ -127,10 +127,10 @@ The stages:
    parallel), and the fraction s of each move that the result keeps widens the deviation along
    that direction 1 / (1 - s) times (at most 10).
 
-With CALIB_USE_INTRINSIC_GUESS in params.flags, stages 1 and 2 and the rim are skipped: the
-three detections and refinements of stage 3 start from the camera of params.K, params.D and
-params.xi, for any model, as when that camera comes from a chessboard or an earlier
-calibration.
+With CALIB_USE_INTRINSIC_GUESS in params.flags, stages 1 and 2, stage 3's refinement from the
+ideal camera and the rim are skipped: the three detections of stage 3, each refined over every
+set it returns, start from the camera of params.K, params.D and params.xi, for any model, as
+when that camera comes from a chessboard or an earlier calibration.
 
 The deviations are those of a covariance that treats each line image as one measurement (see
 PictureCalibration::stdDeviations), widened in stage 4: an error of one refinement moves the
@@ -157,7 +157,8 @@ one size, at least one.
 
 Throws cv::Exception with one line on bad input (no picture, different sizes, another type,
 bad flags, with CALIB_USE_INTRINSIC_GUESS a guess that is no camera or, with
-checkPlausibility, one whose mirror center or horizon fails the checks above), when fewer than three line images are found, and when the calibration fails.
+checkPlausibility, one whose mirror center or horizon fails the checks above), when fewer
+than three line images are found, and when the calibration fails.
  */
 CV_EXPORTS_W PictureCalibration calibrateFromPictures(
         InputArrayOfArrays images, InputArray mask = noArray(),
