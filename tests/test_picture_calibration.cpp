@@ -207,10 +207,12 @@ TEST(CalibrateFromPictures, TheDistortedRenderWithItsDistortion)
 
 TEST(CalibrateFromPictures, StartsFromTheGuessAndKeepsWhatTheFlagsFix)
 {
-    // The distorted room with the ideal model's flags and its true camera as the guess: the
-    // distortion and xi, which the flags fix, are the guess's to the bit, and f and the center
-    // refined from there land near the truth. Measured: f 0.017 px and the center 0.038 px
-    // off. Without the guess the distortion is zero, and the ideal model lands f 7.6 px low.
+    // The distorted room with the ideal model's flags and its true camera as the guess, given
+    // an aspect ratio of 1.0005 and a skew of 0.0003 (off the render's 1 and 0 by about a tenth
+    // of a pixel at the horizon): the distortion, xi, the aspect ratio and the skew, which the
+    // flags fix, are the guess's, and f and the center refined from there land near the
+    // truth. Measured: f 0.056 px and the center 0.041 px off. Without the guess the
+    // distortion is zero, and the ideal model lands f 7.6 px low.
     const std::string name = kData + "/render/detect_room_distorted";
     const cv::Mat image = cv::imread(name + ".png", cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(image.empty());
@@ -218,16 +220,23 @@ TEST(CalibrateFromPictures, StartsFromTheGuessAndKeepsWhatTheFlagsFix)
     cv::Size size;
     op::PictureCalibrationParams params;
     op::readCameraFile(name + ".yml.gz", K, D, params.xi, size);
+    double f, aspect, skew;
+    cv::Point2d center;
+    op::decomposeCameraMatrix(K, f, center, aspect, skew);
     params.flags |= op::CALIB_USE_INTRINSIC_GUESS;
-    params.K = cv::Matx33d(K);
+    params.K = op::composeCameraMatrix(f, center, 1.0005, 0.0003);
     params.D = D;
     const op::PictureCalibration c = op::calibrateFromPictures(std::vector<cv::Mat>{image},
                                                                cv::noArray(), params);
     EXPECT_EQ(cv::norm(c.D.reshape(1, 1), D.reshape(1, 1), cv::NORM_INF), 0.0);
     EXPECT_EQ(c.xi, params.xi);
-    const cv::Matx33d truth(K);
-    EXPECT_LT(std::abs(c.K(0, 0) - truth(0, 0)) / 2, 0.5);  // K(0, 0) is 2f
-    EXPECT_LT(cv::norm(cv::Point2d(c.K(0, 2) - truth(0, 2), c.K(1, 2) - truth(1, 2))), 0.5);
+    double fc, aspectc, skewc;
+    cv::Point2d centerc;
+    op::decomposeCameraMatrix(c.K, fc, centerc, aspectc, skewc);
+    EXPECT_NEAR(aspectc, 1.0005, 1e-12);
+    EXPECT_NEAR(skewc, 0.0003, 1e-12);
+    EXPECT_LT(std::abs(fc - f), 0.5);
+    EXPECT_LT(cv::norm(centerc - center), 0.5);
 }
 
 TEST(CalibrateFromPictures, TheDetectionsHoldWidensTheDeviationsOfADistortedModel)
