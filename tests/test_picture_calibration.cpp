@@ -207,12 +207,14 @@ TEST(CalibrateFromPictures, TheDistortedRenderWithItsDistortion)
 
 TEST(CalibrateFromPictures, StartsFromTheGuessAndKeepsWhatTheFlagsFix)
 {
-    // The distorted room with the ideal model's flags and its true camera as the guess, given
-    // an aspect ratio of 1.0005 and a skew of 0.0003 (off the render's 1 and 0 by about a tenth
-    // of a pixel at the horizon): the distortion, xi, the aspect ratio and the skew, which the
-    // flags fix, are the guess's, and f and the center refined from there land near the
-    // truth. Measured: f 0.056 px and the center 0.041 px off. Without the guess the
-    // distortion is zero, and the ideal model lands f 7.6 px low.
+    // The distorted room with the ideal model's flags and its true distortion and xi as the
+    // guess, with f 10 px and the center 8.5 px off the truth, an aspect ratio of 1.0005 and a
+    // skew of 0.0003 (off the render's 1 and 0 by about a tenth of a pixel at the horizon): the
+    // distortion, xi, the aspect ratio and the skew, which the flags fix, are the guess's, and
+    // f and the center, refined from there, land near the truth. Measured: f 0.056 px and the
+    // center 0.041 px off (after one pass 4.7 px and 4.6 px). Without the passes they would
+    // stay where the guess put them; without the guess the distortion is zero, and the ideal
+    // model lands f 7.6 px low.
     const std::string name = kData + "/render/detect_room_distorted";
     const cv::Mat image = cv::imread(name + ".png", cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(image.empty());
@@ -224,7 +226,7 @@ TEST(CalibrateFromPictures, StartsFromTheGuessAndKeepsWhatTheFlagsFix)
     cv::Point2d center;
     op::decomposeCameraMatrix(K, f, center, aspect, skew);
     params.flags |= op::CALIB_USE_INTRINSIC_GUESS;
-    params.K = op::composeCameraMatrix(f, center, 1.0005, 0.0003);
+    params.K = op::composeCameraMatrix(f + 10, center + cv::Point2d(6, -6), 1.0005, 0.0003);
     params.D = D;
     const op::PictureCalibration c = op::calibrateFromPictures(std::vector<cv::Mat>{image},
                                                                cv::noArray(), params);
